@@ -1,0 +1,50 @@
+// CodeGenerator: writes a set of Functions as one C99 source and header. The C has no heap, no
+// mutable globals and no dependency beyond <math.h>; each function follows one calling
+// convention,
+//   int <prefix><name>(const real_t** arg, real_t** res, real_t* w);
+// with its work size, inputs, outputs and their compressed-column sparsity queryable, and the
+// sizes also as macros so firmware can allocate statically. The body is the function's
+// Algorithm, straight-line, one statement per instruction. Output is deterministic.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rmpc/codegen/function.h"
+
+namespace rmpc::codegen {
+
+struct CodeGenOptions {
+  enum class Real { kDouble, kFloat };
+  std::string prefix;             // prepended to every C symbol, e.g. "arm_"; may be empty
+  Real real = Real::kDouble;      // real_t of the generated code
+  std::vector<std::string> note;  // lines for the banner, e.g. the command that generated it
+};
+
+class CodeGenerator {
+ public:
+  // basename: the files are <basename>.c and <basename>.h. Throws std::invalid_argument when
+  // basename or the prefix cannot form C identifiers.
+  CodeGenerator(std::string basename, CodeGenOptions options);
+
+  // Throws std::invalid_argument for a function name that is not a C identifier or is added
+  // twice.
+  void add(const Function& f);
+
+  std::string header() const;
+  std::string source() const;
+  // Writes both files into dir (created if missing); throws std::runtime_error naming the file
+  // when it cannot be written.
+  void write(const std::filesystem::path& dir) const;
+
+  const std::string& basename() const { return basename_; }
+  std::string real_type() const { return options_.prefix + "real_t"; }
+
+ private:
+  std::string basename_;
+  CodeGenOptions options_;
+  std::vector<Function> functions_;
+};
+
+}  // namespace rmpc::codegen

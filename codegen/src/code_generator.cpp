@@ -1,0 +1,277 @@
+#include "rmpc/codegen/code_generator.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace rmpc::codegen {
+namespace {
+
+bool is_identifier(const std::string& s, bool allow_empty) {
+  if (s.empty()) return allow_empty;
+  if (std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return true;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string c_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (std::isprint(static_cast<unsigned char>(c)))
+      out += c;
+    else
+      out += fmt::format("\\{:03o}", static_cast<unsigned char>(c));
+  }
+  return out + "\"";
+}
+
+// Shortest literal that reads back as the same value, in the generated precision.
+std::string literal(double v, bool single) {
+  if (std::isnan(v)) return "NAN";
+  if (std::isinf(v)) return v > 0 ? "INFINITY" : "(-INFINITY)";
+  char buf[64];
+  auto r = single ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v))
+                  : std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  if (single) s += 'f';
+  return (v < 0 || std::signbit(v)) ? "(" + s + ")" : s;
+}
+
+class FunctionWriter {
+ public:
+  FunctionWriter(const Function& f, const CodeGenOptions& o, std::string real)
+      : f_(f),
+        single_(o.real == CodeGenOptions::Real::kFloat),
+        real_(std::move(real)),
+        cname_(o.prefix + f.name()) {}
+
+  std::string operand(const Operand& a) const {
+    switch (a.kind) {
+      case Operand::Kind::kWork:
+        return fmt::format("w[{}]", a.index);
+      case Operand::Kind::kInput:
+        return fmt::format("a{}[{}]", a.index, a.element);
+      case Operand::Kind::kConstant:
+        return literal(f_.algorithm().constants[static_cast<std::size_t>(a.index)], single_);
+    }
+    return "";
+  }
+
+  std::string expression(const Instruction& ins) const {
+    const OpInfo& oi = info(ins.op);
+    const std::string x = operand(ins.arg[0]);
+    const std::string y = oi.arity == 2 ? operand(ins.arg[1]) : "";
+    switch (oi.form) {
+      case CForm::kInfix:
+        return fmt::format("{} {} {}", x, oi.c, y);
+      case CForm::kPrefix:
+        return fmt::format("{}{}", oi.c, x);
+      case CForm::kCall:
+        return oi.arity == 2 ? fmt::format("{}{}({}, {})", oi.c, single_ ? "f" : "", x, y)
+                             : fmt::format("{}{}({})", oi.c, single_ ? "f" : "", x);
+      case CForm::kSquare:
+        return fmt::format("{} * {}", x, x);
+      case CForm::kCompare:
+        return fmt::format("({})({} {} {})", real_, x, oi.c, y);
+      case CForm::kLogic:
+        return fmt::format("({})({} != 0 {} {} != 0)", real_, x, oi.c, y);
+      case CForm::kNot:
+        return fmt::format("({})({} == 0)", real_, x);
+      case CForm::kSign:
+        return fmt::format("({})(({} > 0) - ({} < 0))", real_, x, x);
+      case CForm::kIfElseZero:
+        return fmt::format("({} != 0 ? {} : 0)", x, y);
+      case CForm::kLeaf:
+        break;
+    }
+    throw std::logic_error("CodeGenerator: cannot emit '" + std::string(oi.name) + "'");
+  }
+
+  void body(fmt::memory_buffer& out) const {
+    const Algorithm& alg = f_.algorithm();
+    std::vector<char> in_used(static_cast<std::size_t>(f_.n_in()), 0);
+    std::vector<char> out_used(static_cast<std::size_t>(f_.n_out()), 0);
+    for (const Instruction& ins : alg.instructions) {
+      const bool output = ins.kind == Instruction::Kind::kOutput;
+      const int n_args = output ? 1 : info(ins.op).arity;
+      for (int a = 0; a < n_args; ++a)
+        if (ins.arg[a].kind == Operand::Kind::kInput)
+          in_used[static_cast<std::size_t>(ins.arg[a].index)] = 1;
+      if (output) out_used[static_cast<std::size_t>(ins.dest)] = 1;
+    }
+    auto out_it = std::back_inserter(out);
+    fmt::format_to(out_it, "int {}(const {}** arg, {}** res, {}* w) {{\n", cname_, real_, real_,
+                   real_);
+    bool any_in = false, any_out = false;
+    for (int i = 0; i < f_.n_in(); ++i)
+      if (in_used[static_cast<std::size_t>(i)]) {
+        fmt::format_to(out_it, "  const {}* a{} = arg[{}];\n", real_, i, i);
+        any_in = true;
+      }
+    for (int j = 0; j < f_.n_out(); ++j)
+      if (out_used[static_cast<std::size_t>(j)]) {
+        fmt::format_to(out_it, "  {}* r{} = res[{}];\n", real_, j, j);
+        any_out = true;
+      }
+    if (!any_in) fmt::format_to(out_it, "  (void)arg;\n");
+    if (!any_out) fmt::format_to(out_it, "  (void)res;\n");
+    if (alg.work_size == 0) fmt::format_to(out_it, "  (void)w;\n");
+    for (const Instruction& ins : alg.instructions) {
+      if (ins.kind == Instruction::Kind::kOutput)
+        fmt::format_to(out_it, "  if (r{}) r{}[{}] = {};\n", ins.dest, ins.dest, ins.element,
+                       operand(ins.arg[0]));
+      else
+        fmt::format_to(out_it, "  w[{}] = {};\n", ins.dest, expression(ins));
+    }
+    fmt::format_to(out_it, "  return 0;\n}}\n\n");
+  }
+
+ private:
+  const Function& f_;
+  bool single_;
+  std::string real_;
+  std::string cname_;
+};
+
+int work_macro_value(const Function& f) {
+  return f.work_size() > 0 ? f.work_size() : 1;
+}
+
+}  // namespace
+
+CodeGenerator::CodeGenerator(std::string basename, CodeGenOptions options)
+    : basename_(std::move(basename)), options_(std::move(options)) {
+  if (!is_identifier(basename_, false))
+    throw std::invalid_argument("CodeGenerator: file name '" + basename_ +
+                                "' must be a C identifier");
+  if (!is_identifier(options_.prefix, true))
+    throw std::invalid_argument("CodeGenerator: prefix '" + options_.prefix +
+                                "' must be a C identifier");
+}
+
+void CodeGenerator::add(const Function& f) {
+  if (!is_identifier(f.name(), false))
+    throw std::invalid_argument("CodeGenerator: function name '" + f.name() +
+                                "' is not a C identifier");
+  for (const auto& g : functions_)
+    if (g.name() == f.name())
+      throw std::invalid_argument("CodeGenerator: function '" + f.name() + "' added twice");
+  functions_.push_back(f);
+}
+
+std::string CodeGenerator::header() const {
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  const std::string guard = upper(options_.prefix + basename_) + "_H";
+  const std::string real = real_type();
+  fmt::format_to(it, "/* {}.h: generated by the rmpc code generator. Do not edit.\n", basename_);
+  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", line);
+  fmt::format_to(it,
+                 " */\n#ifndef {0}\n#define {0}\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n",
+                 guard);
+  fmt::format_to(it, "typedef {} {};\n\n",
+                 options_.real == CodeGenOptions::Real::kFloat ? "float" : "double", real);
+  for (const Function& f : functions_) {
+    const std::string c = options_.prefix + f.name();
+    const std::string m = upper(c);
+    fmt::format_to(it, "/* {}: ", c);
+    for (int i = 0; i < f.n_in(); ++i)
+      fmt::format_to(it, "{}{}[{}]", i ? ", " : "", f.name_in(i), f.nnz_in(i));
+    fmt::format_to(it, " -> ");
+    for (int j = 0; j < f.n_out(); ++j)
+      fmt::format_to(it, "{}{}[{}x{}, nnz {}]", j ? ", " : "", f.name_out(j),
+                     f.sparsity_out(j).rows(), f.sparsity_out(j).cols(), f.nnz_out(j));
+    fmt::format_to(it, " */\n#define {}_SZ_W {}\n#define {}_N_IN {}\n#define {}_N_OUT {}\n", m,
+                   work_macro_value(f), m, f.n_in(), m, f.n_out());
+    for (int i = 0; i < f.n_in(); ++i)
+      fmt::format_to(it, "#define {}_NNZ_IN_{} {}\n", m, i, f.nnz_in(i));
+    for (int j = 0; j < f.n_out(); ++j)
+      fmt::format_to(it, "#define {}_NNZ_OUT_{} {}\n", m, j, f.nnz_out(j));
+    fmt::format_to(it, "int {0}(const {1}** arg, {1}** res, {1}* w);\n", c, real);
+    fmt::format_to(it, "int {0}_work_size(void);\nint {0}_n_in(void);\nint {0}_n_out(void);\n", c);
+    fmt::format_to(it, "const char* {0}_name_in(int i);\nconst char* {0}_name_out(int i);\n", c);
+    fmt::format_to(
+        it, "const int* {0}_sparsity_in(int i);\nconst int* {0}_sparsity_out(int i);\n\n", c);
+  }
+  fmt::format_to(it, "#ifdef __cplusplus\n}}\n#endif\n\n#endif /* {} */\n", guard);
+  return fmt::to_string(out);
+}
+
+std::string CodeGenerator::source() const {
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, "/* {}.c: generated by the rmpc code generator. Do not edit.\n", basename_);
+  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", line);
+  fmt::format_to(it, " */\n#include \"{}.h\"\n\n#include <math.h>\n\n", basename_);
+
+  // Sparsity patterns, each distinct one once: rows, cols, colind[cols + 1], row[nnz].
+  std::map<std::vector<int>, std::string> patterns;
+  auto pattern = [&](const Sparsity& sp) -> const std::string& {
+    auto [p, added] = patterns.emplace(sp.compressed(), "");
+    if (added) {
+      p->second = fmt::format("{}sp{}", options_.prefix, patterns.size() - 1);
+      fmt::format_to(it, "static const int {}[] = {{{}}};\n", p->second, fmt::join(p->first, ", "));
+    }
+    return p->second;
+  };
+  std::vector<std::vector<std::string>> sp_in(functions_.size()), sp_out(functions_.size());
+  for (std::size_t k = 0; k < functions_.size(); ++k) {
+    const Function& f = functions_[k];
+    for (int i = 0; i < f.n_in(); ++i) sp_in[k].push_back(pattern(f.sparsity_in(i)));
+    for (int j = 0; j < f.n_out(); ++j) sp_out[k].push_back(pattern(f.sparsity_out(j)));
+  }
+  fmt::format_to(it, "\n");
+
+  const std::string real = real_type();
+  for (std::size_t k = 0; k < functions_.size(); ++k) {
+    const Function& f = functions_[k];
+    const std::string c = options_.prefix + f.name();
+    const std::string m = upper(c);
+    FunctionWriter(f, options_, real).body(out);
+    fmt::format_to(it, "int {}_work_size(void) {{ return {}_SZ_W; }}\n", c, m);
+    fmt::format_to(it, "int {}_n_in(void) {{ return {}_N_IN; }}\n", c, m);
+    fmt::format_to(it, "int {}_n_out(void) {{ return {}_N_OUT; }}\n", c, m);
+    auto table = [&](const char* what, const char* type, int n, auto&& entry) {
+      fmt::format_to(it, "{} {}_{}(int i) {{\n  switch (i) {{\n", type, c, what);
+      for (int i = 0; i < n; ++i) fmt::format_to(it, "    case {}: return {};\n", i, entry(i));
+      fmt::format_to(it, "    default: return 0;\n  }}\n}}\n");
+    };
+    table("name_in", "const char*", f.n_in(), [&](int i) { return c_string(f.name_in(i)); });
+    table("name_out", "const char*", f.n_out(), [&](int j) { return c_string(f.name_out(j)); });
+    table("sparsity_in", "const int*", f.n_in(),
+          [&](int i) { return sp_in[k][static_cast<std::size_t>(i)]; });
+    table("sparsity_out", "const int*", f.n_out(),
+          [&](int j) { return sp_out[k][static_cast<std::size_t>(j)]; });
+    fmt::format_to(it, "\n");
+  }
+  return fmt::to_string(out);
+}
+
+void CodeGenerator::write(const std::filesystem::path& dir) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot create directory '" + dir.string() + "': " + ec.message());
+  for (const auto& [ext, text] : {std::pair{".h", header()}, std::pair{".c", source()}}) {
+    const auto path = dir / (basename_ + ext);
+    std::ofstream os(path, std::ios::binary);
+    os << text;
+    os.close();
+    if (!os) throw std::runtime_error("cannot write '" + path.string() + "'");
+  }
+}
+
+}  // namespace rmpc::codegen
