@@ -72,15 +72,21 @@ Expr Expr::make(Op op, const Expr& a, const Expr& b) {
     return Expr(evaluate(op, a.value(), oi.arity == 2 ? b.value() : 0.0));
   // The identities below hold exactly in IEEE arithmetic for finite operands; x*0 -> 0 and
   // x-x -> 0 are the two that assume finiteness, as in every symbolic framework.
+  // Negations are moved outwards where IEEE gives bit-identical results (a + -b is a - b,
+  // -a * b is -(a * b)), so that reverse mode does not pile up sign flips.
+  const bool neg_a = a.op() == Op::kNeg, neg_b = oi.arity == 2 && b.op() == Op::kNeg;
   switch (op) {
     case Op::kAdd:
       if (a.is_zero()) return b;
       if (b.is_zero()) return a;
+      if (neg_b) return make(Op::kSub, a, b.dep(0));
+      if (neg_a) return make(Op::kSub, b, a.dep(0));
       break;
     case Op::kSub:
       if (b.is_zero()) return a;
       if (a.is_zero()) return make(Op::kNeg, b);
       if (a.is(b)) return Expr(0.0);
+      if (neg_b) return make(Op::kAdd, a, b.dep(0));
       break;
     case Op::kMul:
       if (a.is_zero() || b.is_zero()) return Expr(0.0);
@@ -88,10 +94,18 @@ Expr Expr::make(Op op, const Expr& a, const Expr& b) {
       if (b.is_one()) return a;
       if (a.is_constant(-1.0)) return make(Op::kNeg, b);
       if (b.is_constant(-1.0)) return make(Op::kNeg, a);
+      if (neg_a || neg_b)
+        return neg_a && neg_b
+                   ? make(Op::kMul, a.dep(0), b.dep(0))
+                   : make(Op::kNeg, make(Op::kMul, neg_a ? a.dep(0) : a, neg_b ? b.dep(0) : b));
       break;
     case Op::kDiv:
       if (b.is_one()) return a;
       if (b.is_constant(-1.0)) return make(Op::kNeg, a);
+      if (neg_a || neg_b)
+        return neg_a && neg_b
+                   ? make(Op::kDiv, a.dep(0), b.dep(0))
+                   : make(Op::kNeg, make(Op::kDiv, neg_a ? a.dep(0) : a, neg_b ? b.dep(0) : b));
       break;
     case Op::kPow:
       if (b.is_zero()) return Expr(1.0);

@@ -24,7 +24,7 @@ class ExprMatrix {
   }
   // A dense column vector.
   ExprMatrix(std::vector<Expr> column)  // NOLINT(google-explicit-constructor)
-      : ExprMatrix(Sparsity::dense(static_cast<int>(column.size())), std::move(column)) {}
+      : sparsity_(Sparsity::dense(static_cast<int>(column.size()))), nonzeros_(std::move(column)) {}
   ExprMatrix(Expr scalar)  // NOLINT(google-explicit-constructor)
       : ExprMatrix(Sparsity::dense(1), std::vector<Expr>{std::move(scalar)}) {}
 
