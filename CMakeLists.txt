@@ -16,8 +16,12 @@ include(RmpcCompileOptions)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
 
 add_subdirectory(codegen)
+add_subdirectory(runtime)
+add_subdirectory(generated)
+add_subdirectory(tests/support)
 add_subdirectory(bench)
 
 if(RMPC_BUILD_TESTS)

@@ -1,3 +1,12 @@
+# rmpc::model: the header-only arm model (rmpc/model/), for targets that need the arm's equations
+# without the expression graph.
+add_library(rmpc_model INTERFACE)
+add_library(rmpc::model ALIAS rmpc_model)
+target_include_directories(rmpc_model
+  INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(rmpc_model INTERFACE cxx_std_20)
+target_link_libraries(rmpc_model INTERFACE Eigen3::Eigen)
+
 # rmpc::codegen: the symbolic front end (expression graph, differentiation, C emitter).
 add_library(rmpc_codegen
   src/algorithm.cpp
@@ -16,5 +25,10 @@ target_include_directories(rmpc_codegen
   PRIVATE src)
 target_compile_features(rmpc_codegen PUBLIC cxx_std_20)
 target_link_libraries(rmpc_codegen
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen rmpc::model
   PRIVATE fmt::fmt rmpc::compile_options)
+add_subdirectory(nlp)
+
+# rmpc-codegen: the solver-package generator.
+add_executable(rmpc-codegen tools/rmpc_codegen.cpp)
+target_link_libraries(rmpc-codegen PRIVATE rmpc::nlp rmpc::config fmt::fmt rmpc::compile_options)

@@ -10,3 +10,5 @@ target_include_directories(rmpc_test_support INTERFACE support)
 target_link_libraries(rmpc_test_support INTERFACE rmpc::codegen)
 
 rmpc_add_test(expr_test LIBS rmpc::codegen)
+rmpc_add_test(arm_config_test LIBS rmpc::config)
+target_compile_definitions(arm_config_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

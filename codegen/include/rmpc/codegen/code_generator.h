@@ -32,6 +32,17 @@ class CodeGenerator {
   // twice.
   void add(const Function& f);
 
+  // Constant data beside the functions (bounds, layouts): a const array <prefix><name> with its
+  // size as the macro <PREFIX><NAME>_SIZE, or a macro <PREFIX><NAME>. Names must be C
+  // identifiers and unique within the package.
+  void add_array(const std::string& name, const std::vector<double>& values,
+                 const std::string& comment = "");
+  void add_array(const std::string& name, const std::vector<int>& values,
+                 const std::string& comment = "");
+  void add_strings(const std::string& name, const std::vector<std::string>& values,
+                   const std::string& comment = "");
+  void add_define(const std::string& name, long value, const std::string& comment = "");
+
   std::string header() const;
   std::string source() const;
   // Writes both files into dir (created if missing); throws std::runtime_error naming the file
@@ -45,6 +56,14 @@ class CodeGenerator {
   std::string basename_;
   CodeGenOptions options_;
   std::vector<Function> functions_;
+  struct Data {
+    std::string name, comment;
+    enum class Kind { kReal, kInt, kString, kDefine } kind;
+    std::vector<std::string> items;  // C spellings of the values
+  };
+  void add_data(Data d);
+  std::string data_type(Data::Kind kind) const;
+  std::vector<Data> data_;
 };
 
 }  // namespace rmpc::codegen

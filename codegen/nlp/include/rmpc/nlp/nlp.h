@@ -1,0 +1,43 @@
+// Nlp: a parametric nonlinear program  min f(w, p)  s.t.  lbg <= g(w, p) <= ubg, lbw <= w <= ubw,
+// held symbolically, with its initial guess as a function of the parameters and the layout of
+// its parameter vector. What the package generator turns into C and Ipopt solves.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "rmpc/codegen/expr.h"
+
+namespace rmpc::nlp {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A named slice of a vector: parameters, or the variables of one stage.
+struct Block {
+  std::string name;
+  int offset = 0;
+  int size = 0;
+};
+
+struct Nlp {
+  std::string name;
+  std::vector<codegen::Expr> w;  // decision variables (symbols)
+  std::vector<codegen::Expr> p;  // parameters (symbols)
+  codegen::Expr f;
+  std::vector<codegen::Expr> g;
+  std::vector<double> lbw, ubw, lbg, ubg;  // +-infinity where unbounded
+  std::vector<codegen::Expr> w0;          // initial guess, a function of p
+  std::vector<Block> p_layout;            // in order, covering p
+  int horizon = 0;                        // stages; w and g are stage by stage
+  int stage_w = 0;                        // variables per stage
+  int stage_g = 0;                        // constraints per stage
+
+  int n_w() const { return static_cast<int>(w.size()); }
+  int n_g() const { return static_cast<int>(g.size()); }
+  int n_p() const { return static_cast<int>(p.size()); }
+  // Throws std::logic_error if sizes disagree or the layout does not cover p.
+  void check() const;
+};
+
+}  // namespace rmpc::nlp

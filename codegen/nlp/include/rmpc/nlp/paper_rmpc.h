@@ -1,0 +1,34 @@
+// The reference problem paper-rmpc of ../shared/spec/benchmark-nlp.md: eq. (27) of the paper with
+// its |u| terms written as epigraphs, and a progress term on the base rotation. A contract:
+// variables, constraints, bounds, parameters and initial guess in exactly the spec's order.
+//
+// Stage k = 0 .. N-1 holds u_k (4), s_k (3), eps_k (1), x_{k+1} (4); its 13 constraints are the
+// dynamics (4), the |u| epigraphs (6), reach (1), tightened floor (1) and ceiling (1).
+// Parameters: x0 (4), theta_ref (1), z_req_0 .. z_req_{N-1} (N), R_eff (1).
+#pragma once
+
+#include <array>
+
+#include "rmpc/model/arm_kinematics.h"
+#include "rmpc/model/feasible_set.h"
+#include "rmpc/nlp/nlp.h"
+
+namespace rmpc::nlp {
+
+struct PaperRmpcOptions {
+  model::LinkLengths links;
+  model::FeasibleSet feasible;  // joint and rate bounds, reach radius, floor, ceiling
+  double dt = 0.1;
+  int horizon = 20;
+  std::array<double, 4> weights{1.0, 3.0, 5.0, 100.0};  // c1..c4
+  double slack_max = 3.0;                               // 0 <= eps_k <= slack_max
+  double progress_weight = 10.0;                        // w_theta
+};
+
+inline constexpr int kPaperStageW = 12;
+inline constexpr int kPaperStageG = 13;
+
+// Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
+Nlp paper_rmpc(const PaperRmpcOptions& options);
+
+}  // namespace rmpc::nlp

@@ -1,0 +1,28 @@
+// The C solver package of an Nlp: what Ipopt (through rmpc::solver) or firmware needs, as one
+// .c and one .h. Functions, each with the calling convention of codegen::CodeGenerator:
+//   f(w, p) -> f               objective
+//   grad_f(w, p) -> grad_f     its gradient
+//   g(w, p) -> g               constraints
+//   jac_g(w, p) -> jac_g       their sparse Jacobian (n_g x n_w)
+//   hess_l(w, p, sigma, lambda) -> hess_l
+//                              lower triangle of the Hessian of sigma f + lambda' g
+//   w0(p) -> w0                the initial guess
+// Data: the macros N_W, N_G, N_P, HORIZON, STAGE_W, STAGE_G and the same in the array dims
+// (with the number of parameter blocks last); the arrays lbw, ubw, lbg, ubg (INFINITY where
+// unbounded); the parameter layout p_names, p_offsets, p_sizes.
+#pragma once
+
+#include <string>
+
+#include "rmpc/codegen/code_generator.h"
+#include "rmpc/nlp/nlp.h"
+
+namespace rmpc::nlp {
+
+// Names of the package's functions, in the order they are emitted.
+inline constexpr const char* kPackageFunctions[] = {"f", "grad_f", "g", "jac_g", "hess_l", "w0"};
+
+codegen::CodeGenerator solver_package(const Nlp& nlp, const std::string& basename,
+                                      const codegen::CodeGenOptions& options);
+
+}  // namespace rmpc::nlp

@@ -1,0 +1,166 @@
+// rmpc-codegen: generates the C solver package of an arm's RMPC problem.
+//   rmpc-codegen --config FILE [--horizon N] --out DIR [--prefix NAME] [--real double|float]
+// Exit codes: 0 written, 1 bad configuration or write failure, 2 bad command line.
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/config/config_error.h"
+#include "rmpc/nlp/paper_rmpc.h"
+#include "rmpc/nlp/solver_package.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: rmpc-codegen --config FILE --out DIR [options]
+
+Generates the C solver package of the RMPC problem paper-rmpc for the arm described in FILE:
+objective, gradient, constraints, their sparse Jacobian, the lower triangle of the Lagrangian's
+Hessian, the initial guess, their sparsity, the dimensions, the bounds and the parameter layout,
+as DIR/<NAME>.c and DIR/<NAME>.h.
+
+options:
+  --config FILE      arm configuration (TOML), e.g. examples/arms/default-arm.toml
+  --out DIR          output directory, created if missing
+  --horizon N        prediction horizon (default: the config's controller.horizon)
+  --name NAME        file name and C prefix (default: the arm's name and horizon, e.g.
+                     default_arm_n20); the C symbols are NAME_f, NAME_grad_f, ...
+  --real TYPE        double (default) or float
+  --help             this text
+
+exit codes: 0 written, 1 bad configuration or output, 2 bad command line
+)";
+
+struct Args {
+  std::filesystem::path config, out;
+  std::optional<int> horizon;
+  std::string name;
+  rmpc::codegen::CodeGenOptions::Real real = rmpc::codegen::CodeGenOptions::Real::kDouble;
+  std::string real_name = "double";
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view flag = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(fmt::format("{} needs a value", flag));
+      return argv[++i];
+    };
+    if (flag == "--config") {
+      a.config = value();
+    } else if (flag == "--out") {
+      a.out = value();
+    } else if (flag == "--horizon") {
+      const std::string v = value();
+      int n = 0;
+      auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc() || end != v.data() + v.size() || n < 1)
+        throw UsageError(fmt::format("--horizon '{}' is not an integer of at least 1", v));
+      a.horizon = n;
+    } else if (flag == "--name") {
+      a.name = value();
+    } else if (flag == "--real") {
+      a.real_name = value();
+      if (a.real_name == "double") a.real = rmpc::codegen::CodeGenOptions::Real::kDouble;
+      else if (a.real_name == "float") a.real = rmpc::codegen::CodeGenOptions::Real::kFloat;
+      else throw UsageError(fmt::format("--real '{}' must be double or float", a.real_name));
+    } else {
+      throw UsageError(fmt::format("unknown argument '{}'", flag));
+    }
+  }
+  if (a.config.empty()) throw UsageError("--config is required");
+  if (a.out.empty()) throw UsageError("--out is required");
+  return a;
+}
+
+std::string identifier(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) c = '_';
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) s = "arm_" + s;
+  return s;
+}
+
+// FNV-1a over the configuration's bytes: names the exact input of a package.
+std::uint64_t file_hash(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
+    h ^= static_cast<unsigned char>(*it);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+rmpc::nlp::PaperRmpcOptions options_of(const rmpc::config::ArmConfig& c, int horizon) {
+  rmpc::nlp::PaperRmpcOptions o;
+  o.links = c.links;
+  const rmpc::config::Interval* j[] = {&c.joint_bounds.alpha, &c.joint_bounds.beta,
+                                       &c.joint_bounds.gamma, &c.joint_bounds.theta};
+  const rmpc::config::Interval* r[] = {&c.rate_bounds.alpha, &c.rate_bounds.beta,
+                                       &c.rate_bounds.gamma, &c.rate_bounds.theta};
+  for (int i = 0; i < 4; ++i) {
+    o.feasible.joints[i] = {j[i]->lower, j[i]->upper};
+    o.feasible.rates[i] = {r[i]->lower, r[i]->upper};
+  }
+  o.feasible.reach_radius = c.r_arm;
+  o.feasible.floor = c.z_min;
+  o.feasible.ceiling = c.z_max;
+  o.dt = c.dt;
+  o.horizon = horizon;
+  o.weights = c.weights;
+  o.slack_max = c.eps_max;
+  o.progress_weight = c.w_theta;
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "rmpc-codegen: {}\n\n{}", e.what(), kUsage);
+    return 2;
+  }
+  try {
+    const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(args.config);
+    const int n = args.horizon.value_or(arm.horizon);
+    const std::string name =
+        args.name.empty() ? identifier(arm.name) + "_n" + std::to_string(n) : args.name;
+    rmpc::codegen::CodeGenOptions cg;
+    cg.prefix = name + "_";
+    cg.real = args.real;
+    cg.note = {
+        fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}",
+                    args.config.filename().string(), n, name, args.real_name),
+        fmt::format("Problem paper-rmpc for arm '{}' (config FNV-1a {:016x}).", arm.name,
+                    file_hash(args.config))};
+    const auto package =
+        rmpc::nlp::solver_package(rmpc::nlp::paper_rmpc(options_of(arm, n)), name, cg);
+    package.write(args.out);
+    fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
+    return 0;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "rmpc-codegen: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,50 @@
+// ArmConfig: everything that defines one arm and its controller, read from a TOML file (the
+// format is examples/arms/default-arm.toml, the default arm of the reference problem). Every key
+// is required and checked; nothing is defaulted.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "rmpc/config/joint_bounds.h"
+#include "rmpc/model/arm_kinematics.h"
+
+namespace rmpc::config {
+
+struct ArmConfig {
+  std::string name;
+
+  model::LinkLengths links;  // L1, L2, L3 (m), each > 0
+  JointBounds joint_bounds;  // alpha, beta, gamma, theta (rad), lower <= upper
+  JointBounds rate_bounds;   // alpha', beta', gamma', theta' (rad/s), lower <= upper
+
+  double r_arm = 0.0;  // reach radius R_arm (m), > 0
+  double z_min = 0.0;  // floor (m), <= z_max
+  double z_max = 0.0;  // ceiling (m)
+
+  double delta_v = 0.0;  // velocity disturbance bound (m/s), >= 0
+  double delta_z = 0.0;  // height disturbance bound (m), >= 0
+
+  double dt = 0.0;                  // sample time (s), > 0
+  int horizon = 0;                  // N, >= 1
+  std::array<double, 4> weights{};  // c1..c4 (weights[0] is c1), each >= 0
+  double eps_max = 0.0;             // slack bound, 0 <= eps_k <= eps_max, eps_max >= 0
+  double w_theta = 0.0;             // progress weight w_theta, >= 0
+
+  // Radial displacement bound from the velocity disturbance over one sample (m).
+  double delta_r() const { return delta_v * dt; }
+  // The tightened reach radius R_eff = R_arm - delta_r (m); the loader checks it is > 0.
+  double reach_tightened() const { return r_arm - delta_r(); }
+};
+
+// Reads and checks an arm file. Throws ConfigError (naming the file, line and key) when the file
+// cannot be read, is not TOML, misses a key, has an unknown key, a value of the wrong type or
+// an invalid value.
+ArmConfig load_arm_config(const std::filesystem::path& path);
+
+// The same for TOML text already in memory; source_name stands for the file in errors.
+ArmConfig parse_arm_config(std::string_view toml_text, std::string_view source_name);
+
+}  // namespace rmpc::config

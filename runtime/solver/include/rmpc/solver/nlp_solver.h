@@ -1,0 +1,58 @@
+// NlpSolver: Ipopt over a generated solver package. Cold solves start from the package's
+// initial guess w0(p); warm solves from a previous solution, primal and dual, typically shifted
+// by one stage for a receding horizon. Buffers are sized once at construction.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "rmpc/solver/ipopt_options.h"
+#include "rmpc/solver/solver_package.h"
+
+namespace rmpc::solver {
+
+// A primal-dual point of the NLP.
+struct Solution {
+  std::vector<double> w, lambda, z_l, z_u;
+  double objective = 0.0;
+};
+
+struct SolveSummary {
+  int status = -1;             // Ipopt's ApplicationReturnStatus
+  const char* status_name = "";
+  bool success = false;        // solved, or solved to the acceptable level
+  int iterations = 0;
+  double objective = 0.0;
+  double wall_ms = 0.0;        // the whole OptimizeTNLP call
+  double callback_ms = 0.0;    // inside the generated functions
+  double adapter_ms = 0.0;     // in the TNLP methods around them (copies, bookkeeping)
+  int callback_calls = 0;
+};
+
+class NlpSolver {
+ public:
+  // Throws std::invalid_argument naming an option Ipopt rejects.
+  NlpSolver(SolverPackage package, const IpoptOptions& options = IpoptOptions::reference());
+  ~NlpSolver();
+  NlpSolver(const NlpSolver&) = delete;
+  NlpSolver& operator=(const NlpSolver&) = delete;
+
+  const SolverPackage& package() const;
+  // Further options, e.g. between solves; same errors as the constructor.
+  void set_options(const IpoptOptions& options);
+
+  // p has n_p() values (throws std::invalid_argument otherwise).
+  SolveSummary solve(const std::vector<double>& p);
+  SolveSummary solve(const std::vector<double>& p, const Solution& start);
+  const Solution& solution() const;
+
+  // The previous solution moved one stage earlier, its last stage repeated: the receding
+  // horizon's warm start.
+  static Solution shifted(const Solution& s, const SolverPackage& package);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rmpc::solver

@@ -1,0 +1,107 @@
+// SolverPackage: the function table over one generated C solver package (see
+// rmpc/nlp/solver_package.h for what a package holds). Made from a package linked into the
+// program with RMPC_SOLVER_PACKAGE(prefix), or from one loaded at run time (PackageLibrary).
+// The runtime never sees the expression graph: only these pointers.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rmpc::solver {
+
+// The symbols of a package, as the generated C names them after its prefix.
+struct PackageSymbols {
+  using Eval = int (*)(const double** arg, double** res, double* w);
+  using Size = int (*)(void);
+  using Pattern = const int* (*)(int);
+  struct Function {
+    Eval eval = nullptr;
+    Size work_size = nullptr;
+    Pattern sparsity_in = nullptr;
+    Pattern sparsity_out = nullptr;
+  };
+  Function f, grad_f, g, jac_g, hess_l, w0;
+  const double* lbw = nullptr;
+  const double* ubw = nullptr;
+  const double* lbg = nullptr;
+  const double* ubg = nullptr;
+  const int* dims = nullptr;  // n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks
+  const char* const* p_names = nullptr;
+  const int* p_offsets = nullptr;
+  const int* p_sizes = nullptr;
+};
+
+// One generated function: its entry point, work size and the pattern of its (only) output.
+struct PackageFunction {
+  PackageSymbols::Eval eval = nullptr;
+  int work_size = 0;
+  int rows = 0, cols = 0;
+  std::vector<int> colind, row;  // compressed columns of the output
+  int nnz() const { return static_cast<int>(row.size()); }
+  int n_in = 0;
+};
+
+struct ParameterBlock {
+  std::string name;
+  int offset = 0;
+  int size = 0;
+};
+
+class SolverPackage {
+ public:
+  // Checks that every symbol is present and that the dimensions agree; throws
+  // std::invalid_argument naming the package and what is wrong.
+  SolverPackage(std::string name, const PackageSymbols& symbols);
+
+  const std::string& name() const { return name_; }
+  int n_w() const { return n_w_; }
+  int n_g() const { return n_g_; }
+  int n_p() const { return n_p_; }
+  int horizon() const { return horizon_; }
+  int stage_w() const { return stage_w_; }
+  int stage_g() const { return stage_g_; }
+  const double* lbw() const { return lbw_; }
+  const double* ubw() const { return ubw_; }
+  const double* lbg() const { return lbg_; }
+  const double* ubg() const { return ubg_; }
+  const std::vector<ParameterBlock>& parameters() const { return parameters_; }
+  const ParameterBlock& parameter(std::string_view name) const;  // throws naming it
+
+  const PackageFunction& f() const { return f_; }
+  const PackageFunction& grad_f() const { return grad_f_; }
+  const PackageFunction& g() const { return g_; }
+  const PackageFunction& jac_g() const { return jac_g_; }
+  const PackageFunction& hess_l() const { return hess_l_; }
+  const PackageFunction& w0() const { return w0_; }
+  // The largest work array any function needs.
+  int max_work_size() const;
+
+ private:
+  std::string name_;
+  int n_w_ = 0, n_g_ = 0, n_p_ = 0, horizon_ = 0, stage_w_ = 0, stage_g_ = 0;
+  const double *lbw_ = nullptr, *ubw_ = nullptr, *lbg_ = nullptr, *ubg_ = nullptr;
+  std::vector<ParameterBlock> parameters_;
+  PackageFunction f_, grad_f_, g_, jac_g_, hess_l_, w0_;
+};
+
+}  // namespace rmpc::solver
+
+#define RMPC_SOLVER_PACKAGE_FUNCTION(prefix, fn)                         \
+  ::rmpc::solver::PackageSymbols::Function {                             \
+    &prefix##fn, &prefix##fn##_work_size, &prefix##fn##_sparsity_in,    \
+        &prefix##fn##_sparsity_out                                       \
+  }
+
+// The package whose C symbols start with prefix, linked into this program.
+#define RMPC_SOLVER_PACKAGE(prefix)                                                         \
+  ::rmpc::solver::SolverPackage(                                                            \
+      #prefix, ::rmpc::solver::PackageSymbols{                                              \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, f),                                 \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, grad_f),                            \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, g),                                 \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, jac_g),                             \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, hess_l),                            \
+                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, w0), prefix##lbw, prefix##ubw,      \
+                   prefix##lbg, prefix##ubg, prefix##dims, prefix##p_names,                 \
+                   prefix##p_offsets, prefix##p_sizes})

@@ -1,0 +1,27 @@
+#include "rmpc/solver/reference_instances.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace rmpc::solver {
+
+std::vector<double> reference_instance(int i, const ReferenceInstanceSettings& s) {
+  if (i < 0 || i >= kReferenceInstances)
+    throw std::out_of_range("reference_instance: instance " + std::to_string(i) +
+                            " is outside 0 .. 199");
+  if (s.horizon < 1) throw std::invalid_argument("reference_instance: horizon below 1");
+  auto r = [i](int j) { return static_cast<double>((7919L * i + 104729L * j) % 1000) / 1000.0; };
+  std::vector<double> p{-0.8 + 1.0 * r(0), -0.5 + 1.5 * r(1), 0.3 + 2.0 * r(2), -2.0 + 4.0 * r(3)};
+  p.push_back(std::clamp(p[3] + 2.0 * r(4) - 1.0, -std::numbers::pi, std::numbers::pi));
+  const double h = 2.0 + 2.5 * r(5);
+  const int k_a = 2 + static_cast<int>(std::floor(10.0 * r(6)));
+  const int k_b = std::min(s.horizon - 1, k_a + 8);
+  for (int k = 0; k < s.horizon; ++k) p.push_back(k >= k_a && k <= k_b ? h + s.delta_z : s.floor);
+  p.push_back(s.r_eff);
+  return p;
+}
+
+}  // namespace rmpc::solver
