@@ -3,12 +3,18 @@ include(RmpcAddTest)
 add_library(rmpc_catch_main STATIC catch_main.cpp)
 target_link_libraries(rmpc_catch_main PUBLIC Catch2::Catch2 PRIVATE rmpc::compile_options)
 
-# Fixtures shared by the tests and the benchmarks.
-add_library(rmpc_test_support INTERFACE)
-add_library(rmpc::test_support ALIAS rmpc_test_support)
-target_include_directories(rmpc_test_support INTERFACE support)
-target_link_libraries(rmpc_test_support INTERFACE rmpc::codegen)
+# rmpc::test_support (the fixtures in support/) is defined from the top level, see
+# support/CMakeLists.txt.
 
 rmpc_add_test(expr_test LIBS rmpc::codegen)
 rmpc_add_test(arm_config_test LIBS rmpc::config)
 target_compile_definitions(arm_config_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The generated C is compiled during the test by the system C compilers; one that is not found
+# is skipped with a warning.
+find_program(RMPC_TEST_GCC NAMES gcc gcc-12 DOC "C compiler for code_generator_test")
+find_program(RMPC_TEST_CLANG NAMES clang clang-14 DOC "C compiler for code_generator_test")
+rmpc_add_test(code_generator_test LIBS rmpc::codegen rmpc::test_support ${CMAKE_DL_LIBS})
+target_compile_definitions(code_generator_test PRIVATE
+  RMPC_TEST_GCC="$<$<BOOL:${RMPC_TEST_GCC}>:${RMPC_TEST_GCC}>"
+  RMPC_TEST_CLANG="$<$<BOOL:${RMPC_TEST_CLANG}>:${RMPC_TEST_CLANG}>")

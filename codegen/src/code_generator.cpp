@@ -7,17 +7,58 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 namespace rmpc::codegen {
 namespace {
 
+// ASCII only, whatever the locale.
 bool is_identifier(const std::string& s, bool allow_empty) {
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
   if (s.empty()) return allow_empty;
-  if (std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  if (!alpha(s[0])) return false;
   for (char c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+    if (!alpha(c) && !(c >= '0' && c <= '9')) return false;
   return true;
+}
+
+// Names a generated symbol must not take: C99 keywords, the identifiers of <math.h> (which the
+// source includes, and whose names are reserved for external linkage anyway) and identifiers
+// reserved to the implementation in every scope (__x, _X).
+bool is_reserved(const std::string& s) {
+  static const std::set<std::string, std::less<>> kReserved = [] {
+    std::set<std::string, std::less<>> r = {
+        // C99 keywords
+        "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
+        "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
+        "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
+        "union", "unsigned", "void", "volatile", "while",
+        // <math.h> macros and types
+        "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "INFINITY", "NAN", "FP_INFINITE", "FP_NAN",
+        "FP_NORMAL", "FP_SUBNORMAL", "FP_ZERO", "FP_FAST_FMA", "FP_FAST_FMAF", "FP_FAST_FMAL",
+        "FP_ILOGB0", "FP_ILOGBNAN", "MATH_ERRNO", "MATH_ERREXCEPT", "math_errhandling", "float_t",
+        "double_t", "fpclassify", "isfinite", "isinf", "isnan", "isnormal", "signbit", "isgreater",
+        "isgreaterequal", "isless", "islessequal", "islessgreater", "isunordered"};
+    // <math.h> functions, each also with the f and l suffixes
+    for (const char* f :
+         {"acos",     "asin",   "atan",      "atan2",      "cos",    "sin",       "tan",
+          "acosh",    "asinh",  "atanh",     "cosh",       "sinh",   "tanh",      "exp",
+          "exp2",     "expm1",  "frexp",     "ilogb",      "ldexp",  "log",       "log10",
+          "log1p",    "log2",   "logb",      "modf",       "scalbn", "scalbln",   "cbrt",
+          "fabs",     "hypot",  "pow",       "sqrt",       "erf",    "erfc",      "lgamma",
+          "tgamma",   "ceil",   "floor",     "nearbyint",  "rint",   "lrint",     "llrint",
+          "round",    "lround", "llround",   "trunc",      "fmod",   "remainder", "remquo",
+          "copysign", "nan",    "nextafter", "nexttoward", "fdim",   "fmax",      "fmin",
+          "fma"}) {
+      r.insert(f);
+      r.insert(std::string(f) + 'f');
+      r.insert(std::string(f) + 'l');
+    }
+    return r;
+  }();
+  if (s.size() >= 2 && s[0] == '_' && (s[1] == '_' || (s[1] >= 'A' && s[1] <= 'Z'))) return true;
+  return kReserved.count(s) != 0;
 }
 
 std::string upper(std::string s) {
@@ -25,10 +66,11 @@ std::string upper(std::string s) {
   return s;
 }
 
+// A C string literal; '?' is escaped so that no trigraph can form.
 std::string c_string(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
+    if (c == '"' || c == '\\' || c == '?') out += '\\';
     if (std::isprint(static_cast<unsigned char>(c)))
       out += c;
     else
@@ -37,17 +79,39 @@ std::string c_string(const std::string& s) {
   return out + "\"";
 }
 
-// Shortest literal that reads back as the same value, in the generated precision.
+// Text that is safe inside a /* */ comment: printable ASCII only, and no "*/", "/*" or trigraph
+// can form (a space is put between the two characters).
+std::string comment_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const char d = std::isprint(static_cast<unsigned char>(c)) ? c : ' ';
+    if (!out.empty()) {
+      const char prev = out.back();
+      if ((prev == '*' && d == '/') || (prev == '/' && d == '*') || (prev == '?' && d == '?'))
+        out += ' ';
+    }
+    out += d;
+  }
+  return out;
+}
+
+// Shortest literal that reads back as the same value, in the generated precision. Infinities
+// and NaN come from <math.h>; in double precision they are cast explicitly, since NAN and
+// INFINITY are floats (-Wdouble-promotion).
 std::string literal(double v, bool single) {
-  if (std::isnan(v)) return "NAN";
-  if (std::isinf(v)) return v > 0 ? "INFINITY" : "(-INFINITY)";
+  if (single && !std::isnan(v)) v = static_cast<float>(v);  // may overflow to infinity
+  if (std::isnan(v)) return single ? "NAN" : "((double)NAN)";
+  if (std::isinf(v)) {
+    const char* inf = single ? "INFINITY" : "HUGE_VAL";
+    return v > 0 ? inf : fmt::format("(-{})", inf);
+  }
   char buf[64];
   auto r = single ? std::to_chars(buf, buf + sizeof buf, static_cast<float>(v))
                   : std::to_chars(buf, buf + sizeof buf, v);
   std::string s(buf, r.ptr);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   if (single) s += 'f';
-  return (v < 0 || std::signbit(v)) ? "(" + s + ")" : s;
+  return std::signbit(v) ? "(" + s + ")" : s;
 }
 
 class FunctionWriter {
@@ -150,6 +214,32 @@ int work_macro_value(const Function& f) {
   return f.work_size() > 0 ? f.work_size() : 1;
 }
 
+std::string include_guard(const std::string& prefix, const std::string& basename) {
+  return upper(prefix + basename) + "_H";
+}
+
+// The file-scope sparsity arrays of source() are <prefix>sp<k>.
+bool is_sparsity_array(const std::string& id, const std::string& prefix) {
+  const std::string stem = prefix + "sp";
+  if (id.size() <= stem.size() || id.compare(0, stem.size(), stem) != 0) return false;
+  for (std::size_t i = stem.size(); i < id.size(); ++i)
+    if (id[i] < '0' || id[i] > '9') return false;
+  return true;
+}
+
+// Every identifier and macro a function puts into the package, as header() writes them.
+std::vector<std::string> function_symbols(const std::string& prefix, const Function& f) {
+  const std::string c = prefix + f.name(), m = upper(c);
+  std::vector<std::string> s{c};
+  for (const char* q :
+       {"_work_size", "_n_in", "_n_out", "_name_in", "_name_out", "_sparsity_in", "_sparsity_out"})
+    s.push_back(c + q);
+  for (const char* q : {"_SZ_W", "_N_IN", "_N_OUT"}) s.push_back(m + q);
+  for (int i = 0; i < f.n_in(); ++i) s.push_back(fmt::format("{}_NNZ_IN_{}", m, i));
+  for (int j = 0; j < f.n_out(); ++j) s.push_back(fmt::format("{}_NNZ_OUT_{}", m, j));
+  return s;
+}
+
 }  // namespace
 
 CodeGenerator::CodeGenerator(std::string basename, CodeGenOptions options)
@@ -157,9 +247,9 @@ CodeGenerator::CodeGenerator(std::string basename, CodeGenOptions options)
   if (!is_identifier(basename_, false))
     throw std::invalid_argument("CodeGenerator: file name '" + basename_ +
                                 "' must be a C identifier");
-  if (!is_identifier(options_.prefix, true))
+  if (!is_identifier(options_.prefix, true) || is_reserved(options_.prefix + "real_t"))
     throw std::invalid_argument("CodeGenerator: prefix '" + options_.prefix +
-                                "' must be a C identifier");
+                                "' must be a C identifier not reserved to the implementation");
 }
 
 void CodeGenerator::add(const Function& f) {
@@ -169,16 +259,35 @@ void CodeGenerator::add(const Function& f) {
   for (const auto& g : functions_)
     if (g.name() == f.name())
       throw std::invalid_argument("CodeGenerator: function '" + f.name() + "' added twice");
+  // The C symbols and macros of the new function must not clash with C, <math.h>, the package's
+  // own names or those of the functions already added (macros are upper case, so "f" and "F"
+  // clash through F_SZ_W).
+  const std::string& prefix = options_.prefix;
+  const std::vector<std::string> symbols = function_symbols(prefix, f);
+  auto fail = [&](const std::string& id, const std::string& why) {
+    throw std::invalid_argument("CodeGenerator: function '" + f.name() + "' would define '" + id +
+                                "', " + why);
+  };
+  for (const std::string& id : symbols) {
+    if (is_reserved(id)) fail(id, "a name reserved by C or <math.h>");
+    if (id == real_type()) fail(id, "the package's real type");
+    if (id == include_guard(prefix, basename_)) fail(id, "the package's include guard");
+    if (is_sparsity_array(id, prefix)) fail(id, "the name of a sparsity pattern");
+  }
+  const std::set<std::string> mine(symbols.begin(), symbols.end());
+  for (const auto& g : functions_)
+    for (const std::string& id : function_symbols(prefix, g))
+      if (mine.count(id)) fail(id, "which function '" + g.name() + "' defines too");
   functions_.push_back(f);
 }
 
 std::string CodeGenerator::header() const {
   fmt::memory_buffer out;
   auto it = std::back_inserter(out);
-  const std::string guard = upper(options_.prefix + basename_) + "_H";
+  const std::string guard = include_guard(options_.prefix, basename_);
   const std::string real = real_type();
   fmt::format_to(it, "/* {}.h: generated by the rmpc code generator. Do not edit.\n", basename_);
-  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", line);
+  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", comment_text(line));
   fmt::format_to(it,
                  " */\n#ifndef {0}\n#define {0}\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n",
                  guard);
@@ -187,15 +296,15 @@ std::string CodeGenerator::header() const {
   for (const Function& f : functions_) {
     const std::string c = options_.prefix + f.name();
     const std::string m = upper(c);
-    fmt::format_to(it, "/* {}: ", c);
+    std::string signature = c + ": ";  // input and output names are free text
     for (int i = 0; i < f.n_in(); ++i)
-      fmt::format_to(it, "{}{}[{}]", i ? ", " : "", f.name_in(i), f.nnz_in(i));
-    fmt::format_to(it, " -> ");
+      signature += fmt::format("{}{}[{}]", i ? ", " : "", f.name_in(i), f.nnz_in(i));
+    signature += " -> ";
     for (int j = 0; j < f.n_out(); ++j)
-      fmt::format_to(it, "{}{}[{}x{}, nnz {}]", j ? ", " : "", f.name_out(j),
-                     f.sparsity_out(j).rows(), f.sparsity_out(j).cols(), f.nnz_out(j));
-    fmt::format_to(it, " */\n#define {}_SZ_W {}\n#define {}_N_IN {}\n#define {}_N_OUT {}\n", m,
-                   work_macro_value(f), m, f.n_in(), m, f.n_out());
+      signature += fmt::format("{}{}[{}x{}, nnz {}]", j ? ", " : "", f.name_out(j),
+                               f.sparsity_out(j).rows(), f.sparsity_out(j).cols(), f.nnz_out(j));
+    fmt::format_to(it, "/* {} */\n#define {}_SZ_W {}\n#define {}_N_IN {}\n#define {}_N_OUT {}\n",
+                   comment_text(signature), m, work_macro_value(f), m, f.n_in(), m, f.n_out());
     for (int i = 0; i < f.n_in(); ++i)
       fmt::format_to(it, "#define {}_NNZ_IN_{} {}\n", m, i, f.nnz_in(i));
     for (int j = 0; j < f.n_out(); ++j)
@@ -214,7 +323,7 @@ std::string CodeGenerator::source() const {
   fmt::memory_buffer out;
   auto it = std::back_inserter(out);
   fmt::format_to(it, "/* {}.c: generated by the rmpc code generator. Do not edit.\n", basename_);
-  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", line);
+  for (const auto& line : options_.note) fmt::format_to(it, " * {}\n", comment_text(line));
   fmt::format_to(it, " */\n#include \"{}.h\"\n\n#include <math.h>\n\n", basename_);
 
   // Sparsity patterns, each distinct one once: rows, cols, colind[cols + 1], row[nnz].

@@ -46,8 +46,10 @@ inline MultipleShootingRollout multiple_shooting_rollout(int n, double dt = 0.1)
   model::Joints<Expr> x = x0;
   r.f = 0.0;
   for (int k = 0; k < n; ++k) {
-    const auto u = codegen::symbols("u" + std::to_string(k), 4);
-    const auto xn = codegen::symbols("x" + std::to_string(k + 1), 4);
+    // std::string(1, c) += ...: "u" + std::to_string(k) trips GCC 12's -Wrestrict false
+    // positive (PR 105329) at -O2.
+    const auto u = codegen::symbols(std::string(1, 'u') += std::to_string(k), 4);
+    const auto xn = codegen::symbols(std::string(1, 'x') += std::to_string(k + 1), 4);
     for (int i = 0; i < 4; ++i) r.w.push_back(u[i]);
     for (int i = 0; i < 4; ++i) r.w.push_back(xn[i]);
     const model::Joints<Expr> defect = xn - model::euler_step<Expr>(x, u, dt);
