@@ -180,7 +180,10 @@ ExprMatrix sparse_jacobian(const std::vector<Expr>& f, const std::vector<Expr>& 
     for (auto it = local.rbegin(); it != local.rend(); ++it) {
       const int i = *it;
       const int c = sweep.column(i);
-      if (c >= 0 && sweep.has(i) && (!lower || c <= static_cast<int>(r)))
+      // Contributions that cancel exactly (d/dx of (x + y) - x) leave the constant 0: not a
+      // structural nonzero.
+      if (c >= 0 && sweep.has(i) && !sweep.adjoint(i).is_zero() &&
+          (!lower || c <= static_cast<int>(r)))
         entries.push_back({static_cast<int>(r), c, sweep.adjoint(i)});
       sweep.propagate(i);
     }

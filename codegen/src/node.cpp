@@ -57,9 +57,10 @@ Table& table() {
 }
 
 // Destroying a long chain recursively would overflow the stack; operands of a dying node are
-// queued and released one at a time instead.
-thread_local std::vector<Node::Ptr> t_pending;
-thread_local bool t_draining = false;
+// queued and released one at a time instead. The queue lives on the stack of the outermost
+// deleter: a thread_local vector would be destroyed before Exprs with static storage duration,
+// which would then push into a dead vector at exit.
+thread_local std::vector<Node::Ptr>* t_pending = nullptr;
 
 }  // namespace
 
@@ -73,17 +74,22 @@ struct NodeDeleter {
       if (it != t.map.end() && it->second.expired()) t.map.erase(it);
     }
     auto* m = const_cast<Node*>(n);
-    for (auto& d : m->deps_)
-      if (d) t_pending.push_back(std::move(d));
+    if (t_pending) {  // an outer deleter is draining: hand the operands to it
+      for (auto& d : m->deps_)
+        if (d) t_pending->push_back(std::move(d));
+      delete m;
+      return;
+    }
+    // Outermost: operands that die with this node queue their own operands here.
+    std::vector<Node::Ptr> pending;
+    t_pending = &pending;
     delete m;
-    if (t_draining) return;
-    t_draining = true;
-    while (!t_pending.empty()) {
-      Node::Ptr p = std::move(t_pending.back());
-      t_pending.pop_back();
+    while (!pending.empty()) {
+      Node::Ptr p = std::move(pending.back());
+      pending.pop_back();
       p.reset();
     }
-    t_draining = false;
+    t_pending = nullptr;
   }
 };
 
