@@ -20,3 +20,17 @@ rmpc_add_test(code_generator_test LIBS rmpc::codegen rmpc::test_support ${CMAKE_
 target_compile_definitions(code_generator_test PRIVATE
   RMPC_TEST_GCC="$<$<BOOL:${RMPC_TEST_GCC}>:${RMPC_TEST_GCC}>"
   RMPC_TEST_CLANG="$<$<BOOL:${RMPC_TEST_CLANG}>:${RMPC_TEST_CLANG}>")
+
+# The solver packages and the Ipopt runtime (the reference problem).
+rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::nlp rmpc::config)
+rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver)
+rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder)
+foreach(t solver_package_test package_builder_test)
+  target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+
+# generated/ must be what the generator makes now.
+add_test(NAME generated_drift_test
+         COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:rmpc-codegen>
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/drift
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckGenerated.cmake)

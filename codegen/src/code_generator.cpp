@@ -278,7 +278,75 @@ void CodeGenerator::add(const Function& f) {
   for (const auto& g : functions_)
     for (const std::string& id : function_symbols(prefix, g))
       if (mine.count(id)) fail(id, "which function '" + g.name() + "' defines too");
+  for (const auto& d : data_)
+    if (mine.count(prefix + d.name)) fail(prefix + d.name, "which data of the package defines too");
   functions_.push_back(f);
+}
+
+std::string CodeGenerator::data_type(Data::Kind kind) const {
+  switch (kind) {
+    case Data::Kind::kReal:
+      return real_type();
+    case Data::Kind::kInt:
+      return "int";
+    case Data::Kind::kString:
+      return "char* const";
+    case Data::Kind::kDefine:
+      break;
+  }
+  return "";
+}
+
+void CodeGenerator::add_data(Data d) {
+  if (!is_identifier(d.name, false))
+    throw std::invalid_argument("CodeGenerator: data name '" + d.name + "' is not a C identifier");
+  if (d.items.empty())  // C has no arrays of length zero
+    throw std::invalid_argument("CodeGenerator: data '" + d.name + "' is empty");
+  for (const auto& e : data_)
+    if (upper(e.name) == upper(d.name))  // macros are upper case: 'n' and 'N' clash
+      throw std::invalid_argument("CodeGenerator: data '" + d.name + "' added twice");
+  // The array and its macro must not clash with C, the package's own names or a function's.
+  const std::string& prefix = options_.prefix;
+  const std::string id = prefix + d.name;
+  const std::string macro = upper(id) + (d.kind == Data::Kind::kDefine ? "" : "_SIZE");
+  auto fail = [&](const std::string& why) {
+    throw std::invalid_argument("CodeGenerator: data '" + d.name + "' would define '" + id + "', " +
+                                why);
+  };
+  if (is_reserved(id)) fail("a name reserved by C or <math.h>");
+  if (id == real_type() || macro == include_guard(prefix, basename_) ||
+      is_sparsity_array(id, prefix))
+    fail("a name the package uses itself");
+  for (const auto& g : functions_)
+    for (const std::string& sym : function_symbols(prefix, g))
+      if (sym == id || sym == macro) fail("which function '" + g.name() + "' defines too");
+  data_.push_back(std::move(d));
+}
+
+void CodeGenerator::add_array(const std::string& name, const std::vector<double>& values,
+                              const std::string& comment) {
+  Data d{name, comment, Data::Kind::kReal, {}};
+  for (double v : values)
+    d.items.push_back(literal(v, options_.real == CodeGenOptions::Real::kFloat));
+  add_data(std::move(d));
+}
+
+void CodeGenerator::add_array(const std::string& name, const std::vector<int>& values,
+                              const std::string& comment) {
+  Data d{name, comment, Data::Kind::kInt, {}};
+  for (int v : values) d.items.push_back(std::to_string(v));
+  add_data(std::move(d));
+}
+
+void CodeGenerator::add_strings(const std::string& name, const std::vector<std::string>& values,
+                                const std::string& comment) {
+  Data d{name, comment, Data::Kind::kString, {}};
+  for (const auto& v : values) d.items.push_back(c_string(v));
+  add_data(std::move(d));
+}
+
+void CodeGenerator::add_define(const std::string& name, long value, const std::string& comment) {
+  add_data({name, comment, Data::Kind::kDefine, {std::to_string(value)}});
 }
 
 std::string CodeGenerator::header() const {
@@ -315,6 +383,17 @@ std::string CodeGenerator::header() const {
     fmt::format_to(
         it, "const int* {0}_sparsity_in(int i);\nconst int* {0}_sparsity_out(int i);\n\n", c);
   }
+  for (const Data& d : data_) {
+    const std::string m = upper(options_.prefix + d.name);
+    if (!d.comment.empty()) fmt::format_to(it, "/* {} */\n", comment_text(d.comment));
+    if (d.kind == Data::Kind::kDefine) {
+      fmt::format_to(it, "#define {} {}\n", m, d.items.front());
+      continue;
+    }
+    fmt::format_to(it, "#define {}_SIZE {}\nextern const {} {}{}[{}];\n", m, d.items.size(),
+                   data_type(d.kind), options_.prefix, d.name, d.items.size());
+  }
+  if (!data_.empty()) fmt::format_to(it, "\n");
   fmt::format_to(it, "#ifdef __cplusplus\n}}\n#endif\n\n#endif /* {} */\n", guard);
   return fmt::to_string(out);
 }
@@ -365,6 +444,11 @@ std::string CodeGenerator::source() const {
     table("sparsity_out", "const int*", f.n_out(),
           [&](int j) { return sp_out[k][static_cast<std::size_t>(j)]; });
     fmt::format_to(it, "\n");
+  }
+  for (const Data& d : data_) {
+    if (d.kind == Data::Kind::kDefine) continue;
+    fmt::format_to(it, "const {} {}{}[{}] = {{{}}};\n", data_type(d.kind), options_.prefix, d.name,
+                   d.items.size(), fmt::join(d.items, ", "));
   }
   return fmt::to_string(out);
 }

@@ -74,9 +74,12 @@ Args parse(int argc, char** argv) {
       a.name = value();
     } else if (flag == "--real") {
       a.real_name = value();
-      if (a.real_name == "double") a.real = rmpc::codegen::CodeGenOptions::Real::kDouble;
-      else if (a.real_name == "float") a.real = rmpc::codegen::CodeGenOptions::Real::kFloat;
-      else throw UsageError(fmt::format("--real '{}' must be double or float", a.real_name));
+      if (a.real_name == "double")
+        a.real = rmpc::codegen::CodeGenOptions::Real::kDouble;
+      else if (a.real_name == "float")
+        a.real = rmpc::codegen::CodeGenOptions::Real::kFloat;
+      else
+        throw UsageError(fmt::format("--real '{}' must be double or float", a.real_name));
     } else {
       throw UsageError(fmt::format("unknown argument '{}'", flag));
     }
@@ -84,13 +87,6 @@ Args parse(int argc, char** argv) {
   if (a.config.empty()) throw UsageError("--config is required");
   if (a.out.empty()) throw UsageError("--out is required");
   return a;
-}
-
-std::string identifier(std::string s) {
-  for (char& c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) c = '_';
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) s = "arm_" + s;
-  return s;
 }
 
 // FNV-1a over the configuration's bytes: names the exact input of a package.
@@ -102,28 +98,6 @@ std::uint64_t file_hash(const std::filesystem::path& p) {
     h *= 0x100000001b3ULL;
   }
   return h;
-}
-
-rmpc::nlp::PaperRmpcOptions options_of(const rmpc::config::ArmConfig& c, int horizon) {
-  rmpc::nlp::PaperRmpcOptions o;
-  o.links = c.links;
-  const rmpc::config::Interval* j[] = {&c.joint_bounds.alpha, &c.joint_bounds.beta,
-                                       &c.joint_bounds.gamma, &c.joint_bounds.theta};
-  const rmpc::config::Interval* r[] = {&c.rate_bounds.alpha, &c.rate_bounds.beta,
-                                       &c.rate_bounds.gamma, &c.rate_bounds.theta};
-  for (int i = 0; i < 4; ++i) {
-    o.feasible.joints[i] = {j[i]->lower, j[i]->upper};
-    o.feasible.rates[i] = {r[i]->lower, r[i]->upper};
-  }
-  o.feasible.reach_radius = c.r_arm;
-  o.feasible.floor = c.z_min;
-  o.feasible.ceiling = c.z_max;
-  o.dt = c.dt;
-  o.horizon = horizon;
-  o.weights = c.weights;
-  o.slack_max = c.eps_max;
-  o.progress_weight = c.w_theta;
-  return o;
 }
 
 }  // namespace
@@ -144,18 +118,16 @@ int main(int argc, char** argv) {
   try {
     const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(args.config);
     const int n = args.horizon.value_or(arm.horizon);
-    const std::string name =
-        args.name.empty() ? identifier(arm.name) + "_n" + std::to_string(n) : args.name;
+    const std::string name = args.name.empty() ? rmpc::nlp::package_name(arm.name, n) : args.name;
     rmpc::codegen::CodeGenOptions cg;
     cg.prefix = name + "_";
     cg.real = args.real;
-    cg.note = {
-        fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}",
-                    args.config.filename().string(), n, name, args.real_name),
-        fmt::format("Problem paper-rmpc for arm '{}' (config FNV-1a {:016x}).", arm.name,
-                    file_hash(args.config))};
-    const auto package =
-        rmpc::nlp::solver_package(rmpc::nlp::paper_rmpc(options_of(arm, n)), name, cg);
+    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}",
+                           args.config.filename().string(), n, name, args.real_name),
+               fmt::format("Problem paper-rmpc for arm '{}' (config FNV-1a {:016x}).", arm.name,
+                           file_hash(args.config))};
+    const auto package = rmpc::nlp::solver_package(
+        rmpc::nlp::paper_rmpc(rmpc::nlp::paper_rmpc_options(arm, n)), name, cg);
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
     return 0;

@@ -2,11 +2,11 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-add_library(rmpc_solver src/nlp_solver.cpp src/package_tnlp.cpp src/reference_instances.cpp
-  src/solver_package.cpp)
+add_library(rmpc_solver src/nlp_solver.cpp src/package_library.cpp src/package_tnlp.cpp
+  src/reference_instances.cpp src/solver_package.cpp)
 add_library(rmpc::solver ALIAS rmpc_solver)
 target_include_directories(rmpc_solver
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
 target_compile_features(rmpc_solver PUBLIC cxx_std_20)
-target_link_libraries(rmpc_solver PRIVATE PkgConfig::IPOPT rmpc::compile_options)
+target_link_libraries(rmpc_solver PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS} rmpc::compile_options)

@@ -9,10 +9,21 @@ namespace rmpc::nlp {
 
 using codegen::Expr;
 
+PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon) {
+  PaperRmpcOptions o;
+  o.links = arm.links;
+  o.feasible = arm.feasible_set();
+  o.dt = arm.dt;
+  o.horizon = horizon;
+  o.weights = arm.weights;
+  o.slack_max = arm.eps_max;
+  o.progress_weight = arm.w_theta;
+  return o;
+}
+
 Nlp paper_rmpc(const PaperRmpcOptions& o) {
   if (o.horizon < 1)
-    throw std::invalid_argument("paper_rmpc: horizon " + std::to_string(o.horizon) +
-                                " is below 1");
+    throw std::invalid_argument("paper_rmpc: horizon " + std::to_string(o.horizon) + " is below 1");
   if (!(o.dt > 0)) throw std::invalid_argument("paper_rmpc: sample time must be positive");
   const int n = o.horizon;
   Nlp nlp;
@@ -51,7 +62,8 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
     const auto s = codegen::symbols("s" + sk, 3);
     const Expr eps = Expr::symbol("eps" + sk);
     const auto xn = codegen::symbols("x" + std::to_string(k + 1), 4);
-    for (int i = 0; i < 4; ++i) bound(u[i], o.feasible.rates[i].lower, o.feasible.rates[i].upper, 0.0);
+    for (int i = 0; i < 4; ++i)
+      bound(u[i], o.feasible.rates[i].lower, o.feasible.rates[i].upper, 0.0);
     for (int i = 0; i < 3; ++i) bound(s[i], 0.0, kInf, 0.0);
     bound(eps, 0.0, o.slack_max, 0.0);
     for (int i = 0; i < 4; ++i)

@@ -1,5 +1,7 @@
 #include "rmpc/nlp/solver_package.h"
 
+#include <cctype>
+
 #include "rmpc/codegen/differentiation.h"
 #include "rmpc/codegen/expr_num_traits.h"
 #include "rmpc/codegen/function.h"
@@ -8,6 +10,14 @@ namespace rmpc::nlp {
 
 using codegen::Expr;
 using codegen::Function;
+
+std::string package_name(const std::string& arm_name, int horizon) {
+  std::string s = arm_name;
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) c = '_';
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) s = "arm_" + s;
+  return s + "_n" + std::to_string(horizon);
+}
 
 codegen::CodeGenerator solver_package(const Nlp& nlp, const std::string& basename,
                                       const codegen::CodeGenOptions& options) {

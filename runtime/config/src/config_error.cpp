@@ -1,5 +1,7 @@
 #include "rmpc/config/config_error.h"
 
+#include <fmt/format.h>
+
 #include <utility>
 
 namespace rmpc::config {
@@ -7,11 +9,9 @@ namespace {
 
 std::string describe(const std::string& file, int line, const std::string& key,
                      const std::string& message) {
-  std::string s = file;
-  if (line > 0) s += ":" + std::to_string(line);
-  s += ": ";
-  if (!key.empty()) s += key + ": ";
-  return s + message;
+  // fmt rather than string concatenation: GCC 12's -Wrestrict misfires on the latter at -O2.
+  return fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : "",
+                     key.empty() ? "" : key + ": ", message);
 }
 
 }  // namespace

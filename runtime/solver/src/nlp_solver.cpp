@@ -1,5 +1,7 @@
 #include "rmpc/solver/nlp_solver.h"
 
+#include <malloc.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
@@ -15,25 +17,44 @@ namespace {
 
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "Unknown_Status";
 }
@@ -58,31 +79,25 @@ IpoptOptions IpoptOptions::tuned() {
   return o;
 }
 
-struct NlpSolver::Impl {
-  explicit Impl(SolverPackage p)
-      : package(std::move(p)), app(IpoptApplicationFactory()), tnlp(new PackageTnlp(package)) {}
-  SolverPackage package;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  Ipopt::SmartPtr<PackageTnlp> tnlp;
-
-  SolveSummary run(const std::vector<double>& p, const Solution* start);
-};
-
-NlpSolver::NlpSolver(SolverPackage package, const IpoptOptions& options)
-    : impl_(std::make_unique<Impl>(std::move(package))) {
-  impl_->app->RethrowNonIpoptException(true);
-  set_options(options);
-  const auto status = impl_->app->Initialize("");  // "" reads no ipopt.opt from the directory
-  if (status != Ipopt::Solve_Succeeded)
-    throw std::runtime_error(std::string("Ipopt failed to initialise: ") + status_name(status));
+// Chosen on 200 receding-horizon sequences of 29 steps (5,800 warm solves): 1.16 iterations on
+// average, and one step needed more than a cold solve (27 against 15). Larger pushes or mu_init
+// (1e-6 .. 1e-4) doubled the average; smaller ones met steps of 100 and more iterations.
+IpoptOptions IpoptOptions::warm_start() {
+  IpoptOptions o;
+  o.set("warm_start_init_point", "yes")
+      .set("warm_start_bound_push", 1e-9)
+      .set("warm_start_bound_frac", 1e-9)
+      .set("warm_start_slack_bound_push", 1e-9)
+      .set("warm_start_slack_bound_frac", 1e-9)
+      .set("warm_start_mult_bound_push", 1e-9)
+      .set("mu_init", 1e-7);
+  return o;
 }
 
-NlpSolver::~NlpSolver() = default;
+namespace {
 
-const SolverPackage& NlpSolver::package() const { return impl_->package; }
-
-void NlpSolver::set_options(const IpoptOptions& options) {
-  auto& list = *impl_->app->Options();
+void apply(Ipopt::IpoptApplication& app, const IpoptOptions& options) {
+  auto& list = *app.Options();
   for (const auto& [name, value] : options.entries()) {
     bool ok = false;
     std::string shown;
@@ -102,6 +117,57 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   }
 }
 
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_app(const IpoptOptions& options,
+                                                  const IpoptOptions* warm) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->RethrowNonIpoptException(true);
+  apply(*app, options);
+  if (warm) apply(*app, *warm);
+  const auto status = app->Initialize("");  // "" reads no ipopt.opt from the directory
+  if (status != Ipopt::Solve_Succeeded)
+    throw std::runtime_error(std::string("Ipopt failed to initialise: ") + status_name(status));
+  return app;
+}
+
+}  // namespace
+
+void retain_freed_heap() {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+}
+
+struct NlpSolver::Impl {
+  Impl(SolverPackage p, const IpoptOptions& options, const IpoptOptions& warm_extra)
+      : package(std::move(p)),
+        cold(make_app(options, nullptr)),
+        warm(make_app(options, &warm_extra)),
+        warm_options(warm_extra),
+        tnlp(new PackageTnlp(package)) {}
+  SolverPackage package;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> cold, warm;
+  IpoptOptions warm_options;
+  Ipopt::SmartPtr<PackageTnlp> tnlp;
+
+  SolveSummary run(const std::vector<double>& p, const Solution* start);
+};
+
+NlpSolver::NlpSolver(SolverPackage package, const IpoptOptions& options,
+                     const IpoptOptions& warm_options)
+    : impl_(std::make_unique<Impl>(std::move(package), options, warm_options)) {}
+
+NlpSolver::~NlpSolver() = default;
+
+const SolverPackage& NlpSolver::package() const {
+  return impl_->package;
+}
+
+void NlpSolver::set_options(const IpoptOptions& options) {
+  apply(*impl_->cold, options);
+  apply(*impl_->warm, options);
+  apply(*impl_->warm, impl_->warm_options);
+}
+
 SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
   if (static_cast<int>(p.size()) != package.n_p())
     throw std::invalid_argument("NlpSolver: package '" + package.name() + "' takes " +
@@ -110,14 +176,14 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
   if (start && (static_cast<int>(start->w.size()) != package.n_w() ||
                 static_cast<int>(start->lambda.size()) != package.n_g() ||
                 start->z_l.size() != start->w.size() || start->z_u.size() != start->w.size()))
-    throw std::invalid_argument("NlpSolver: warm start does not match package '" +
-                                package.name() + "'");
-  app->Options()->SetStringValue("warm_start_init_point", start ? "yes" : "no");
+    throw std::invalid_argument("NlpSolver: warm start does not match package '" + package.name() +
+                                "'");
+  Ipopt::IpoptApplication& app = start ? *warm : *cold;
   tnlp->set_parameters(p.data());
   tnlp->set_start(start);
   tnlp->reset_timers();
   const auto t0 = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(tnlp);
+  const Ipopt::ApplicationReturnStatus status = app.OptimizeTNLP(tnlp);
   const auto t1 = std::chrono::steady_clock::now();
   tnlp->set_start(nullptr);
 
@@ -125,7 +191,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
   s.status = static_cast<int>(status);
   s.status_name = status_name(status);
   s.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  if (auto stats = app->Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
+  if (auto stats = app.Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
   s.objective = tnlp->solution().objective;
   s.wall_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   s.callback_ms = 1e3 * tnlp->callback_seconds();
@@ -134,13 +200,27 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
   return s;
 }
 
-SolveSummary NlpSolver::solve(const std::vector<double>& p) { return impl_->run(p, nullptr); }
-
-SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& start) {
-  return impl_->run(p, &start);
+SolveSummary NlpSolver::solve(const std::vector<double>& p) {
+  return impl_->run(p, nullptr);
 }
 
-const Solution& NlpSolver::solution() const { return impl_->tnlp->solution(); }
+SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& start) {
+  SolveSummary warm = impl_->run(p, &start);
+  warm.warm_started = true;
+  if (warm.success) return warm;
+  SolveSummary cold = impl_->run(p, nullptr);
+  cold.warm_started = cold.fell_back = true;
+  cold.iterations += warm.iterations;
+  cold.wall_ms += warm.wall_ms;
+  cold.callback_ms += warm.callback_ms;
+  cold.adapter_ms += warm.adapter_ms;
+  cold.callback_calls += warm.callback_calls;
+  return cold;
+}
+
+const Solution& NlpSolver::solution() const {
+  return impl_->tnlp->solution();
+}
 
 Solution NlpSolver::shifted(const Solution& s, const SolverPackage& package) {
   auto shift = [](const std::vector<double>& v, int stage) {

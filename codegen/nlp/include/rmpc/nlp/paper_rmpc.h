@@ -9,6 +9,7 @@
 
 #include <array>
 
+#include "rmpc/config/arm_config.h"
 #include "rmpc/model/arm_kinematics.h"
 #include "rmpc/model/feasible_set.h"
 #include "rmpc/nlp/nlp.h"
@@ -27,6 +28,9 @@ struct PaperRmpcOptions {
 
 inline constexpr int kPaperStageW = 12;
 inline constexpr int kPaperStageG = 13;
+
+// The options of an arm file, for the given horizon.
+PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon);
 
 // Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
 Nlp paper_rmpc(const PaperRmpcOptions& options);

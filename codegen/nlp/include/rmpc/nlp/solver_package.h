@@ -22,6 +22,10 @@ namespace rmpc::nlp {
 // Names of the package's functions, in the order they are emitted.
 inline constexpr const char* kPackageFunctions[] = {"f", "grad_f", "g", "jac_g", "hess_l", "w0"};
 
+// The default file name and C prefix (without its trailing '_') of an arm's package: the arm's
+// name made an identifier, and the horizon, e.g. default_arm_n20.
+std::string package_name(const std::string& arm_name, int horizon);
+
 codegen::CodeGenerator solver_package(const Nlp& nlp, const std::string& basename,
                                       const codegen::CodeGenOptions& options);
 

@@ -10,6 +10,8 @@
 
 #include "rmpc/config/joint_bounds.h"
 #include "rmpc/model/arm_kinematics.h"
+#include "rmpc/model/disturbance_set.h"
+#include "rmpc/model/feasible_set.h"
 
 namespace rmpc::config {
 
@@ -37,6 +39,12 @@ struct ArmConfig {
   double delta_r() const { return delta_v * dt; }
   // The tightened reach radius R_eff = R_arm - delta_r (m); the loader checks it is > 0.
   double reach_tightened() const { return r_arm - delta_r(); }
+
+  // The same numbers as the model's sets: X of eq. (19) with U, and W of eq. (20).
+  model::FeasibleSet feasible_set() const {
+    return {joint_bounds.as_array(), rate_bounds.as_array(), r_arm, z_min, z_max};
+  }
+  model::DisturbanceSet disturbance_set() const { return {delta_v, delta_z}; }
 };
 
 // Reads and checks an arm file. Throws ConfigError (naming the file, line and key) when the file

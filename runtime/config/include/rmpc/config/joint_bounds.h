@@ -2,10 +2,14 @@
 // the joint bounds (rad) and for the rate bounds (rad/s) of an ArmConfig.
 #pragma once
 
-#include "rmpc/config/interval.h"
+#include <array>
+
 #include "rmpc/model/arm_kinematics.h"
+#include "rmpc/model/interval.h"
 
 namespace rmpc::config {
+
+using model::Interval;
 
 struct JointBounds {
   Interval alpha;
@@ -20,6 +24,7 @@ struct JointBounds {
   model::Joints<double> upper() const {
     return model::Joints<double>(alpha.upper, beta.upper, gamma.upper, theta.upper);
   }
+  std::array<Interval, 4> as_array() const { return {alpha, beta, gamma, theta}; }
 };
 
 }  // namespace rmpc::config

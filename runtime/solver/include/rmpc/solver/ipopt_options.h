@@ -13,8 +13,12 @@ class IpoptOptions {
  public:
   using Value = std::variant<std::string, int, double>;
 
-  IpoptOptions& set(std::string name, std::string value) { return put(std::move(name), std::move(value)); }
-  IpoptOptions& set(std::string name, const char* value) { return put(std::move(name), std::string(value)); }
+  IpoptOptions& set(std::string name, std::string value) {
+    return put(std::move(name), std::move(value));
+  }
+  IpoptOptions& set(std::string name, const char* value) {
+    return put(std::move(name), std::string(value));
+  }
   IpoptOptions& set(std::string name, int value) { return put(std::move(name), value); }
   IpoptOptions& set(std::string name, double value) { return put(std::move(name), value); }
   const std::vector<std::pair<std::string, Value>>& entries() const { return entries_; }
@@ -25,6 +29,9 @@ class IpoptOptions {
   // The project's tuned options: the reference ones plus what the benchmark showed to be faster
   // without changing the solution (see the README).
   static IpoptOptions tuned();
+  // What a warm start adds on top, for the receding horizon: start from the given primal-dual
+  // point, pushed only slightly off the bounds, with a small barrier parameter.
+  static IpoptOptions warm_start();
 
  private:
   IpoptOptions& put(std::string name, Value v) {

@@ -1,6 +1,7 @@
 // NlpSolver: Ipopt over a generated solver package. Cold solves start from the package's
 // initial guess w0(p); warm solves from a previous solution, primal and dual, typically shifted
-// by one stage for a receding horizon. Buffers are sized once at construction.
+// by one stage for a receding horizon. Cold and warm solves run in two Ipopt applications, so
+// the warm start's options never leak into a cold solve. Buffers are sized at construction.
 #pragma once
 
 #include <memory>
@@ -18,31 +19,44 @@ struct Solution {
 };
 
 struct SolveSummary {
-  int status = -1;             // Ipopt's ApplicationReturnStatus
+  int status = -1;  // Ipopt's ApplicationReturnStatus
   const char* status_name = "";
-  bool success = false;        // solved, or solved to the acceptable level
+  bool success = false;  // solved, or solved to the acceptable level
   int iterations = 0;
   double objective = 0.0;
-  double wall_ms = 0.0;        // the whole OptimizeTNLP call
-  double callback_ms = 0.0;    // inside the generated functions
-  double adapter_ms = 0.0;     // in the TNLP methods around them (copies, bookkeeping)
+  double wall_ms = 0.0;      // the whole OptimizeTNLP call
+  double callback_ms = 0.0;  // inside the generated functions
+  double adapter_ms = 0.0;   // in the TNLP methods around them (copies, bookkeeping)
   int callback_calls = 0;
+  bool warm_started = false;  // began from the given start
+  bool fell_back = false;     // the warm solve failed and a cold solve followed (both counted)
 };
+
+// MUMPS allocates and frees its work arrays at every factorization; with glibc's defaults the
+// freed memory goes back to the kernel each time, and the page faults of getting it again cost
+// more than the factorization on these small systems. This keeps freed heap in the process
+// (M_TRIM_THRESHOLD, M_MMAP_THRESHOLD, M_TOP_PAD). Process-wide, so it is the caller's choice;
+// the benchmark and the controller make it.
+void retain_freed_heap();
 
 class NlpSolver {
  public:
-  // Throws std::invalid_argument naming an option Ipopt rejects.
-  NlpSolver(SolverPackage package, const IpoptOptions& options = IpoptOptions::reference());
+  // options apply to every solve, warm_options on top of them to warm solves. Throws
+  // std::invalid_argument naming an option Ipopt rejects.
+  explicit NlpSolver(SolverPackage package, const IpoptOptions& options = IpoptOptions::reference(),
+                     const IpoptOptions& warm_options = IpoptOptions::warm_start());
   ~NlpSolver();
   NlpSolver(const NlpSolver&) = delete;
   NlpSolver& operator=(const NlpSolver&) = delete;
 
   const SolverPackage& package() const;
-  // Further options, e.g. between solves; same errors as the constructor.
+  // Further options for every solve, e.g. between solves; same errors as the constructor.
   void set_options(const IpoptOptions& options);
 
   // p has n_p() values (throws std::invalid_argument otherwise).
   SolveSummary solve(const std::vector<double>& p);
+  // Warm solve; if it fails (e.g. at the warm options' iteration cap) a cold solve follows, and
+  // the summary adds up both.
   SolveSummary solve(const std::vector<double>& p, const Solution& start);
   const Solution& solution() const;
 

@@ -19,4 +19,13 @@ inline constexpr int kReferenceInstances = 200;
 // Throws std::out_of_range for i outside 0 .. 199 and std::invalid_argument for a horizon below 1.
 std::vector<double> reference_instance(int i, const ReferenceInstanceSettings& settings = {});
 
+// Step t of the receding-horizon sequence that starts at instance i: the arm has moved to x0
+// (4 values, usually the first planned state of step t - 1) and the object's window of stages
+// has moved t stages earlier. Step 0 with x0 of instance i is the instance itself.
+std::vector<double> receding_horizon_step(int i, int t, const std::vector<double>& x0,
+                                          const ReferenceInstanceSettings& settings = {});
+
+// Where x_1, the first planned state, sits in a paper-rmpc solution: after u_0, s_0 and eps_0.
+inline constexpr int kFirstStateOffset = 8;
+
 }  // namespace rmpc::solver

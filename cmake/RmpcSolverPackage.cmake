@@ -1,0 +1,39 @@
+# rmpc_add_solver_package(<target> CONFIG <arm.toml> [HORIZON <N>] [NAME <name>] [REAL double|float])
+#
+# Generates the C solver package of an arm at build time with rmpc-codegen and compiles it into
+# the static library <target>. Its header is <name>.h (NAME defaults to <target>) and its C symbols
+# start with <name>_, so RMPC_SOLVER_PACKAGE(<name>_) gives the runtime's function table. The
+# package is regenerated whenever the configuration or the generator changes.
+function(rmpc_add_solver_package target)
+  cmake_parse_arguments(ARG "" "CONFIG;HORIZON;NAME;REAL" "" ${ARGN})
+  if(NOT ARG_CONFIG)
+    message(FATAL_ERROR "rmpc_add_solver_package(${target}): CONFIG <arm.toml> is required")
+  endif()
+  if(NOT ARG_NAME)
+    set(ARG_NAME ${target})
+  endif()
+  get_filename_component(config "${ARG_CONFIG}" ABSOLUTE)
+  set(flags --config "${config}" --name ${ARG_NAME})
+  if(ARG_HORIZON)
+    list(APPEND flags --horizon ${ARG_HORIZON})
+  endif()
+  if(ARG_REAL)
+    list(APPEND flags --real ${ARG_REAL})
+  endif()
+  if(TARGET rmpc-codegen)
+    set(generator rmpc-codegen)
+  else()
+    set(generator rmpc::rmpc-codegen)  # from an installed rmpc's package configuration
+  endif()
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/${target}")
+  add_custom_command(
+    OUTPUT "${out}/${ARG_NAME}.c" "${out}/${ARG_NAME}.h"
+    COMMAND ${generator} ${flags} --out "${out}"
+    DEPENDS "${config}" ${generator}
+    COMMENT "Generating solver package ${ARG_NAME} from ${ARG_CONFIG}"
+    VERBATIM)
+  add_library(${target} STATIC "${out}/${ARG_NAME}.c")
+  target_include_directories(${target} PUBLIC "$<BUILD_INTERFACE:${out}>")
+  target_link_libraries(${target} PRIVATE m)
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+endfunction()

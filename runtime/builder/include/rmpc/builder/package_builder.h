@@ -1,0 +1,36 @@
+// PackageBuilder: the run-time regeneration path, and the only part of the runtime that calls
+// into the code generator. For an arm it generates the solver package, compiles it with the
+// system C compiler into a shared object and loads it, so a changed geometry runs without
+// rebuilding the program. Shared objects are cached by the hash of the generated code (a
+// function of the arm file and the horizon): the same arm loads at once the second time.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/solver/package_library.h"
+
+namespace rmpc::builder {
+
+struct PackageBuildOptions {
+  // Where shared objects are kept. Empty: $RMPC_CACHE_DIR, else $XDG_CACHE_HOME/rmpc, else
+  // $HOME/.cache/rmpc, else the system's temporary directory.
+  std::filesystem::path cache_dir;
+  // The C compiler. Empty: $CC, else cc.
+  std::string compiler;
+  int horizon = 0;  // 0: the arm's controller.horizon
+};
+
+struct BuiltPackage {
+  solver::PackageLibrary library;
+  std::uint64_t hash = 0;
+  bool from_cache = false;  // true when no compilation was needed
+};
+
+// Throws std::runtime_error naming the compiler when it cannot be run, and with the compiler's
+// output (also kept in the cache as build.log) when the compilation fails.
+BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptions& options = {});
+
+}  // namespace rmpc::builder

@@ -1,0 +1,161 @@
+// Ipopt over the checked-in package: every reference instance converges to a point whose KKT
+// conditions hold when checked with the package's own functions, warm starts are never worse
+// than cold ones on the receding horizon, and misuse is reported.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "default_arm_n20.h"
+#include "rmpc/solver/nlp_solver.h"
+#include "rmpc/solver/reference_instances.h"
+
+namespace {
+
+using rmpc::solver::IpoptOptions;
+using rmpc::solver::NlpSolver;
+using rmpc::solver::PackageFunction;
+using rmpc::solver::Solution;
+using rmpc::solver::SolverPackage;
+
+std::vector<double> eval(const PackageFunction& fn, std::vector<const double*> args) {
+  std::vector<double> out(static_cast<std::size_t>(fn.nnz())),
+      w(static_cast<std::size_t>(std::max(1, fn.work_size)));
+  double* res[1] = {out.data()};
+  fn.eval(args.data(), res, w.data());
+  return out;
+}
+
+struct KktResidual {
+  double stationarity = 0, feasibility = 0, complementarity = 0;
+};
+
+// Ipopt's first-order conditions, in its sign convention:
+//   grad f + J' lambda - z_l + z_u = 0,  lbg <= g <= ubg,  lbw <= w <= ubw,
+//   z_l (w - lbw) = 0,  z_u (ubw - w) = 0,  and lambda_j of the sign its active bound allows.
+KktResidual kkt(const SolverPackage& pkg, const Solution& s, const std::vector<double>& p) {
+  KktResidual r;
+  auto stat = eval(pkg.grad_f(), {s.w.data(), p.data()});
+  const auto jac = eval(pkg.jac_g(), {s.w.data(), p.data()});
+  const auto& J = pkg.jac_g();
+  for (int c = 0; c < J.cols; ++c)
+    for (int k = J.colind[c]; k < J.colind[c + 1]; ++k)
+      stat[static_cast<std::size_t>(c)] +=
+          jac[static_cast<std::size_t>(k)] * s.lambda[static_cast<std::size_t>(J.row[k])];
+  for (int i = 0; i < pkg.n_w(); ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    r.stationarity = std::max(r.stationarity, std::abs(stat[u] - s.z_l[u] + s.z_u[u]));
+    r.feasibility = std::max({r.feasibility, pkg.lbw()[i] - s.w[u], s.w[u] - pkg.ubw()[i]});
+    if (!std::isinf(pkg.lbw()[i]))
+      r.complementarity = std::max(r.complementarity, std::abs(s.z_l[u] * (s.w[u] - pkg.lbw()[i])));
+    if (!std::isinf(pkg.ubw()[i]))
+      r.complementarity = std::max(r.complementarity, std::abs(s.z_u[u] * (pkg.ubw()[i] - s.w[u])));
+  }
+  const auto g = eval(pkg.g(), {s.w.data(), p.data()});
+  for (int j = 0; j < pkg.n_g(); ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    r.feasibility = std::max({r.feasibility, pkg.lbg()[j] - g[u], g[u] - pkg.ubg()[j]});
+    // An inequality's multiplier times its distance from the bound it leans on.
+    const double lam = s.lambda[u];
+    if (pkg.lbg()[j] != pkg.ubg()[j]) {
+      const double gap = lam < 0 ? g[u] - pkg.lbg()[j] : pkg.ubg()[j] - g[u];
+      if (!std::isinf(gap))
+        r.complementarity = std::max(r.complementarity, std::abs(lam * gap));
+      else
+        r.complementarity = std::max(r.complementarity, std::abs(lam));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("every reference instance converges to a KKT point") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_));
+  for (int i = 0; i < rmpc::solver::kReferenceInstances; ++i) {
+    INFO("instance " << i);
+    const auto p = rmpc::solver::reference_instance(i);
+    const auto s = solver.solve(p);
+    REQUIRE(s.status == 0);  // Solve_Succeeded
+    CHECK(s.iterations > 0);
+    CHECK(s.iterations < 200);
+    const auto r = kkt(solver.package(), solver.solution(), p);
+    CHECK(r.stationarity < 1e-6);
+    CHECK(r.feasibility < 1e-7);
+    CHECK(r.complementarity < 1e-5);  // Ipopt's tol applies to the scaled complementarity
+    CHECK(solver.solution().objective == Approx(s.objective).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("a warm start never needs more iterations than a cold start on the receding horizon") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
+  int warm_total = 0, cold_total = 0;
+  for (int i = 0; i < 10; ++i) {
+    std::vector<double> x0;
+    Solution previous;
+    for (int t = 0; t < 30; ++t) {
+      INFO("sequence " << i << " step " << t);
+      const auto p = rmpc::solver::receding_horizon_step(i, t, x0);
+      const auto cold = solver.solve(p);
+      REQUIRE(cold.success);
+      const auto cold_w = solver.solution().w;
+      if (t > 0) {
+        const auto warm = solver.solve(p, NlpSolver::shifted(previous, solver.package()));
+        REQUIRE(warm.success);
+        CHECK(warm.iterations <= cold.iterations);
+        // Both are solutions to Ipopt's tolerance; bound_relax_factor lets slacks dip to -1e-8,
+        // so objectives near zero agree only in absolute terms.
+        CHECK(warm.objective == Approx(cold.objective).epsilon(1e-5).margin(1e-6));
+        warm_total += warm.iterations;
+        cold_total += cold.iterations;
+      }
+      previous = solver.solution();
+      x0.assign(cold_w.begin() + rmpc::solver::kFirstStateOffset,
+                cold_w.begin() + rmpc::solver::kFirstStateOffset + 4);
+    }
+  }
+  WARN("receding horizon: " << warm_total << " warm iterations against " << cold_total << " cold");
+  CHECK(2 * warm_total < cold_total);
+}
+
+TEST_CASE("the shifted warm start moves every stage one earlier and repeats the last") {
+  const SolverPackage pkg = RMPC_SOLVER_PACKAGE(default_arm_n20_);
+  Solution s;
+  for (int i = 0; i < pkg.n_w(); ++i) {
+    s.w.push_back(i);
+    s.z_l.push_back(-i);
+    s.z_u.push_back(2 * i);
+  }
+  for (int j = 0; j < pkg.n_g(); ++j) s.lambda.push_back(j);
+  const Solution t = NlpSolver::shifted(s, pkg);
+  CHECK(t.w[0] == 12);
+  CHECK(t.w[227] == 239);
+  CHECK(t.w[228] == 228);  // the last stage repeated
+  CHECK(t.w[239] == 239);
+  CHECK(t.z_l[5] == -17);
+  CHECK(t.lambda[0] == 13);
+  CHECK(t.lambda[259] == 259);
+  CHECK(t.lambda[247] == 247);
+}
+
+TEST_CASE("misuse of the solver is reported") {
+  CHECK_THROWS_WITH(
+      NlpSolver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions().set("no_such_option", 1)),
+      Catch::Contains("no_such_option"));
+  CHECK_THROWS_WITH(
+      NlpSolver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions().set("tol", "tight")),
+      Catch::Contains("tol"));
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_));
+  CHECK_THROWS_WITH(solver.solve({1.0, 2.0}), Catch::Contains("26 parameters, got 2"));
+  CHECK_THROWS_WITH(solver.solve(rmpc::solver::reference_instance(0), Solution{}),
+                    Catch::Contains("warm start"));
+  CHECK_THROWS_WITH(rmpc::solver::reference_instance(200), Catch::Contains("200"));
+}
+
+TEST_CASE("an iteration limit is a failure with Ipopt's status, not an exception") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_),
+                   IpoptOptions::reference().set("max_iter", 2));
+  const auto s = solver.solve(rmpc::solver::reference_instance(0));
+  CHECK_FALSE(s.success);
+  CHECK(std::string(s.status_name) == "Maximum_Iterations_Exceeded");
+}

@@ -1,0 +1,158 @@
+// The checked-in package of the reference problem: its dimensions, its derivatives against
+// finite differences, and its agreement with the symbolic problem it was generated from.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "default_arm_n20.h"
+#include "rmpc/codegen/function.h"
+#include "rmpc/config/arm_config.h"
+#include "rmpc/nlp/paper_rmpc.h"
+#include "rmpc/solver/reference_instances.h"
+#include "rmpc/solver/solver_package.h"
+
+namespace {
+
+using rmpc::solver::PackageFunction;
+using rmpc::solver::SolverPackage;
+
+const SolverPackage& package() {
+  static const SolverPackage p = RMPC_SOLVER_PACKAGE(default_arm_n20_);
+  return p;
+}
+
+std::vector<double> eval(const PackageFunction& fn, std::vector<const double*> args) {
+  std::vector<double> out(static_cast<std::size_t>(fn.nnz())),
+      w(static_cast<std::size_t>(std::max(1, fn.work_size)));
+  double* res[1] = {out.data()};
+  fn.eval(args.data(), res, w.data());
+  return out;
+}
+
+// A random point inside the variable bounds (unbounded slacks drawn from [0, 2]).
+std::vector<double> random_w(std::mt19937& rng) {
+  const auto& pkg = package();
+  std::vector<double> w(static_cast<std::size_t>(pkg.n_w()));
+  for (int i = 0; i < pkg.n_w(); ++i) {
+    const double lo = pkg.lbw()[i], hi = std::isinf(pkg.ubw()[i]) ? lo + 2.0 : pkg.ubw()[i];
+    w[static_cast<std::size_t>(i)] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("the reference problem has the spec's dimensions and sparsity") {
+  const auto& pkg = package();
+  CHECK(pkg.n_w() == 12 * 20);
+  CHECK(pkg.n_g() == 13 * 20);
+  CHECK(pkg.n_p() == 20 + 6);
+  CHECK(pkg.horizon() == 20);
+  // 696 + 200 with Ipopt's own diagonal and slack entries make the 1,756 triplets of its
+  // augmented system that an independent implementation of the same NLP reports.
+  CHECK(pkg.jac_g().nnz() == 696);
+  CHECK(pkg.hess_l().nnz() == 200);
+  CHECK(pkg.parameter("x0").offset == 0);
+  CHECK(pkg.parameter("theta_ref").offset == 4);
+  CHECK(pkg.parameter("z_req").size == 20);
+  CHECK(pkg.parameter("R_eff").offset == 25);
+  CHECK_THROWS_WITH(pkg.parameter("nope"), Catch::Contains("nope"));
+  // Bounds in the spec's order: u, s, eps, x per stage.
+  CHECK(pkg.lbw()[0] == -0.8);
+  CHECK(pkg.ubw()[3] == 1.0);
+  CHECK(pkg.lbw()[4] == 0.0);
+  CHECK(std::isinf(pkg.ubw()[4]));
+  CHECK(pkg.ubw()[7] == 3.0);
+  CHECK(pkg.lbw()[8] == -1.0);
+  CHECK(pkg.ubw()[11] == Approx(M_PI).margin(1e-15));
+  CHECK(pkg.lbg()[0] == 0.0);
+  CHECK(pkg.ubg()[0] == 0.0);
+  CHECK(std::isinf(pkg.lbg()[4]));
+  CHECK(pkg.lbg()[11] == 0.0);
+  CHECK(std::isinf(pkg.ubg()[11]));
+}
+
+TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x0") {
+  const auto p = rmpc::solver::reference_instance(7);
+  const auto w0 = eval(package().w0(), {p.data()});
+  for (int k = 0; k < 20; ++k)
+    for (int i = 0; i < 12; ++i) {
+      const double v = w0[static_cast<std::size_t>(12 * k + i)];
+      CHECK(v == (i < 8 ? 0.0 : p[static_cast<std::size_t>(i - 8)]));
+    }
+}
+
+TEST_CASE("generated derivatives agree with central finite differences") {
+  const auto& pkg = package();
+  std::mt19937 rng(42);
+  const double h = 1e-6, sigma = 0.7;
+  for (int trial = 0; trial < 3; ++trial) {
+    const auto p = rmpc::solver::reference_instance(trial * 31);
+    auto w = random_w(rng);
+    std::vector<double> lambda(static_cast<std::size_t>(pkg.n_g()));
+    for (auto& l : lambda) l = std::uniform_real_distribution<double>(-2, 2)(rng);
+    const auto grad = eval(pkg.grad_f(), {w.data(), p.data()});
+    const auto jac = eval(pkg.jac_g(), {w.data(), p.data()});
+    const auto hess = eval(pkg.hess_l(), {w.data(), p.data(), &sigma, lambda.data()});
+    // Gradient of the Lagrangian from the package itself, for the Hessian's differences.
+    auto lagrangian_gradient = [&](const std::vector<double>& x) {
+      auto gl = eval(pkg.grad_f(), {x.data(), p.data()});
+      for (double& v : gl) v *= sigma;
+      const auto j = eval(pkg.jac_g(), {x.data(), p.data()});
+      const auto& J = pkg.jac_g();
+      for (int c = 0; c < J.cols; ++c)
+        for (int k = J.colind[c]; k < J.colind[c + 1]; ++k)
+          gl[static_cast<std::size_t>(c)] +=
+              j[static_cast<std::size_t>(k)] * lambda[static_cast<std::size_t>(J.row[k])];
+      return gl;
+    };
+    for (int c = 0; c < pkg.n_w(); ++c) {
+      auto wp = w, wm = w;
+      wp[static_cast<std::size_t>(c)] += h;
+      wm[static_cast<std::size_t>(c)] -= h;
+      const double df =
+          (eval(pkg.f(), {wp.data(), p.data()})[0] - eval(pkg.f(), {wm.data(), p.data()})[0]) /
+          (2 * h);
+      CHECK(grad[static_cast<std::size_t>(c)] == Approx(df).epsilon(1e-6).margin(1e-6));
+      const auto gp = eval(pkg.g(), {wp.data(), p.data()}),
+                 gm = eval(pkg.g(), {wm.data(), p.data()});
+      const auto& J = pkg.jac_g();
+      std::vector<double> column(static_cast<std::size_t>(pkg.n_g()), 0.0);
+      for (int k = J.colind[c]; k < J.colind[c + 1]; ++k)
+        column[static_cast<std::size_t>(J.row[k])] = jac[static_cast<std::size_t>(k)];
+      for (int r = 0; r < pkg.n_g(); ++r)  // also checks that structural zeros are zero
+        CHECK(column[static_cast<std::size_t>(r)] ==
+              Approx((gp[static_cast<std::size_t>(r)] - gm[static_cast<std::size_t>(r)]) / (2 * h))
+                  .epsilon(1e-6)
+                  .margin(1e-6));
+      const auto lp = lagrangian_gradient(wp), lm = lagrangian_gradient(wm);
+      const auto& H = pkg.hess_l();
+      std::vector<double> hcol(static_cast<std::size_t>(pkg.n_w()), 0.0);
+      for (int k = H.colind[c]; k < H.colind[c + 1]; ++k)
+        hcol[static_cast<std::size_t>(H.row[k])] = hess[static_cast<std::size_t>(k)];
+      for (int r = c; r < pkg.n_w(); ++r)  // the lower triangle: rows >= column
+        CHECK(hcol[static_cast<std::size_t>(r)] ==
+              Approx((lp[static_cast<std::size_t>(r)] - lm[static_cast<std::size_t>(r)]) / (2 * h))
+                  .epsilon(1e-5)
+                  .margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("the generated C matches the symbolic problem it came from") {
+  const auto arm = rmpc::config::load_arm_config(RMPC_SOURCE_DIR "/examples/arms/default-arm.toml");
+  const auto nlp = rmpc::nlp::paper_rmpc(rmpc::nlp::paper_rmpc_options(arm, 20));
+  const rmpc::codegen::Function f("fg", {{"w", nlp.w}, {"p", nlp.p}}, {{"f", nlp.f}, {"g", nlp.g}});
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto p = rmpc::solver::reference_instance(trial);
+    const auto w = random_w(rng);
+    const auto ref = f({w, p});
+    CHECK(eval(package().f(), {w.data(), p.data()})[0] == Approx(ref[0][0]).epsilon(1e-12));
+    const auto g = eval(package().g(), {w.data(), p.data()});
+    for (std::size_t i = 0; i < g.size(); ++i)
+      CHECK(g[i] == Approx(ref[1][i]).epsilon(1e-12).margin(1e-14));
+  }
+}
