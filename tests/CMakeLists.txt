@@ -34,3 +34,10 @@ add_test(NAME generated_drift_test
          COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:rmpc-codegen>
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/drift
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckGenerated.cmake)
+
+# The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
+foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
+          ssm_controller_test)
+  rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
+  target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

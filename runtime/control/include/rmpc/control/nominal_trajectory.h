@@ -1,0 +1,105 @@
+// NominalTrajectory: the phase-based nominal motion of a pick-and-place task (Sec. III-C), built
+// once per task and then only read.
+//
+// The task's points become joint-space waypoints by ArmInverseKinematics with the gripper
+// vertical (gamma = 0): home, above the pick (pick + approach_height in z), the pick, above the
+// place and the place. Each cycle moves through them in the phases of phase.h; every move is a
+// quintic time scaling q(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 of the straight joint-space line,
+// synchronised across the joints (zero rate at both ends), whose duration is the shortest whole
+// number of samples for which every joint's peak rate, 15/8 |delta_i| / T, stays within
+// rate_margin (0.9 by default) of its rate bound on the side it moves towards. The dwells last
+// `dwell` rounded up to whole samples. The motion is sampled at the arm's dt: x_k at s = k dt,
+// with the rates u_k = (x_{k+1} - x_k) / dt, so the Euler model of eqs. (4)-(10) driven by u_k
+// reproduces the samples exactly. Since the waypoints are within the joint bounds and each move
+// is a convex combination of two of them, the samples are within the joint bounds, and within
+// the rate bounds with the margin, by construction; the constructor checks the rest of X (reach
+// and height of P4) at every sample.
+//
+// Phase time s runs from 0 to duration() (clamped): x(s) interpolates the samples linearly and
+// u(s) is the rate of the sample interval holding s (0 from the end on).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/control/phase.h"
+#include "rmpc/control/pick_and_place_task.h"
+#include "rmpc/model/arm_kinematics.h"
+
+namespace rmpc::control {
+
+class NominalTrajectory {
+ public:
+  using Joints = model::Joints<double>;
+
+  struct Waypoints {
+    Joints home, above_pick, pick, above_place, place;
+  };
+
+  // One move or dwell: samples first_step .. first_step + steps, i.e. s in [start, end].
+  struct Segment {
+    Phase phase = Phase::kApproach;
+    int cycle = 0;       // 0-based
+    int first_step = 0;  // index of its first sample
+    int steps = 0;       // its length in samples
+    double start = 0.0;  // first_step * dt (s)
+    double end = 0.0;    // (first_step + steps) * dt (s)
+    Joints from = Joints::Zero();
+    Joints to = Joints::Zero();
+  };
+
+  // Throws std::invalid_argument when a point of the task is out of reach or beyond the joint
+  // bounds (naming the point), when the task's numbers are invalid (cycles < 1, dwell < 0), when
+  // a rate bound excludes 0, rate_margin is not in (0, 1], or a sample leaves X (naming s and the
+  // phase).
+  NominalTrajectory(const config::ArmConfig& arm, const PickAndPlaceTask& task,
+                    double rate_margin = 0.9);
+
+  double dt() const { return dt_; }
+  double duration() const { return dt_ * last_step(); }
+  double cycle_duration() const { return dt_ * steps_per_cycle_; }
+  int cycles() const { return cycles_; }
+  const PickAndPlaceTask& task() const { return task_; }
+  const Waypoints& waypoints() const { return waypoints_; }
+  const std::vector<Segment>& segments() const { return segments_; }
+
+  // The samples x_k, k = 0 .. sample_count() - 1, at s = k dt.
+  int sample_count() const { return static_cast<int>(x_.size()); }
+  const Joints& sample(int k) const { return x_[static_cast<std::size_t>(k)]; }
+  const Joints& start_state() const { return x_.front(); }
+  const Joints& final_state() const { return x_.back(); }
+
+  // The state and the rates at phase time s (clamped to [0, duration()]).
+  Joints x(double s) const;
+  Joints u(double s) const;
+  const Segment& segment(double s) const;
+  Phase phase(double s) const { return segment(s).phase; }
+  // The cycle s is in (0-based, cycles() - 1 at the end) and the cycles completed by s.
+  int cycle(double s) const;
+  int cycles_completed(double s) const;
+
+  // The phase time in [s_from, s_from + window] (clamped to the trajectory) whose state is
+  // closest to x in the Euclidean norm of the joints: s_from or one of the sample times after
+  // it, the earliest on a tie. For rejoining the trajectory after a detour.
+  double nearest_ahead(const Joints& x, double s_from, double window) const;
+
+  // max over the samples and joints of |u_i| / (the rate bound on u_i's side): <= rate_margin.
+  double max_rate_ratio() const { return max_rate_ratio_; }
+
+ private:
+  int last_step() const { return static_cast<int>(x_.size()) - 1; }
+  int step_of(double s) const;  // the sample interval holding s, in [0, last_step()]
+
+  double dt_;
+  int cycles_;
+  int steps_per_cycle_ = 0;
+  PickAndPlaceTask task_;
+  Waypoints waypoints_;
+  std::vector<Segment> segments_;
+  std::vector<Joints> x_;  // samples
+  std::vector<Joints> u_;  // rates, one per sample (the last is 0)
+  double max_rate_ratio_ = 0.0;
+};
+
+}  // namespace rmpc::control

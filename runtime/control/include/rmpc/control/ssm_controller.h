@@ -1,0 +1,68 @@
+// SsmController: the speed-and-separation baseline of the paper (eqs. 28-30, after Zeng et al.
+// 2013), which follows the nominal trajectory by its phase clock s and slows down or stops by
+// the separation from the objects.
+//
+// Each sample, every measured object is predicted to the present, p_h = position + velocity * age,
+// and d = |p_r - p_h| - radius is the horizontal (2-D) distance from the end effector P4 (from the
+// measured joints) to the object's surface; the nearest object's d picks the region:
+//  - safe, d > R2: nominal speed, s advances by dt, mode kNominal;
+//  - active, R3 <= d <= R2: reduced speed, s advances by slow_factor dt, mode kSlowed, and the
+//    repulsive term of eq. (29) is added: each object in the band pushes the end effector away
+//    with the velocity F = k (p_r - p_h) / (|p_r - p_h| d^2), of magnitude k / d^2, away from the
+//    object (the paper writes F = -k (p_r - p_h) / |p_r - p_h|^3, minus the gradient of the
+//    potential k / |p_r - p_h|, which points away; d is measured to the surface here). Only the
+//    base can move the end effector sideways, so F becomes the base rate F . e_t / rho, its
+//    component along the tangent e_t = (-sin theta, cos theta) over P4's signed horizontal
+//    radius rho (|rho| >= 0.5 m), clamped to theta's rate bounds;
+//  - critical, d < R3: stop, u = 0, s frozen, mode kStopped.
+// Outside the critical region the command is
+//   u = factor u_nom(s) + K_track (x_nom(s) - x) + repulsion,   clamped to the rate bounds,
+// so the arm returns to the trajectory once pushed off it. The task is done once s has reached
+// the end and the arm is at the final state within the tolerance; then u = 0.
+#pragma once
+
+#include <string_view>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/control/command.h"
+#include "rmpc/control/controller.h"
+#include "rmpc/control/measurement.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/ssm_parameters.h"
+
+namespace rmpc::control {
+
+struct SsmTracking {
+  double gain = 2.0;        // K_track (1/s)
+  double tolerance = 0.01;  // |x - x_final|_inf at which the task is done (rad)
+};
+
+class SsmController final : public Controller {
+ public:
+  // Throws std::invalid_argument for parameters out of range (r3 <= 0, r2 < r3, slow_factor not
+  // in (0, 1], a negative gain).
+  SsmController(const config::ArmConfig& arm, NominalTrajectory trajectory,
+                const SsmParameters& params, const SsmTracking& tracking = {});
+
+  std::string_view name() const override { return "ssm"; }
+  Command step(const Measurement& m) override;
+  int cycles_done() const override;
+  bool task_done() const override { return done_; }
+
+  const NominalTrajectory& trajectory() const { return trajectory_; }
+  // The phase clock s (s) and the last sample's nearest surface distance d (m, +inf with no
+  // object).
+  double phase_time() const { return s_; }
+  double distance() const { return distance_; }
+
+ private:
+  config::ArmConfig arm_;
+  NominalTrajectory trajectory_;
+  SsmParameters params_;
+  SsmTracking tracking_;
+  double s_ = 0.0;
+  double distance_;
+  bool done_ = false;
+};
+
+}  // namespace rmpc::control

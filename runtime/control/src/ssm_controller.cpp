@@ -1,0 +1,92 @@
+#include "rmpc/control/ssm_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace rmpc::control {
+namespace {
+
+constexpr double kMinRadius = 0.5;  // |rho| floor when turning a velocity into a base rate (m)
+
+}  // namespace
+
+SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory trajectory,
+                             const SsmParameters& params, const SsmTracking& tracking)
+    : arm_(arm),
+      trajectory_(std::move(trajectory)),
+      params_(params),
+      tracking_(tracking),
+      distance_(std::numeric_limits<double>::infinity()) {
+  if (!(params.r3 > 0.0) || !(params.r2 >= params.r3))
+    throw std::invalid_argument(
+        fmt::format("ssm controller: radii must satisfy 0 < r3 <= r2, got r3 = {}, r2 = {}",
+                    params.r3, params.r2));
+  if (!(params.slow_factor > 0.0 && params.slow_factor <= 1.0))
+    throw std::invalid_argument(
+        fmt::format("ssm controller: slow factor {} is not in (0, 1]", params.slow_factor));
+  if (!(params.repulsive_gain >= 0.0) || !(tracking.gain >= 0.0) || !(tracking.tolerance > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "ssm controller: repulsive gain {} and tracking gain {} must be >= 0, tolerance {} > 0",
+        params.repulsive_gain, tracking.gain, tracking.tolerance));
+}
+
+Command SsmController::step(const Measurement& m) {
+  Command cmd;
+  const double duration = trajectory_.duration();
+  if (done_ || (s_ >= duration && (m.x - trajectory_.final_state()).lpNorm<Eigen::Infinity>() <=
+                                      tracking_.tolerance)) {
+    done_ = true;
+    cmd.mode = Mode::kNominal;
+    return cmd;
+  }
+
+  // The separation from each object, predicted to now, and the repulsion of those in the band.
+  const Eigen::Vector2d pr = model::end_effector(arm_.links, m.x).head<2>();
+  double d_min = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d push = Eigen::Vector2d::Zero();  // (m/s)
+  for (const ObjectMeasurement& o : m.objects) {
+    const Eigen::Vector2d ph = o.position + o.velocity * o.age;
+    const Eigen::Vector2d away = pr - ph;
+    const double centre = away.norm();
+    const double d = centre - o.radius;
+    d_min = std::min(d_min, d);
+    if (d >= params_.r3 && d <= params_.r2 && centre > 0.0)
+      push += params_.repulsive_gain / (d * d) * (away / centre);
+  }
+  distance_ = d_min;
+
+  if (d_min < params_.r3) {
+    cmd.mode = Mode::kStopped;  // u = 0, s frozen
+    return cmd;
+  }
+  const bool slowed = d_min <= params_.r2;
+  const double factor = slowed ? params_.slow_factor : 1.0;
+
+  model::Joints<double> u = factor * trajectory_.u(s_) + tracking_.gain * (trajectory_.x(s_) - m.x);
+  const auto& rates = arm_.rate_bounds;
+  if (slowed) {
+    const double theta = m.x[3];
+    const Eigen::Vector2d radial(std::cos(theta), std::sin(theta));
+    const Eigen::Vector2d tangent(-radial.y(), radial.x());
+    const double rho = pr.dot(radial);
+    const double rho_safe = rho >= 0.0 ? std::max(rho, kMinRadius) : std::min(rho, -kMinRadius);
+    u[3] += rates.theta.clamp(push.dot(tangent) / rho_safe);
+  }
+  const auto lo = rates.lower(), hi = rates.upper();
+  cmd.u = u.cwiseMax(lo).cwiseMin(hi);
+  cmd.mode = slowed ? Mode::kSlowed : Mode::kNominal;
+  s_ = std::min(s_ + factor * arm_.dt, duration);
+  return cmd;
+}
+
+int SsmController::cycles_done() const {
+  const int cycles = trajectory_.cycles();
+  return done_ ? cycles : std::min(trajectory_.cycles_completed(s_), cycles - 1);
+}
+
+}  // namespace rmpc::control
