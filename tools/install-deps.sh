@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   g++ gcc clang make cmake pkg-config ccache git
   libeigen3-dev libfmt-dev catch2 libtomlplusplus-dev
-  coinor-libipopt-dev libsundials-dev
+  coinor-libipopt-dev libsundials-dev libsuitesparse-dev
 )
 missing=()
 for p in "${packages[@]}"; do

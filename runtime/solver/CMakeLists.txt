@@ -1,12 +1,13 @@
 # rmpc::solver: Ipopt over generated solver packages. Links packages, never the expression graph.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Ipopt REQUIRED)
+find_package(AMD REQUIRED)
 
-add_library(rmpc_solver src/nlp_solver.cpp src/package_library.cpp src/package_tnlp.cpp
-  src/reference_instances.cpp src/solver_package.cpp)
+add_library(rmpc_solver src/ldl_kernel.cpp src/ma27_ldl.cpp src/nlp_solver.cpp
+  src/package_library.cpp src/package_tnlp.cpp src/reference_instances.cpp src/solver_package.cpp
+  src/sparse_ldl.cpp)
 add_library(rmpc::solver ALIAS rmpc_solver)
 target_include_directories(rmpc_solver
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
 target_compile_features(rmpc_solver PUBLIC cxx_std_20)
-target_link_libraries(rmpc_solver PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS} rmpc::compile_options)
+target_link_libraries(rmpc_solver PRIVATE Ipopt::Ipopt AMD::AMD AMD::CAMD ${CMAKE_DL_LIBS} rmpc::compile_options)

@@ -11,9 +11,12 @@
 #include <string>
 
 #include "package_tnlp.h"
+#include "rmpc/solver/sparse_ldl.h"
 
 namespace rmpc::solver {
 namespace {
+
+constexpr const char* kSparseLdl = "rmpc_ldl";
 
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
@@ -74,8 +77,9 @@ IpoptOptions IpoptOptions::reference() {
 
 IpoptOptions IpoptOptions::tuned() {
   IpoptOptions o = reference();
-  // AMD ordering for MUMPS: the same pivots on these stage-structured systems, less time.
-  o.set("mumps_pivot_order", 0);
+  // The project's sparse LDL^T instead of MUMPS (MUMPS stays the fallback), and AMD ordering
+  // for MUMPS where it runs: the same pivots on these stage-structured systems, less time.
+  o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0);
   return o;
 }
 
@@ -96,13 +100,33 @@ IpoptOptions IpoptOptions::warm_start() {
 
 namespace {
 
+bool uses_sparse_ldl(const IpoptOptions& options) {
+  for (const auto& [name, value] : options.entries())
+    if (name == "linear_solver") {
+      const auto* s = std::get_if<std::string>(&value);
+      return s && *s == kSparseLdl;
+    }
+  return false;
+}
+
+// Failures that come from the linear solver rather than the problem.
+bool linear_solver_failure(Ipopt::ApplicationReturnStatus s) {
+  return s == Ipopt::Error_In_Step_Computation || s == Ipopt::Unrecoverable_Exception ||
+         s == Ipopt::Internal_Error || s == Ipopt::Invalid_Number_Detected;
+}
+
 void apply(Ipopt::IpoptApplication& app, const IpoptOptions& options) {
   auto& list = *app.Options();
   for (const auto& [name, value] : options.entries()) {
     bool ok = false;
     std::string shown;
     if (const auto* s = std::get_if<std::string>(&value)) {
-      ok = list.SetStringValue(name, *s);
+      if (name == "linear_solver" && *s == kSparseLdl) {
+        register_sparse_ldl_with_ipopt();  // it answers to the name MA27
+        ok = list.SetStringValue(name, "ma27");
+      } else {
+        ok = list.SetStringValue(name, *s);
+      }
       shown = *s;
     } else if (const auto* i = std::get_if<int>(&value)) {
       ok = list.SetIntegerValue(name, *i);
@@ -138,18 +162,22 @@ void retain_freed_heap() {
 }
 
 struct NlpSolver::Impl {
-  Impl(SolverPackage p, const IpoptOptions& options, const IpoptOptions& warm_extra)
+  Impl(SolverPackage p, const IpoptOptions& o, const IpoptOptions& warm_extra)
       : package(std::move(p)),
-        cold(make_app(options, nullptr)),
-        warm(make_app(options, &warm_extra)),
+        options(o),
         warm_options(warm_extra),
+        cold(make_app(options, nullptr)),
+        warm(make_app(options, &warm_options)),
         tnlp(new PackageTnlp(package)) {}
   SolverPackage package;
+  IpoptOptions options, warm_options;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> cold, warm;
-  IpoptOptions warm_options;
+  // MUMPS, made when the sparse LDL^T first fails in a way Ipopt cannot recover from.
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
 
   SolveSummary run(const std::vector<double>& p, const Solution* start);
+  SolveSummary optimize(Ipopt::IpoptApplication& app, const Solution* start);
 };
 
 NlpSolver::NlpSolver(SolverPackage package, const IpoptOptions& options,
@@ -163,9 +191,12 @@ const SolverPackage& NlpSolver::package() const {
 }
 
 void NlpSolver::set_options(const IpoptOptions& options) {
+  for (const auto& [name, value] : options.entries())
+    std::visit([&, n = name](const auto& v) { impl_->options.set(n, v); }, value);
   apply(*impl_->cold, options);
   apply(*impl_->warm, options);
   apply(*impl_->warm, impl_->warm_options);
+  impl_->mumps_cold = impl_->mumps_warm = nullptr;  // remade with the new options if needed
 }
 
 SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
@@ -180,6 +211,28 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
                                 "'");
   Ipopt::IpoptApplication& app = start ? *warm : *cold;
   tnlp->set_parameters(p.data());
+  SolveSummary s = optimize(app, start);
+  if (s.success || !uses_sparse_ldl(options) ||
+      !linear_solver_failure(static_cast<Ipopt::ApplicationReturnStatus>(s.status)))
+    return s;
+  // The sparse LDL^T met a system it could not handle: solve again with MUMPS.
+  auto& fallback = start ? mumps_warm : mumps_cold;
+  if (!Ipopt::IsValid(fallback)) {
+    IpoptOptions o = options;
+    o.set("linear_solver", "mumps");
+    fallback = make_app(o, start ? &warm_options : nullptr);
+  }
+  SolveSummary m = optimize(*fallback, start);
+  m.iterations += s.iterations;
+  m.wall_ms += s.wall_ms;
+  m.callback_ms += s.callback_ms;
+  m.adapter_ms += s.adapter_ms;
+  m.callback_calls += s.callback_calls;
+  m.linear_solver_fallback = true;
+  return m;
+}
+
+SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solution* start) {
   tnlp->set_start(start);
   tnlp->reset_timers();
   const auto t0 = std::chrono::steady_clock::now();

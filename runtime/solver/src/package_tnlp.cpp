@@ -19,7 +19,8 @@ void triplets(const PackageFunction& f, std::vector<int>& rows, std::vector<int>
   rows = f.row;
   cols.resize(f.row.size());
   for (int c = 0; c < f.cols; ++c)
-    for (int k = f.colind[static_cast<std::size_t>(c)]; k < f.colind[static_cast<std::size_t>(c) + 1]; ++k)
+    for (int k = f.colind[static_cast<std::size_t>(c)];
+         k < f.colind[static_cast<std::size_t>(c) + 1]; ++k)
       cols[static_cast<std::size_t>(k)] = c;
 }
 

@@ -18,7 +18,8 @@ PackageFunction load(const std::string& package, const char* name,
   const int* sp = s.sparsity_out(0);
   if (!sp || s.sparsity_out(1)) throw std::invalid_argument(who + " must have one output");
   for (int i = 0; i < n_in; ++i)
-    if (!s.sparsity_in(i)) throw std::invalid_argument(who + " must have " + std::to_string(n_in) + " inputs");
+    if (!s.sparsity_in(i))
+      throw std::invalid_argument(who + " must have " + std::to_string(n_in) + " inputs");
   f.rows = sp[0];
   f.cols = sp[1];
   f.colind.assign(sp + 2, sp + 3 + f.cols);
@@ -40,7 +41,8 @@ SolverPackage::SolverPackage(std::string name, const PackageSymbols& s) : name_(
   horizon_ = s.dims[3];
   stage_w_ = s.dims[4];
   stage_g_ = s.dims[5];
-  for (int b = 0; b < s.dims[6]; ++b) parameters_.push_back({s.p_names[b], s.p_offsets[b], s.p_sizes[b]});
+  for (int b = 0; b < s.dims[6]; ++b)
+    parameters_.push_back({s.p_names[b], s.p_offsets[b], s.p_sizes[b]});
   lbw_ = s.lbw;
   ubw_ = s.ubw;
   lbg_ = s.lbg;
@@ -72,7 +74,8 @@ SolverPackage::SolverPackage(std::string name, const PackageSymbols& s) : name_(
 const ParameterBlock& SolverPackage::parameter(std::string_view name) const {
   for (const auto& b : parameters_)
     if (b.name == name) return b;
-  throw std::out_of_range("solver package '" + name_ + "' has no parameter '" + std::string(name) + "'");
+  throw std::out_of_range("solver package '" + name_ + "' has no parameter '" + std::string(name) +
+                          "'");
 }
 
 int SolverPackage::max_work_size() const {

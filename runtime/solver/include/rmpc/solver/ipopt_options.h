@@ -1,5 +1,7 @@
 // IpoptOptions: Ipopt's options by name, typed as Ipopt types them, applied in order. Unknown
 // names and bad values are reported by Ipopt and raised as std::invalid_argument naming them.
+// One value is the project's own: linear_solver "rmpc_ldl" selects the sparse LDL^T of
+// sparse_ldl.h (registered as MA27), with MUMPS as the fallback when it fails.
 #pragma once
 
 #include <string>
@@ -26,8 +28,8 @@ class IpoptOptions {
   // The options of the reference problem's contract: tol 1e-8, exact Hessian, MUMPS,
   // max_iter 200, everything else at Ipopt's defaults (output silenced).
   static IpoptOptions reference();
-  // The project's tuned options: the reference ones plus what the benchmark showed to be faster
-  // without changing the solution (see the README).
+  // The project's tuned options: the reference ones with the sparse LDL^T, which the benchmark
+  // shows to be faster without changing the solutions (see the README).
   static IpoptOptions tuned();
   // What a warm start adds on top, for the receding horizon: start from the given primal-dual
   // point, pushed only slightly off the bounds, with a small barrier parameter.

@@ -30,6 +30,7 @@ struct SolveSummary {
   int callback_calls = 0;
   bool warm_started = false;  // began from the given start
   bool fell_back = false;     // the warm solve failed and a cold solve followed (both counted)
+  bool linear_solver_fallback = false;  // the sparse LDL^T failed; MUMPS solved (both counted)
 };
 
 // MUMPS allocates and frees its work arrays at every factorization; with glibc's defaults the

@@ -87,21 +87,18 @@ class SolverPackage {
 
 }  // namespace rmpc::solver
 
-#define RMPC_SOLVER_PACKAGE_FUNCTION(prefix, fn)                         \
-  ::rmpc::solver::PackageSymbols::Function {                             \
-    &prefix##fn, &prefix##fn##_work_size, &prefix##fn##_sparsity_in,    \
-        &prefix##fn##_sparsity_out                                       \
+#define RMPC_SOLVER_PACKAGE_FUNCTION(prefix, fn)                                                \
+  ::rmpc::solver::PackageSymbols::Function {                                                    \
+    &prefix##fn, &prefix##fn##_work_size, &prefix##fn##_sparsity_in, &prefix##fn##_sparsity_out \
   }
 
 // The package whose C symbols start with prefix, linked into this program.
-#define RMPC_SOLVER_PACKAGE(prefix)                                                         \
-  ::rmpc::solver::SolverPackage(                                                            \
-      #prefix, ::rmpc::solver::PackageSymbols{                                              \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, f),                                 \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, grad_f),                            \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, g),                                 \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, jac_g),                             \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, hess_l),                            \
-                   RMPC_SOLVER_PACKAGE_FUNCTION(prefix, w0), prefix##lbw, prefix##ubw,      \
-                   prefix##lbg, prefix##ubg, prefix##dims, prefix##p_names,                 \
-                   prefix##p_offsets, prefix##p_sizes})
+#define RMPC_SOLVER_PACKAGE(prefix)                                                               \
+  ::rmpc::solver::SolverPackage(                                                                  \
+      #prefix,                                                                                    \
+      ::rmpc::solver::PackageSymbols{                                                             \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, f), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, grad_f),  \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, g), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, jac_g),   \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, hess_l), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, w0), \
+          prefix##lbw, prefix##ubw, prefix##lbg, prefix##ubg, prefix##dims, prefix##p_names,      \
+          prefix##p_offsets, prefix##p_sizes})

@@ -1,0 +1,25 @@
+// Controller: the interface every controller of the closed loop implements, so the RMPC and the
+// speed-and-separation baseline run in the same simulator and the same tests. A third
+// controller is a new file, not an edit of the loop. step() must not allocate once the
+// controller is built (beyond the Command's plan, reserved at construction).
+#pragma once
+
+#include <string_view>
+
+#include "rmpc/control/command.h"
+#include "rmpc/control/measurement.h"
+
+namespace rmpc::control {
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string_view name() const = 0;
+  // One sample: the measurement at time t -> the rates to hold until the next sample.
+  virtual Command step(const Measurement& m) = 0;
+  // Pick-and-place cycles completed so far, and whether the whole task is done.
+  virtual int cycles_done() const = 0;
+  virtual bool task_done() const = 0;
+};
+
+}  // namespace rmpc::control

@@ -1,0 +1,29 @@
+// Measurement: what a controller sees at a sample. The arm's joints exactly; each object only
+// through the sensor: position, velocity and height with bounded errors (|w_v| <= delta_v,
+// |w_z| <= delta_z), taken `age` seconds ago (the measurement delay). Controllers never see the
+// simulator's truth.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "rmpc/model/arm_kinematics.h"
+
+namespace rmpc::control {
+
+struct ObjectMeasurement {
+  int id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // axis on the floor, when measured (m)
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // (m/s)
+  double height = 0.0;                                 // (m)
+  double radius = 0.0;                                 // (m), known exactly
+  double age = 0.0;  // how long ago it was measured (s): predict from t - age
+};
+
+struct Measurement {
+  double t = 0.0;  // (s)
+  model::Joints<double> x = model::Joints<double>::Zero();
+  std::vector<ObjectMeasurement> objects;  // those inside the detection circle
+};
+
+}  // namespace rmpc::control

@@ -1,0 +1,50 @@
+// SparseLdl: a sparse symmetric indefinite LDL^T factorization for Ipopt's augmented systems.
+// The fill-reducing ordering (SuiteSparse's AMD) and the symbolic analysis are done once per
+// sparsity pattern; each numeric factorization reuses them and allocates nothing. No pivoting:
+// the AMD order of Ipopt's systems needs none. Should a zero diagonal (a constraint row) come up
+// as a pivot, the analysis is redone once with CAMD, those rows last: the quasi-definite order
+// in which, once Ipopt's inertia correction has made the Hessian block positive definite, every
+// pivot is nonzero. A pivot that is still not finite or vanishes against its row (scaled by the
+// pivot tolerance) is reported as singular, as MA27 reports a rank-deficient matrix. The negative
+// entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind Ipopt's
+// MA27 interface (register_sparse_ldl_with_ipopt).
+#pragma once
+
+#include <vector>
+
+namespace rmpc::solver {
+
+class SparseLdl {
+ public:
+  // The pattern of a symmetric n x n matrix as 0-based triplets; duplicates are summed and
+  // entries of either triangle stand for both. Throws std::invalid_argument on bad indices.
+  SparseLdl(int n, std::vector<int> rows, std::vector<int> cols);
+
+  struct Factorization {
+    bool singular = false;
+    int negative_eigenvalues = 0;  // meaningful when not singular
+  };
+  // values[k] belongs to triplet k. pivtol plays the role of MA27's CNTL(1).
+  Factorization factor(const std::vector<double>& values, double pivtol = 1e-8);
+  // Solves A x = b in place with the last successful factorization.
+  void solve(std::vector<double>& b) const;
+
+  int n() const { return n_; }
+  int nnz_l() const;  // strictly lower entries of L: the fill
+  bool quasi_definite_order() const { return quasi_definite_order_; }
+
+ private:
+  void analyse(const int* zero_diagonal);
+
+  int n_;
+  bool quasi_definite_order_ = false;
+  std::vector<int> rows_, cols_, ints_;
+  mutable std::vector<double> reals_;
+  int nnz_c_ = 0, nnz_l_ = 0;
+};
+
+// Registers the sparse LDL^T as Ipopt's MA27 (LSL_setMA27), so that `linear_solver ma27`
+// selects it; idempotent. NlpSolver does this for the option value "rmpc_ldl".
+void register_sparse_ldl_with_ipopt();
+
+}  // namespace rmpc::solver

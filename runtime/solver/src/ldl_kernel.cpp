@@ -1,0 +1,279 @@
+#include "ldl_kernel.h"
+
+#include <amd.h>
+#include <camd.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <vector>
+
+namespace rmpc::solver::ldl {
+
+// ci gets nz slots although C has only nnz_c <= nz entries: the pattern is first laid out with
+// its duplicates, then merged in place.
+std::int64_t Sizes::ints() const {
+  return 2LL * n + (n + 1) + nz + nz + (n + 1) + nnz_l + 4LL * n + std::max(nz, n);
+}
+
+std::int64_t Sizes::reals() const {
+  return static_cast<std::int64_t>(nnz_c) + nnz_l + 5LL * n;
+}
+
+Symbolic layout(const Sizes& s, int* p) {
+  Symbolic y;
+  y.perm = p;
+  y.pinv = y.perm + s.n;
+  y.cp = y.pinv + s.n;
+  y.ci = y.cp + s.n + 1;
+  y.map = y.ci + s.nz;
+  y.lp = y.map + s.nz;
+  y.li = y.lp + s.n + 1;
+  y.parent = y.li + s.nnz_l;
+  y.lnz = y.parent + s.n;
+  y.flag = y.lnz + s.n;
+  y.pattern = y.flag + s.n;
+  y.scratch = y.pattern + s.n;
+  return y;
+}
+
+Numeric layout(const Sizes& s, double* p) {
+  Numeric m;
+  m.cx = p;
+  m.lx = m.cx + s.nnz_c;
+  m.d = m.lx + s.nnz_l;
+  m.y = m.d + s.n;
+  m.x = m.y + s.n;
+  m.b = m.x + s.n;
+  m.r = m.b + s.n;
+  return m;
+}
+
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
+           const int* zero_diagonal) {
+  // AMD wants the pattern column by column; it symmetrises and ignores duplicates itself.
+  // Runs once per sparsity pattern, so its own allocation here is outside the hot path.
+  const int off = one_based ? 1 : 0;
+  std::vector<int> ap(static_cast<std::size_t>(n) + 1, 0), ai(static_cast<std::size_t>(2 * nz));
+  for (int k = 0; k < nz; ++k) {
+    const int r = irn[k] - off, c = jcn[k] - off;
+    ++ap[static_cast<std::size_t>(c) + 1];
+    if (r != c) ++ap[static_cast<std::size_t>(r) + 1];
+  }
+  for (int j = 0; j < n; ++j)
+    ap[static_cast<std::size_t>(j) + 1] += ap[static_cast<std::size_t>(j)];
+  std::vector<int> next(ap.begin(), ap.end() - 1);
+  for (int k = 0; k < nz; ++k) {
+    const int r = irn[k] - off, c = jcn[k] - off;
+    ai[static_cast<std::size_t>(next[static_cast<std::size_t>(c)]++)] = r;
+    if (r != c) ai[static_cast<std::size_t>(next[static_cast<std::size_t>(r)]++)] = c;
+  }
+  if (zero_diagonal) {
+    double control[CAMD_CONTROL], info[CAMD_INFO];
+    camd_defaults(control);
+    const int status = camd_order(n, ap.data(), ai.data(), perm, control, info, zero_diagonal);
+    return status == CAMD_OK || status == CAMD_OK_BUT_JUMBLED;
+  }
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  const int status = amd_order(n, ap.data(), ai.data(), perm, control, info);
+  return status == AMD_OK || status == AMD_OK_BUT_JUMBLED;
+}
+
+void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
+                    double* diag, int* flags) {
+  const int off = one_based ? 1 : 0;
+  std::fill(diag, diag + n, 0.0);
+  for (int k = 0; k < nz; ++k)
+    if (irn[k] == jcn[k]) diag[irn[k] - off] += a[k];
+  for (int i = 0; i < n; ++i) flags[i] = diag[i] == 0.0 ? 1 : 0;
+}
+
+namespace {
+
+// Entry (r, c) of A lands in column max, row min of C = P A P'.
+inline void permuted(int r, int c, const int* pinv, int& row, int& col) {
+  const int i = pinv[r], j = pinv[c];
+  row = std::min(i, j);
+  col = std::max(i, j);
+}
+
+// Elimination tree and column counts of L from C's pattern (Liu's algorithm, as in LDL).
+int etree(int n, const int* cp, const int* ci, int* parent, int* lnz, int* flag) {
+  for (int k = 0; k < n; ++k) {
+    parent[k] = -1;
+    flag[k] = k;
+    lnz[k] = 0;
+    for (int p = cp[k]; p < cp[k + 1]; ++p)
+      for (int i = ci[p]; i < k && flag[i] != k; i = parent[i]) {
+        if (parent[i] == -1) parent[i] = k;
+        ++lnz[i];
+        flag[i] = k;
+      }
+  }
+  int total = 0;
+  for (int k = 0; k < n; ++k) total += lnz[k];
+  return total;
+}
+
+// C's pattern with duplicates merged, and the map from each triplet to its entry.
+int build_c(int n, int nz, const int* irn, const int* jcn, int off, const int* pinv, int* cp,
+            int* ci, int* map, int* mark, int* slot) {
+  std::fill(cp, cp + n + 1, 0);
+  for (int k = 0; k < nz; ++k) {
+    int row, col;
+    permuted(irn[k] - off, jcn[k] - off, pinv, row, col);
+    ++cp[col + 1];
+  }
+  for (int j = 0; j < n; ++j) cp[j + 1] += cp[j];
+  // First pass places every triplet (duplicates included) in its column.
+  for (int j = 0; j < n; ++j) mark[j] = cp[j];
+  for (int k = 0; k < nz; ++k) {
+    int row, col;
+    permuted(irn[k] - off, jcn[k] - off, pinv, row, col);
+    map[k] = mark[col]++;
+    ci[map[k]] = row;
+  }
+  // Second pass merges duplicates column by column (in place: the write position never passes
+  // the read position) and sorts each column; slot[p] first holds the row, then the position.
+  std::fill(mark, mark + n, -1);
+  int out = 0;
+  for (int j = 0; j < n; ++j) {
+    const int begin = cp[j], end = cp[j + 1], first = out;
+    for (int p = begin; p < end; ++p) {
+      const int i = ci[p];
+      if (mark[i] < first) {
+        mark[i] = out;
+        ci[out++] = i;
+      }
+      slot[p] = i;
+    }
+    cp[j] = first;
+    std::sort(ci + first, ci + out);  // sorted rows keep the kernel's accesses regular
+    for (int q = first; q < out; ++q) mark[ci[q]] = q;
+    for (int p = begin; p < end; ++p) slot[p] = mark[slot[p]];
+  }
+  cp[n] = out;
+  for (int k = 0; k < nz; ++k) map[k] = slot[map[k]];
+  return out;
+}
+
+}  // namespace
+
+void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
+           int* work, int& nnz_c, int& nnz_l) {
+  int* pinv = work;
+  int* cp = pinv + n;
+  int* mark = cp + n + 1;
+  int* parent = mark + n;
+  int* lnz = parent + n;
+  int* flag = lnz + n;
+  std::vector<int> ci(static_cast<std::size_t>(std::max(nz, 1))), map(ci.size()), slot(ci.size());
+  for (int k = 0; k < n; ++k) pinv[perm[k]] = k;
+  nnz_c = build_c(n, nz, irn, jcn, one_based ? 1 : 0, pinv, cp, ci.data(), map.data(), mark,
+                  slot.data());
+  nnz_l = etree(n, cp, ci.data(), parent, lnz, flag);
+}
+
+void analyse(const Sizes& s, const int* irn, const int* jcn, bool one_based, const int* perm,
+             const Symbolic& y) {
+  std::copy(perm, perm + s.n, y.perm);
+  for (int k = 0; k < s.n; ++k) y.pinv[y.perm[k]] = k;
+  build_c(s.n, s.nz, irn, jcn, one_based ? 1 : 0, y.pinv, y.cp, y.ci, y.map, y.flag, y.scratch);
+  etree(s.n, y.cp, y.ci, y.parent, y.lnz, y.flag);
+  y.lp[0] = 0;
+  for (int k = 0; k < s.n; ++k) y.lp[k + 1] = y.lp[k] + y.lnz[k];
+}
+
+Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double* a, double pivtol) {
+  const int n = s.n;
+  std::fill(m.cx, m.cx + s.nnz_c, 0.0);
+  for (int k = 0; k < s.nz; ++k) m.cx[y.map[k]] += a[k];
+  // Largest magnitude in each row and column of the permuted matrix, for the pivot test.
+  double* amax = m.x;
+  std::fill(amax, amax + n, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int p = y.cp[j]; p < y.cp[j + 1]; ++p) {
+      const double v = std::abs(m.cx[p]);
+      amax[j] = std::max(amax[j], v);
+      amax[y.ci[p]] = std::max(amax[y.ci[p]], v);
+    }
+  Result r;
+  std::fill(m.y, m.y + n, 0.0);
+  for (int k = 0; k < n; ++k) {
+    // Scatter column k of C and find the nonzero pattern of row k of L (up-looking).
+    int top = n;
+    y.flag[k] = k;
+    y.lnz[k] = 0;
+    for (int p = y.cp[k]; p < y.cp[k + 1]; ++p) {
+      int i = y.ci[p];
+      m.y[i] += m.cx[p];
+      int len = 0;
+      for (; i < k && y.flag[i] != k; i = y.parent[i]) {
+        y.pattern[len++] = i;
+        y.flag[i] = k;
+      }
+      while (len > 0) y.pattern[--top] = y.pattern[--len];
+    }
+    double dk = m.y[k];
+    m.y[k] = 0.0;
+    for (; top < n; ++top) {
+      const int i = y.pattern[top];
+      const double yi = m.y[i];
+      m.y[i] = 0.0;
+      const int end = y.lp[i] + y.lnz[i];
+      for (int p = y.lp[i]; p < end; ++p) m.y[y.li[p]] -= m.lx[p] * yi;
+      const double lki = yi / m.d[i];
+      dk -= lki * yi;
+      y.li[end] = k;
+      m.lx[end] = lki;
+      ++y.lnz[i];
+    }
+    m.d[k] = dk;
+    if (!std::isfinite(dk) || std::abs(dk) <= std::max(DBL_MIN, pivtol * DBL_EPSILON * amax[k])) {
+      r.singular_at = k;
+      for (int p = y.cp[k]; p < y.cp[k + 1]; ++p)
+        if (y.ci[p] == k) r.zero_diagonal_pivot = m.cx[p] == 0.0;
+      if (y.cp[k] == y.cp[k + 1] || y.ci[y.cp[k + 1] - 1] != k) r.zero_diagonal_pivot = true;
+      std::fill(m.y, m.y + n, 0.0);
+      return r;
+    }
+    if (dk < 0) ++r.negative;
+  }
+  return r;
+}
+
+namespace {
+
+// x <- A^-1 x in the permuted order, with the factors.
+void substitute(int n, const Symbolic& y, const Numeric& m, double* x) {
+  for (int j = 0; j < n; ++j)
+    for (int p = y.lp[j]; p < y.lp[j + 1]; ++p) x[y.li[p]] -= m.lx[p] * x[j];
+  for (int j = 0; j < n; ++j) x[j] /= m.d[j];
+  for (int j = n - 1; j >= 0; --j)
+    for (int p = y.lp[j]; p < y.lp[j + 1]; ++p) x[j] -= m.lx[p] * x[y.li[p]];
+}
+
+}  // namespace
+
+void solve(const Sizes& s, const Symbolic& y, const Numeric& m, double* b) {
+  const int n = s.n;
+  double* x = m.x;
+  for (int k = 0; k < n; ++k) x[k] = m.b[k] = b[y.perm[k]];
+  substitute(n, y, m, x);
+  // One step of iterative refinement against C (its upper triangle stands for both): without
+  // pivoting, late interior-point systems lose digits that this recovers at the cost of a
+  // product and a substitution.
+  double* r = m.r;
+  for (int k = 0; k < n; ++k) r[k] = m.b[k];
+  for (int j = 0; j < n; ++j)
+    for (int p = y.cp[j]; p < y.cp[j + 1]; ++p) {
+      const int i = y.ci[p];
+      r[i] -= m.cx[p] * x[j];
+      if (i != j) r[j] -= m.cx[p] * x[i];
+    }
+  substitute(n, y, m, r);
+  for (int k = 0; k < n; ++k) b[y.perm[k]] = x[k] + r[k];
+}
+
+}  // namespace rmpc::solver::ldl

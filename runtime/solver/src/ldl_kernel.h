@@ -1,0 +1,83 @@
+// The sparse LDL^T kernel behind SparseLdl and the MA27 interface: an up-looking factorization
+// without pivoting over a fill-reducing (AMD) symmetric permutation, on storage the caller
+// owns, so the MA27 shim can keep everything in the arrays Ipopt hands it and nothing is
+// allocated after the analysis. Private to rmpc::solver.
+#pragma once
+
+#include <cstdint>
+
+namespace rmpc::solver::ldl {
+
+// Sizes of the integer and real storage of one factorization.
+struct Sizes {
+  int n = 0, nz = 0;  // dimension, input triplets (duplicates and both triangles allowed)
+  int nnz_c = 0;      // distinct entries of the permuted upper triangle (with the diagonal)
+  int nnz_l = 0;      // strictly lower entries of L
+  std::int64_t ints() const;
+  std::int64_t reals() const;  // excluding the nz input values
+};
+
+// Integer storage: permutation, the permuted matrix's pattern, the triplet map, L's pattern and
+// the elimination tree, and scratch; all views into one caller-owned array.
+struct Symbolic {
+  int* perm;     // perm[k]: original index of pivot k
+  int* pinv;     // pinv[i]: pivot position of original index i
+  int* cp;       // n + 1: columns of C = upper(P A P')
+  int* ci;       // nnz_c used, nz reserved
+  int* map;      // nz: triplet -> its entry of C
+  int* lp;       // n + 1: columns of L
+  int* li;       // nnz_l
+  int* parent;   // n: elimination tree
+  int* lnz;      // n
+  int* flag;     // n
+  int* pattern;  // n
+  int* scratch;  // max(nz, n)
+};
+Symbolic layout(const Sizes& s, int* ints);
+
+// Real storage: C's values, L, D and four work vectors.
+struct Numeric {
+  double* cx;  // nnz_c
+  double* lx;  // nnz_l
+  double* d;   // n
+  double* y;   // n
+  double* x;   // n
+  double* b;   // n
+  double* r;   // n
+};
+Numeric layout(const Sizes& s, double* reals);
+
+// The AMD ordering of the pattern of (irn, jcn), 1-based as in MA27 when one_based; writes perm.
+// With zero_diagonal (n flags) it is CAMD's instead, every flagged node after all others: the
+// quasi-definite order (primal variables, then constraints) under which a KKT matrix whose
+// Hessian block is positive definite needs no pivoting. Returns false if the ordering fails.
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
+           const int* zero_diagonal = nullptr);
+
+// Flags (1/0) the nodes whose diagonal sums to zero in the values a.
+void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
+                    double* diag_work, int* flags);
+
+// Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
+void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
+           int* work, int& nnz_c, int& nnz_l);
+
+// Fills the pattern of C, the triplet map and L's structure (sizes.nnz_c, nnz_l set by count).
+void analyse(const Sizes& sizes, const int* irn, const int* jcn, bool one_based, const int* perm,
+             const Symbolic& sym);
+
+struct Result {
+  int negative = 0;      // negative entries of D: the inertia's negative count (Sylvester)
+  int singular_at = -1;  // first pivot found singular, -1 if none
+  bool zero_diagonal_pivot = false;  // ... and that pivot's own diagonal entry was zero
+};
+
+// Numeric factorization of the matrix with triplet values a. A pivot is singular when it is not
+// finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|).
+Result factor(const Sizes& sizes, const Symbolic& sym, const Numeric& num, const double* a,
+              double pivtol);
+
+// Overwrites b with the solution of A x = b (one step of iterative refinement included).
+void solve(const Sizes& sizes, const Symbolic& sym, const Numeric& num, double* b);
+
+}  // namespace rmpc::solver::ldl
