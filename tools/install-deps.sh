@@ -6,6 +6,7 @@ packages=(
   g++ gcc clang make cmake pkg-config ccache git
   libeigen3-dev libfmt-dev catch2 libtomlplusplus-dev
   coinor-libipopt-dev libsundials-dev libsuitesparse-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 )
 missing=()
 for p in "${packages[@]}"; do
