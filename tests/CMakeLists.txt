@@ -42,3 +42,9 @@ foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_s
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The simulator: scenario files, whole-arm clearance, the sensor model, the closed loop.
+foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test)
+  rmpc_add_test(${t} LIBS rmpc::sim rmpc::control rmpc::config)
+  target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

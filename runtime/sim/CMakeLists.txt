@@ -1,0 +1,20 @@
+# rmpc::sim: the closed-loop simulator: scenario files, the sensor model, whole-arm clearance,
+# the loop over a control::Controller, and its CSV and summary output. toml++ and fmt stay private.
+add_library(rmpc_sim
+  src/arm_clearance.cpp
+  src/object_generator.cpp
+  src/run_csv.cpp
+  src/run_summary.cpp
+  src/scenario.cpp
+  src/sensor_model.cpp
+  src/simulator.cpp
+  src/summary_statistics.cpp
+  src/summary_table.cpp)
+add_library(rmpc::sim ALIAS rmpc_sim)
+target_include_directories(rmpc_sim
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE src)
+target_compile_features(rmpc_sim PUBLIC cxx_std_20)
+target_link_libraries(rmpc_sim
+  PUBLIC rmpc::config rmpc::model rmpc::control
+  PRIVATE rmpc::config_toml_reader tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)

@@ -1,0 +1,62 @@
+// RunResult: the record of one closed-loop run: one Sample per control sample, the true objects
+// at each sample, the collision episodes and the summary.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "rmpc/control/command.h"
+#include "rmpc/model/arm_kinematics.h"
+#include "rmpc/sim/run_summary.h"
+
+namespace rmpc::sim {
+
+// Sample k covers [t, t + dt): the state at t, the command held over it, P4 at t and the smallest
+// whole-arm clearance over the interval (its sub-step checks, both ends included).
+struct Sample {
+  double t = 0.0;
+  model::Joints<double> x = model::Joints<double>::Zero();
+  model::Joints<double> u = model::Joints<double>::Zero();
+  control::Mode mode = control::Mode::kNominal;
+  bool fallback = false;
+  bool solved = false;
+  double solve_ms = 0.0;
+  int iterations = 0;
+  Eigen::Vector3d p4 = Eigen::Vector3d::Zero();
+  double clearance = 0.0;  // (m), +inf when no object is present
+};
+
+// An object's truth at a sample.
+struct ObjectState {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double height = 0.0;
+  bool present = false;
+};
+
+// A contact episode of the arm with one object: from the first check with clearance <= 0 to the
+// first check after it with clearance > 0 (or the end of the run).
+struct CollisionEvent {
+  int object_id = 0;
+  double t_begin = 0.0;  // (s)
+  double t_end = 0.0;    // (s) last check in contact
+  double deepest = 0.0;  // the smallest clearance during the episode (m)
+};
+
+struct RunResult {
+  std::string controller;        // Controller::name()
+  std::size_t object_count = 0;  // the scenario's objects, in its order (index = id)
+  std::vector<Sample> samples;
+  std::vector<ObjectState> objects;  // samples.size() * object_count, sample-major
+  std::vector<CollisionEvent> collisions;
+  double t_final = 0.0;  // (s) when the run ended
+  model::Joints<double> x_final = model::Joints<double>::Zero();
+  RunSummary summary;
+
+  const ObjectState& object(std::size_t sample, std::size_t i) const {
+    return objects[sample * object_count + i];
+  }
+};
+
+}  // namespace rmpc::sim

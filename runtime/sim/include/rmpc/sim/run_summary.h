@@ -1,0 +1,48 @@
+// RunSummary: the figures of one closed-loop run, for the report and for comparing controllers,
+// with the two smoothness measures of the end effector they are built from.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+
+namespace rmpc::sim {
+
+struct RunSummary {
+  bool task_done = false;
+  double completion_time = 0.0;  // (s) when the controller reported the task done; NaN if never
+  int cycles_done = 0;
+  double simulated_time = 0.0;  // (s)
+  int samples = 0;
+
+  // Whole-arm safety, over every sub-step check of the run.
+  double min_clearance = 0.0;  // (m), +inf when no object was ever present
+  int collisions = 0;          // contact episodes (clearance <= 0), once per object per episode
+
+  double time_stopped = 0.0;  // (s) in Mode::kStopped
+  double time_rmpc = 0.0;     // (s) in Mode::kRmpc or Mode::kRejoin
+
+  // Solver effort over the samples that solved (all 0 when none did).
+  int solves = 0;
+  double solve_ms_median = 0.0;
+  double solve_ms_p99 = 0.0;  // nearest rank
+  double solve_ms_max = 0.0;
+  int fallbacks = 0;
+
+  int joint_bound_violations = 0;  // sampled states with a joint outside its bounds
+  int rate_bound_violations = 0;   // commands with a rate outside its bounds (applied unclamped)
+
+  double rms_jerk = 0.0;       // RMS of |P4'''| (m/s^3), third finite differences of P4
+  int vertical_reversals = 0;  // sign changes of dz4/dt, ignoring |dz4/dt| < 0.02 m/s
+
+  double wall_time = 0.0;         // (s) of the loop
+  double real_time_factor = 0.0;  // simulated time / wall time
+};
+
+// RMS over k of |p[k+3] - 3 p[k+2] + 3 p[k+1] - p[k]| / dt^3; 0 for fewer than four points.
+double rms_jerk(std::span<const Eigen::Vector3d> p, double dt);
+
+// Sign changes of (z[k+1] - z[k]) / dt along p, skipping the differences whose magnitude is
+// below `threshold` (m/s), so a hold or noise does not count as a reversal.
+int vertical_reversals(std::span<const Eigen::Vector3d> p, double dt, double threshold = 0.02);
+
+}  // namespace rmpc::sim

@@ -1,0 +1,68 @@
+// Scenario: one simulated run, read from a TOML file (examples/scenarios/*.toml): the arm file to
+// use, the pick-and-place task, the detection circle, the objects (listed, or drawn from a seeded
+// generator), the sensor's error and delay model, the whole-arm safety margin, the baseline's
+// radii and the simulation's settings. Every key is required; errors name file, line and key.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/control/pick_and_place_task.h"
+#include "rmpc/control/ssm_parameters.h"
+#include "rmpc/sim/cylinder.h"
+
+namespace rmpc::sim {
+
+struct SensorSettings {
+  std::uint64_t seed = 1;
+  double delay_min = 0.0;  // measurement delay, drawn each sample in [delay_min, delay_max] (s)
+  double delay_max = 0.0;
+  // Errors on the measured speed and height are drawn uniformly within the arm's delta_v and
+  // delta_z, scaled by this factor in [0, 1] (1: the worst the disturbance set allows).
+  double error_scale = 1.0;
+};
+
+struct RandomObjects {
+  std::uint64_t seed = 1;
+  int count = 0;                              // 0: none drawn
+  double start_min = 0.0, start_max = 0.0;    // start times (s)
+  double height_min = 2.0, height_max = 4.5;  // (m)
+  double speed_min = 0.5, speed_max = 1.5;    // (m/s)
+  double radius_min = 0.2, radius_max = 0.4;  // (m)
+  // Each drawn object starts on the detection circle and walks a straight line that passes the
+  // base at a distance drawn in [miss_min, miss_max] (m), so it crosses the arm's reach when
+  // miss_max < R_arm and never walks into the base region when miss_min is large enough.
+  double miss_min = 2.5, miss_max = 4.5;
+};
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path arm_file;  // resolved against the scenario file's folder
+  config::ArmConfig arm;
+  control::PickAndPlaceTask task;
+  double detection_radius = 8.0;  // objects inside it are measured (m)
+  std::vector<Cylinder> objects;  // listed ones, then drawn ones
+  RandomObjects random;
+  SensorSettings sensor;
+  double link_radius = 0.1;  // L1, L2, L3 are capsules of this radius (m)
+  control::SsmParameters ssm;
+  double max_time = 300.0;  // the run stops here if the task is not done (s)
+  int substeps = 10;        // clearance checks per control sample
+  // The arm's joints at t = 0: the start of the task's nominal trajectory (task.home with the
+  // gripper vertical, control::NominalTrajectory::start_state()).
+  model::Joints<double> x0 = model::Joints<double>::Zero();
+};
+
+// Throws config::ConfigError naming the file, line and key (as the arm loader does), also for
+// errors in the arm file it names. The task is checked by building its nominal trajectory: a
+// task point out of reach (with the gripper vertical) is reported at its key, any other
+// objection of control::NominalTrajectory at the [task] table.
+Scenario load_scenario(const std::filesystem::path& path);
+Scenario parse_scenario(std::string_view toml_text, std::string_view source_name,
+                        const std::filesystem::path& base_dir);
+
+}  // namespace rmpc::sim

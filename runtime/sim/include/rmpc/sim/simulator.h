@@ -1,0 +1,32 @@
+// Simulator: the closed loop of a scenario at the arm's sample time dt. Each sample: the sensor
+// measures the truth, the controller returns rates u, which are applied as they are (never
+// clamped; a rate outside its bounds is counted as a violation), the state advances exactly by
+// x += dt u (the rates are held over the sample, so Euler is exact), and the whole-arm
+// clearance to every present object is checked at `substeps` + 1 points of the interval (both
+// ends), the arm moving linearly in joint space and the objects along their lines. The run
+// stops when the controller reports the task done, or at max_time.
+#pragma once
+
+#include "rmpc/control/controller.h"
+#include "rmpc/model/arm_kinematics.h"
+#include "rmpc/sim/run_result.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::sim {
+
+class Simulator {
+ public:
+  explicit Simulator(Scenario scenario);
+
+  // From the scenario's initial joints x0 (task.home), or from given ones. Each run starts the
+  // sensor afresh from its seed, so runs of the same controller are identical.
+  RunResult run(control::Controller& controller) const;
+  RunResult run(control::Controller& controller, const model::Joints<double>& x0) const;
+
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  Scenario scenario_;
+};
+
+}  // namespace rmpc::sim

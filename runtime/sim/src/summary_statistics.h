@@ -1,0 +1,12 @@
+// The parts of a RunSummary computed from the recorded samples once a run is over.
+#pragma once
+
+#include "rmpc/sim/run_result.h"
+
+namespace rmpc::sim {
+
+// Fills samples, time_stopped, time_rmpc, the solve-time figures, fallbacks, rms_jerk and
+// vertical_reversals of r.summary from r.samples and r.x_final's P4 (given as p4_final).
+void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, double dt);
+
+}  // namespace rmpc::sim

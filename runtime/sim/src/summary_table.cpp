@@ -1,0 +1,81 @@
+#include "rmpc/sim/summary_table.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace rmpc::sim {
+namespace {
+
+constexpr std::size_t kRows = 20;
+
+struct Row {
+  const char* figure;
+  std::string value;
+};
+
+std::string seconds(double v) {
+  return std::isnan(v) ? std::string("not done") : fmt::format("{:.2f} s", v);
+}
+
+std::array<Row, kRows> rows(const RunSummary& s) {
+  const std::string clearance = std::isinf(s.min_clearance)
+                                    ? std::string("no object")
+                                    : fmt::format("{:.3f} m", s.min_clearance);
+  return {{
+      {"task done", s.task_done ? "yes" : "no"},
+      {"completion time", seconds(s.task_done ? s.completion_time : NAN)},
+      {"cycles done", fmt::format("{}", s.cycles_done)},
+      {"simulated time", seconds(s.simulated_time)},
+      {"samples", fmt::format("{}", s.samples)},
+      {"min whole-arm clearance", clearance},
+      {"collisions", fmt::format("{}", s.collisions)},
+      {"time stopped", seconds(s.time_stopped)},
+      {"time in RMPC mode", seconds(s.time_rmpc)},
+      {"solves", fmt::format("{}", s.solves)},
+      {"solve time median", fmt::format("{:.3f} ms", s.solve_ms_median)},
+      {"solve time p99", fmt::format("{:.3f} ms", s.solve_ms_p99)},
+      {"solve time max", fmt::format("{:.3f} ms", s.solve_ms_max)},
+      {"fallbacks", fmt::format("{}", s.fallbacks)},
+      {"joint-bound violations", fmt::format("{}", s.joint_bound_violations)},
+      {"rate-bound violations", fmt::format("{}", s.rate_bound_violations)},
+      {"RMS jerk of P4", fmt::format("{:.3f} m/s^3", s.rms_jerk)},
+      {"P4 vertical reversals", fmt::format("{}", s.vertical_reversals)},
+      {"wall time", fmt::format("{:.3f} s", s.wall_time)},
+      {"real-time factor", fmt::format("{:.1f}x", s.real_time_factor)},
+  }};
+}
+
+std::size_t figure_width(const std::array<Row, kRows>& r) {
+  std::size_t w = 0;
+  for (const Row& row : r) w = std::max(w, std::string_view(row.figure).size());
+  return w;
+}
+
+}  // namespace
+
+void print_summary(std::FILE* out, const RunSummary& s, std::string_view name) {
+  const auto r = rows(s);
+  const std::size_t w = figure_width(r);
+  fmt::print(out, "{:<{}}  {}\n", "", w, name);
+  for (const Row& row : r) fmt::print(out, "{:<{}}  {}\n", row.figure, w, row.value);
+}
+
+void print_summary_pair(std::FILE* out, const RunSummary& a, std::string_view name_a,
+                        const RunSummary& b, std::string_view name_b) {
+  const auto ra = rows(a), rb = rows(b);
+  const std::size_t w = figure_width(ra);
+  std::size_t wa = name_a.size();
+  for (const Row& row : ra) wa = std::max(wa, row.value.size());
+  std::size_t wb = name_b.size();
+  for (const Row& row : rb) wb = std::max(wb, row.value.size());
+  fmt::print(out, "{:<{}}  {:>{}}  {:>{}}\n", "", w, name_a, wa, name_b, wb);
+  for (std::size_t i = 0; i < kRows; ++i)
+    fmt::print(out, "{:<{}}  {:>{}}  {:>{}}\n", ra[i].figure, w, ra[i].value, wa, rb[i].value, wb);
+}
+
+}  // namespace rmpc::sim
