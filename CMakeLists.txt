@@ -22,6 +22,7 @@ find_package(tomlplusplus 3 REQUIRED CONFIG)
 add_subdirectory(codegen)
 add_subdirectory(runtime)
 add_subdirectory(generated)
+add_subdirectory(examples/firmware)
 add_subdirectory(tests/support)
 add_subdirectory(bench)
 

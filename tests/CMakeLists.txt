@@ -48,3 +48,19 @@ foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test)
   rmpc_add_test(${t} LIBS rmpc::sim rmpc::control rmpc::config)
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The firmware example on an emulated Cortex-M4F (QEMU mps2-an386) against the host; skipped
+# (status 77) without arm-none-eabi-gcc, newlib or qemu-system-arm (tools/install-deps.sh).
+add_executable(firmware_qemu_test firmware_qemu_test.cpp)
+target_link_libraries(firmware_qemu_test PRIVATE rmpc::compile_options)
+add_dependencies(firmware_qemu_test firmware-sources)
+target_compile_definitions(firmware_qemu_test PRIVATE
+  RMPC_FIRMWARE_SOURCE_DIR="${RMPC_FIRMWARE_SOURCE_DIR}"
+  RMPC_FIRMWARE_BINARY_DIR="${RMPC_FIRMWARE_BINARY_DIR}"
+  RMPC_TEST_GCC="$<$<BOOL:${RMPC_TEST_GCC}>:${RMPC_TEST_GCC}>")
+add_test(NAME firmware_qemu_test COMMAND firmware_qemu_test)
+set_tests_properties(firmware_qemu_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The closed loop: Algorithm 1 with the checked-in package.
+rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::control rmpc::sim)
+target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
