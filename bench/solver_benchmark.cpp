@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
     print_batch("N = 80", solve_all(n80, count));
   }
 
-  // 3. Tuned: AMD ordering for MUMPS, and freed heap kept in the process (from here on).
+  // 3. Tuned: the sparse LDL^T instead of MUMPS, and freed heap kept in the process (from here
+  // on; it matters for MUMPS, which allocates at every factorization).
   rmpc::solver::retain_freed_heap();
   NlpSolver tuned(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
   const Batch tun = solve_all(tuned, count);
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
     max_obj_diff = std::max(max_obj_diff, std::abs(ref.runs[i].objective - tun.runs[i].objective) /
                                               std::max(1.0, std::abs(ref.runs[i].objective)));
   }
-  fmt::print("\nCold solves, tuned (mumps_pivot_order 0, freed heap retained)\n");
+  fmt::print("\nCold solves, tuned (linear_solver rmpc_ldl: the project's sparse LDL^T)\n");
   print_header();
   print_batch("N = 20, reference", ref);
   print_batch("N = 20, tuned", tun);

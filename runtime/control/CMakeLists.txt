@@ -7,6 +7,7 @@ add_library(rmpc_control
   src/command.cpp
   src/nominal_trajectory.cpp
   src/phase.cpp
+  src/rmpc_controller.cpp
   src/robust_invariant_set.cpp
   src/ssm_controller.cpp)
 add_library(rmpc::control ALIAS rmpc_control)
@@ -15,5 +16,5 @@ target_include_directories(rmpc_control
   PRIVATE src)
 target_compile_features(rmpc_control PUBLIC cxx_std_20)
 target_link_libraries(rmpc_control
-  PUBLIC rmpc::model rmpc::config Eigen3::Eigen
+  PUBLIC rmpc::model rmpc::config rmpc::solver Eigen3::Eigen
   PRIVATE fmt::fmt rmpc::compile_options)

@@ -1,0 +1,88 @@
+// RmpcController: Algorithm 1 of the paper. The arm follows the phase-based nominal trajectory
+// while nothing threatens it. Each sample every measured object is predicted over the horizon,
+// p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay), with its radius
+// grown by the arm's capsule radius, a margin and delta_v (age + i dt), the reach the velocity
+// error allows (W'). Where a predicted object touches the arm's footprint at stage i (the arm's
+// links projected on the floor, along the nominal plan or the previous RMPC plan), a collision
+// is imminent: the controller switches to the RMPC of the reference problem, with X tightened
+// into X_r(k) stage by stage — the floor at stage k rises to the object's measured height plus
+// delta_z (and a height margin) where it will be under the arm, the reach shrinks by delta_r —
+// solves it warm-started and applies the first input. The paper's cost has no progress term; the
+// reference problem's theta tracking keeps the task moving: theta_ref is the nominal plan's base
+// rotation one horizon ahead. When the way has been clear for a while the arm rejoins the nominal
+// trajectory at its nearest point ahead, converging to it rather than jumping.
+//
+// A solve that fails or runs over its budget falls back to the previous plan's next input, else
+// to a stop, and is counted. An object predicted onto link L1 (the base link, which cannot be
+// lifted) soon triggers a protective stop.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "rmpc/config/arm_config.h"
+#include "rmpc/control/controller.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/solver/nlp_solver.h"
+
+namespace rmpc::control {
+
+struct RmpcSettings {
+  double link_radius = 0.1;        // the arm's capsule radius (m)
+  double margin = 0.4;             // added to every object's radius for the footprint test (m)
+  double height_margin = 0.25;     // the raised floor clears h + delta_z by this (m)
+  double solve_budget_ms = 50.0;   // a solve taking longer is not used
+  int clear_samples = 5;           // samples without threat before rejoining
+  double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
+  double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
+  double rejoin_tolerance = 0.03;  // back on the trajectory (rad, max over the joints)
+  double stop_horizon = 1.0;       // an object this close in time to L1 stops the arm (s)
+  double done_tolerance = 0.01;    // at the final state (rad)
+};
+
+class RmpcController final : public Controller {
+ public:
+  // package: the reference problem's solver package for this arm (linked, or built at run time
+  // with rmpc::builder). Throws std::invalid_argument if its horizon or sizes do not fit.
+  RmpcController(const config::ArmConfig& arm, NominalTrajectory trajectory,
+                 solver::SolverPackage package, const RmpcSettings& settings = {});
+
+  std::string_view name() const override { return "rmpc"; }
+  Command step(const Measurement& m) override;
+  int cycles_done() const override;
+  bool task_done() const override { return done_; }
+
+  double phase_time() const { return s_; }
+  double d_min() const { return d_min_; }  // Algorithm 1's d_min at the last sample (m)
+  int fallbacks() const { return fallbacks_; }
+  const NominalTrajectory& trajectory() const { return trajectory_; }
+
+ private:
+  struct Threat {
+    bool any = false;
+    bool stop = false;
+  };
+  // Fills z_req_ for the horizon from the predictions; the arm's footprint at stage i is taken
+  // from plan_x_ (RMPC) or the nominal trajectory.
+  Threat assess(const Measurement& m, bool use_plan);
+  Command nominal_command(const model::Joints<double>& x, double factor);
+  Command rmpc_command(const Measurement& m);
+  model::Joints<double> clamp(model::Joints<double> u) const;
+
+  config::ArmConfig arm_;
+  NominalTrajectory trajectory_;
+  solver::NlpSolver solver_;
+  RmpcSettings settings_;
+  int horizon_;
+  double s_ = 0.0, s_switch_ = 0.0, d_min_ = 0.0;
+  enum class State { kNominal, kRmpc, kRejoin, kStopped } state_ = State::kNominal;
+  int clear_count_ = 0, fallbacks_ = 0;
+  bool done_ = false, have_plan_ = false;
+  std::vector<double> z_req_, params_;
+  std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
+  std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
+  int plan_age_ = 0;                           // samples since the plan was made
+  solver::Solution previous_;
+};
+
+}  // namespace rmpc::control

@@ -1,0 +1,200 @@
+#include "rmpc/control/rmpc_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "rmpc/control/phase.h"
+#include "rmpc/model/arm_kinematics.h"
+
+namespace rmpc::control {
+namespace {
+
+using Joints = model::Joints<double>;
+
+// Horizontal distance from q to the segment [a, b].
+double segment_distance(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - q).norm();
+}
+
+// Phases in which the task only moves the arm from one place to another: the RMPC may carry
+// them on (by tracking theta); descending, picking and placing wait for the way to clear.
+bool transit(Phase p) {
+  return p == Phase::kApproach || p == Phase::kTransfer || p == Phase::kReturn;
+}
+
+}  // namespace
+
+RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory trajectory,
+                               solver::SolverPackage package, const RmpcSettings& settings)
+    : arm_(arm),
+      trajectory_(std::move(trajectory)),
+      solver_(std::move(package), solver::IpoptOptions::tuned()),
+      settings_(settings),
+      horizon_(solver_.package().horizon()) {
+  const auto& pkg = solver_.package();
+  if (pkg.n_p() != horizon_ + 6 || pkg.stage_w() != 12)
+    throw std::invalid_argument("RmpcController: package '" + pkg.name() +
+                                "' is not the reference problem paper-rmpc");
+  if (settings_.solve_budget_ms <= 0 || settings_.clear_samples < 1)
+    throw std::invalid_argument(
+        "RmpcController: the solve budget and clear samples must be positive");
+  // The budget also bounds Ipopt itself, so an overrun ends in time.
+  solver_.set_options(solver::IpoptOptions().set("max_cpu_time", 1e-3 * settings_.solve_budget_ms));
+  z_req_.assign(static_cast<std::size_t>(horizon_), arm_.z_min);
+  params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
+  plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
+  plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
+}
+
+int RmpcController::cycles_done() const {
+  const int cycles = trajectory_.cycles();
+  return done_ ? cycles : std::min(trajectory_.cycles_completed(s_), cycles - 1);
+}
+
+Joints RmpcController::clamp(Joints u) const {
+  const auto lo = arm_.rate_bounds.lower(), hi = arm_.rate_bounds.upper();
+  for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
+  return u;
+}
+
+RmpcController::Threat RmpcController::assess(const Measurement& m, bool use_plan) {
+  Threat t;
+  std::fill(z_req_.begin(), z_req_.end(), arm_.z_min);
+  const double dt = arm_.dt;
+  const Eigen::Vector2d p4_now = model::end_effector<double>(arm_.links, m.x).head<2>();
+  d_min_ = std::numeric_limits<double>::infinity();
+  for (const ObjectMeasurement& o : m.objects) {
+    for (int i = 1; i <= horizon_; ++i) {
+      const double ahead = o.age + i * dt;
+      const Eigen::Vector2d p = o.position + o.velocity * ahead;
+      d_min_ = std::min(d_min_, (p - p4_now).norm());
+      // The object's reach over this prediction: its radius, the arm's, a margin and delta_r
+      // for every sample of velocity error (W' of eq. 22).
+      const double grow =
+          o.radius + settings_.link_radius + settings_.margin + arm_.delta_v * ahead;
+      const std::size_t k = static_cast<std::size_t>(i - 1);
+      const Joints& x = use_plan ? plan_x_[std::min(k + static_cast<std::size_t>(plan_age_),
+                                                    static_cast<std::size_t>(horizon_ - 1))]
+                                 : trajectory_.x(s_ + i * dt);
+      const auto pts = model::arm_points<double>(arm_.links, x);
+      const Eigen::Vector2d p2 = pts.p2.head<2>(), p3 = pts.p3.head<2>(), p4 = pts.p4.head<2>();
+      const double d_l1 = segment_distance(p, Eigen::Vector2d::Zero(), p2);
+      const double d_upper = std::min(segment_distance(p, p2, p3), segment_distance(p, p3, p4));
+      if (d_l1 < grow && i * dt <= settings_.stop_horizon) t.stop = true;
+      if (std::min(d_l1, d_upper) < grow) {
+        z_req_[k] = std::max(z_req_[k], o.height + arm_.delta_z + settings_.height_margin);
+        t.any = true;
+      }
+    }
+  }
+  return t;
+}
+
+Command RmpcController::nominal_command(const Joints& x, double factor) {
+  Command cmd;
+  cmd.u = clamp(factor * trajectory_.u(s_) + settings_.tracking_gain * (trajectory_.x(s_) - x));
+  s_ = std::min(s_ + factor * arm_.dt, trajectory_.duration());
+  return cmd;
+}
+
+Command RmpcController::rmpc_command(const Measurement& m) {
+  Command cmd;
+  cmd.mode = Mode::kRmpc;
+  const int n = horizon_;
+  for (int i = 0; i < 4; ++i) params_[static_cast<std::size_t>(i)] = m.x[i];
+  params_[4] = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the plan's base rotation ahead
+  std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
+  params_[static_cast<std::size_t>(5 + n)] = arm_.reach_tightened();
+  const solver::SolveSummary s =
+      have_plan_ ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
+                 : solver_.solve(params_);
+  cmd.solved = true;
+  cmd.solve_ms = s.wall_ms;
+  cmd.iterations = s.iterations;
+  if (s.success && s.wall_ms <= settings_.solve_budget_ms) {
+    previous_ = solver_.solution();
+    const auto& w = previous_.w;
+    for (int k = 0; k < n; ++k) {
+      const auto base = static_cast<std::size_t>(12 * k);
+      plan_u_[static_cast<std::size_t>(k)] = Joints(w[base], w[base + 1], w[base + 2], w[base + 3]);
+      plan_x_[static_cast<std::size_t>(k)] =
+          Joints(w[base + 8], w[base + 9], w[base + 10], w[base + 11]);
+    }
+    have_plan_ = true;
+    plan_age_ = 0;
+    cmd.u = clamp(plan_u_[0]);
+    cmd.plan.reserve(static_cast<std::size_t>(n));
+    for (const Joints& x : plan_x_) cmd.plan.push_back(model::end_effector<double>(arm_.links, x));
+  } else {
+    // The safe action: the previous plan's next input while it lasts, else a stop.
+    cmd.fallback = true;
+    ++fallbacks_;
+    if (have_plan_ && plan_age_ + 1 < n) {
+      ++plan_age_;
+      cmd.u = clamp(plan_u_[static_cast<std::size_t>(plan_age_)]);
+    } else {
+      cmd.u = Joints::Zero();
+      have_plan_ = false;
+    }
+  }
+  if (transit(trajectory_.phase(s_))) s_ = std::min(s_ + arm_.dt, trajectory_.duration());
+  return cmd;
+}
+
+Command RmpcController::step(const Measurement& m) {
+  if (done_ ||
+      (s_ >= trajectory_.duration() &&
+       (m.x - trajectory_.final_state()).lpNorm<Eigen::Infinity>() <= settings_.done_tolerance)) {
+    done_ = true;
+    return Command{};
+  }
+  const bool planning = state_ == State::kRmpc && have_plan_;
+  const Threat threat = assess(m, planning);
+  if (threat.stop) {
+    state_ = State::kStopped;
+    have_plan_ = false;
+    Command cmd;
+    cmd.mode = Mode::kStopped;
+    return cmd;
+  }
+  if (threat.any) {
+    if (state_ != State::kRmpc) {
+      if (state_ != State::kRejoin) s_switch_ = s_;
+      state_ = State::kRmpc;
+      have_plan_ = false;
+    }
+    clear_count_ = 0;
+    return rmpc_command(m);
+  }
+  switch (state_) {
+    case State::kRmpc:
+    case State::kStopped:
+      // Stay put on the last plan until the way has been clear for a while.
+      if (++clear_count_ < settings_.clear_samples && state_ == State::kRmpc)
+        return rmpc_command(m);
+      s_ = trajectory_.nearest_ahead(m.x, s_switch_, (s_ - s_switch_) + settings_.rejoin_window);
+      state_ = State::kRejoin;
+      have_plan_ = false;
+      [[fallthrough]];
+    case State::kRejoin: {
+      if ((trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
+        state_ = State::kNominal;
+        return nominal_command(m.x, 1.0);
+      }
+      Command cmd = nominal_command(m.x, 0.5);  // half speed along the plan while converging
+      cmd.mode = Mode::kRejoin;
+      return cmd;
+    }
+    case State::kNominal:
+      break;
+  }
+  return nominal_command(m.x, 1.0);
+}
+
+}  // namespace rmpc::control
