@@ -184,6 +184,16 @@ int main(int argc, char** argv) {
       "to {:.1e} relative\n",
       percentile(tun.ms(), 0.5) / percentile(ref.ms(), 0.5), same_iters, ref.runs.size(),
       max_obj_diff);
+  {
+    const double w = tun.sum(&SolveSummary::wall_ms), c = tun.sum(&SolveSummary::callback_ms),
+                 a = tun.sum(&SolveSummary::adapter_ms);
+    int fallbacks = 0;
+    for (const auto& r : tun.runs) fallbacks += r.linear_solver_fallback;
+    fmt::print(
+        "where the time goes (tuned): callbacks {:.2f}%, adapter {:.2f}%, Ipopt with the sparse "
+        "LDL^T {:.2f}%; MUMPS fallbacks {}\n",
+        100 * c / w, 100 * a / w, 100 * (w - c - a) / w, fallbacks);
+  }
 
   // 4. Receding horizon: each step starts where the previous plan's first state ended.
   const int sequences = std::min(count, 10), steps = 30;
