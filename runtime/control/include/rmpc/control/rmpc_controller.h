@@ -29,9 +29,9 @@ namespace rmpc::control {
 
 struct RmpcSettings {
   double link_radius = 0.1;        // the arm's capsule radius (m)
-  double margin = 0.4;             // added to every object's radius for the footprint test (m)
-  double height_margin = 0.25;     // the raised floor clears h + delta_z by this (m)
-  double solve_budget_ms = 50.0;   // a solve taking longer is not used
+  double margin = 0.3;             // added to every object's radius for the footprint test (m)
+  double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
+  double solve_budget_ms = 80.0;   // a solve taking longer is not used (< dt)
   int clear_samples = 5;           // samples without threat before rejoining
   double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
