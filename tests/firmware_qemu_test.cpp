@@ -3,7 +3,9 @@
 // semihosting), and compared with the same main.c built for the host: every printed number to
 // 1e-12 relative in double and 1e-5 in float, each with an absolute floor of the same size (for
 // values that cancel to about zero). The N = 20 solver package is also compiled for the target at
-// -Os and -O2, double and float, with -std=c99 -Wall -Wextra -Wpedantic -Werror.
+// -Os and -O2, double and float, with -std=c99 -Wall -Wextra -Wpedantic -Werror. The horizon-loop
+// form of the package (rmpc-codegen --loop) runs on QEMU too and is compared with the host's
+// straight-line results, to the same tolerances.
 //
 // Exit status 77 (CTest: skipped) when arm-none-eabi-gcc, newlib or qemu-system-arm is missing;
 // `bash tools/install-deps.sh` installs them.
@@ -166,8 +168,20 @@ int main() {
   }
 
   int failures = 0;
-  for (const bool single : {false, true}) {
-    const std::string real = single ? "float" : "double";
+  struct Build {
+    std::string dir;  // under RMPC_FIRMWARE_BINARY_DIR
+    bool single;
+    std::string host;  // the build whose host output it is compared with
+  };
+  // The straight-line packages against their own host build; the horizon-loop packages
+  // (rmpc-codegen --loop) on QEMU against the straight-line package on the host.
+  const Build builds[] = {{"double", false, "double"},
+                          {"float", true, "float"},
+                          {"loop-double", false, "double"},
+                          {"loop-float", true, "float"}};
+  for (const Build& b : builds) {
+    const std::string real = b.dir;
+    const bool single = b.single;
     const std::string def = single ? " -DREAL_FLOAT" : "";
     const fs::path dir = gen / real;
     const std::string c_files = quote(dir / "firmware_kinematics.c") + " " +
@@ -185,7 +199,7 @@ int main() {
 
     const fs::path elf = scratch / (real + ".elf"), exe = scratch / (real + "_host");
     const fs::path target_out = scratch / (real + "_qemu.txt"),
-                   host_out = scratch / (real + "_host.txt");
+                   host_out = scratch / (b.host + "_host.txt");
     if (run(cross + " " + kCpu + " -O2 " + kWarnings + def + inc +
             "--specs=nano.specs --specs=rdimon.specs -u _printf_float -nostartfiles -T " +
             quote(src / "mps2-an386.ld") +
@@ -205,14 +219,15 @@ int main() {
       ++failures;
       continue;
     }
-    if (run(host + " -O2 " + kWarnings + def + inc + c_files + " -lm -o " + quote(exe)) != 0 ||
-        run(quote(exe) + " > " + quote(host_out)) != 0) {
+    if (b.host == b.dir &&
+        (run(host + " -O2 " + kWarnings + def + inc + c_files + " -lm -o " + quote(exe)) != 0 ||
+         run(quote(exe) + " > " + quote(host_out)) != 0)) {
       std::printf("FAIL firmware (%s): host build or run\n", real.c_str());
       ++failures;
       continue;
     }
-    failures += compare(target_out, host_out, single ? 1e-5 : 1e-12,
-                        single ? "QEMU float vs host float" : "QEMU double vs host double");
+    const std::string what = "QEMU " + b.dir + " vs host " + b.host;
+    failures += compare(target_out, host_out, single ? 1e-5 : 1e-12, what.c_str());
   }
   if (failures == 0)
     fs::remove_all(scratch);

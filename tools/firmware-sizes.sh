@@ -35,12 +35,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 forms=(straight)
 "$gen" --help | grep -q -- '--loop' && forms+=(loop)
-functions=(f grad_f g jac_g hess_l w0)
+functions=(f grad_f g jac_g hess_l w0 loop_stage_f loop_stage_grad_f loop_stage_g loop_stage_jac_g
+  loop_stage_hess_l)
 declare -A text work
 echo "Default arm, paper-rmpc, $real, arm-none-eabi-gcc $opt $cpu ($(arm-none-eabi-gcc -dumpversion))."
 echo
-echo "| N | form | .text (B) | .data (B) | work array (B) |"
-echo "|---:|:---|---:|---:|---:|"
+echo "| N | form | .text (B) | of which .rodata (B) | .data (B) | work array (B) |"
+echo "|---:|:---|---:|---:|---:|---:|"
 for n in 10 20 40 80; do
   for form in "${forms[@]}"; do
     name=arm_n$n
@@ -51,25 +52,32 @@ for n in 10 20 40 80; do
     arm-none-eabi-gcc $cpu "$opt" -std=c99 -Wall -Wextra -Wpedantic -Werror -ffunction-sections \
       -fdata-sections -c "$tmp/$form$n/$name.c" -o "$obj"
     read -r t d _ < <(arm-none-eabi-size "$obj" | tail -1)
+    ro=$(arm-none-eabi-size -A "$obj" | awk '$1 ~ /^\.rodata/ {s += $2} END {print s + 0}')
     maxw=0
     for fn in "${functions[@]}"; do
       up=$(echo "${name}_$fn" | tr a-z A-Z)
       sz=$(awk -v m="#define ${up}_SZ_W" 'index($0, m" ") == 1 {print $3}' "$tmp/$form$n/$name.h")
+      if [[ -z $sz ]]; then
+        work[$form$n$fn]=-
+        text[$form$n$fn]=-
+        continue
+      fi
       work[$form$n$fn]=$((sz * bytes))
       ((sz > maxw)) && maxw=$sz
       text[$form$n$fn]=$(arm-none-eabi-size -A "$obj" | awk -v s=".text.${name}_$fn" '$1 == s {print $2}')
     done
-    echo "| $n | $form | $t | $d | $((maxw * bytes)) |"
+    echo "| $n | $form | $t | $ro | $d | $((maxw * bytes)) |"
   done
 done
 echo
 echo "Per function: .text / work array, bytes (the accessors such as _work_size and _sparsity_in,"
-echo "the sparsity patterns and the bounds are in the package's total only)."
+echo "the sparsity patterns, the bounds and the loop's scatter tables are in the package's total only)."
 echo
 for form in "${forms[@]}"; do
   echo "| function ($form) | N = 10 | N = 20 | N = 40 | N = 80 |"
   echo "|:---|---:|---:|---:|---:|"
   for fn in "${functions[@]}"; do
+    [[ ${text[${form}10$fn]} == - ]] && continue
     row="| $fn"
     for n in 10 20 40 80; do row+=" | ${text[$form$n$fn]} / ${work[$form$n$fn]}"; done
     echo "$row |"

@@ -210,8 +210,8 @@ class FunctionWriter {
   std::string cname_;
 };
 
-int work_macro_value(const Function& f) {
-  return f.work_size() > 0 ? f.work_size() : 1;
+int work_macro_value(int work_size) {
+  return work_size > 0 ? work_size : 1;
 }
 
 std::string include_guard(const std::string& prefix, const std::string& basename) {
@@ -281,6 +281,15 @@ void CodeGenerator::add(const Function& f) {
   for (const auto& d : data_)
     if (mine.count(prefix + d.name)) fail(prefix + d.name, "which data of the package defines too");
   functions_.push_back(f);
+  custom_.push_back({f.work_size(), ""});
+}
+
+void CodeGenerator::add_custom(const Function& signature, int work_size, std::string definition) {
+  if (work_size < 0 || definition.empty())
+    throw std::invalid_argument("CodeGenerator: custom function '" + signature.name() +
+                                "' needs a work size >= 0 and a definition");
+  add(signature);
+  custom_.back() = {work_size, std::move(definition)};
 }
 
 std::string CodeGenerator::data_type(Data::Kind kind) const {
@@ -361,7 +370,8 @@ std::string CodeGenerator::header() const {
                  guard);
   fmt::format_to(it, "typedef {} {};\n\n",
                  options_.real == CodeGenOptions::Real::kFloat ? "float" : "double", real);
-  for (const Function& f : functions_) {
+  for (std::size_t k = 0; k < functions_.size(); ++k) {
+    const Function& f = functions_[k];
     const std::string c = options_.prefix + f.name();
     const std::string m = upper(c);
     std::string signature = c + ": ";  // input and output names are free text
@@ -372,7 +382,8 @@ std::string CodeGenerator::header() const {
       signature += fmt::format("{}{}[{}x{}, nnz {}]", j ? ", " : "", f.name_out(j),
                                f.sparsity_out(j).rows(), f.sparsity_out(j).cols(), f.nnz_out(j));
     fmt::format_to(it, "/* {} */\n#define {}_SZ_W {}\n#define {}_N_IN {}\n#define {}_N_OUT {}\n",
-                   comment_text(signature), m, work_macro_value(f), m, f.n_in(), m, f.n_out());
+                   comment_text(signature), m, work_macro_value(custom_[k].work_size), m, f.n_in(),
+                   m, f.n_out());
     for (int i = 0; i < f.n_in(); ++i)
       fmt::format_to(it, "#define {}_NNZ_IN_{} {}\n", m, i, f.nnz_in(i));
     for (int j = 0; j < f.n_out(); ++j)
@@ -428,7 +439,10 @@ std::string CodeGenerator::source() const {
     const Function& f = functions_[k];
     const std::string c = options_.prefix + f.name();
     const std::string m = upper(c);
-    FunctionWriter(f, options_, real).body(out);
+    if (custom_[k].definition.empty())
+      FunctionWriter(f, options_, real).body(out);
+    else
+      fmt::format_to(it, "{}\n", custom_[k].definition);
     fmt::format_to(it, "int {}_work_size(void) {{ return {}_SZ_W; }}\n", c, m);
     fmt::format_to(it, "int {}_n_in(void) {{ return {}_N_IN; }}\n", c, m);
     fmt::format_to(it, "int {}_n_out(void) {{ return {}_N_OUT; }}\n", c, m);

@@ -1,5 +1,6 @@
 // rmpc-codegen: generates the C solver package of an arm's RMPC problem.
 //   rmpc-codegen --config FILE [--horizon N] --out DIR [--prefix NAME] [--real double|float]
+//                [--loop]
 // Exit codes: 0 written, 1 bad configuration or write failure, 2 bad command line.
 #include <fmt/format.h>
 
@@ -34,6 +35,9 @@ options:
   --name NAME        file name and C prefix (default: the arm's name and horizon, e.g.
                      default_arm_n20); the C symbols are NAME_f, NAME_grad_f, ...
   --real TYPE        double (default) or float
+  --loop             horizon-loop form: f, grad_f, g, jac_g and hess_l loop over the stages and
+                     call functions of one stage, so that the code does not grow with N; same
+                     functions, sparsity and results as the default straight-line form
   --help             this text
 
 exit codes: 0 written, 1 bad configuration or output, 2 bad command line
@@ -45,6 +49,7 @@ struct Args {
   std::string name;
   rmpc::codegen::CodeGenOptions::Real real = rmpc::codegen::CodeGenOptions::Real::kDouble;
   std::string real_name = "double";
+  bool loop = false;
 };
 
 struct UsageError : std::runtime_error {
@@ -80,6 +85,8 @@ Args parse(int argc, char** argv) {
         a.real = rmpc::codegen::CodeGenOptions::Real::kFloat;
       else
         throw UsageError(fmt::format("--real '{}' must be double or float", a.real_name));
+    } else if (flag == "--loop") {
+      a.loop = true;
     } else {
       throw UsageError(fmt::format("unknown argument '{}'", flag));
     }
@@ -122,12 +129,16 @@ int main(int argc, char** argv) {
     rmpc::codegen::CodeGenOptions cg;
     cg.prefix = name + "_";
     cg.real = args.real;
-    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}",
-                           args.config.filename().string(), n, name, args.real_name),
+    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}{}",
+                           args.config.filename().string(), n, name, args.real_name,
+                           args.loop ? " --loop" : ""),
                fmt::format("Problem paper-rmpc for arm '{}' (config FNV-1a {:016x}).", arm.name,
                            file_hash(args.config))};
-    const auto package = rmpc::nlp::solver_package(
-        rmpc::nlp::paper_rmpc(rmpc::nlp::paper_rmpc_options(arm, n)), name, cg);
+    const auto options = rmpc::nlp::paper_rmpc_options(arm, n);
+    const auto package =
+        args.loop ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
+                                                   rmpc::nlp::paper_rmpc_stage(options), name, cg)
+                  : rmpc::nlp::solver_package(rmpc::nlp::paper_rmpc(options), name, cg);
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
     return 0;

@@ -88,4 +88,44 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
   return nlp;
 }
 
+StageTemplate paper_rmpc_stage(const PaperRmpcOptions& o) {
+  if (o.horizon < 1)
+    throw std::invalid_argument("paper_rmpc: horizon " + std::to_string(o.horizon) + " is below 1");
+  if (!(o.dt > 0)) throw std::invalid_argument("paper_rmpc: sample time must be positive");
+  // The equations of one stage of paper_rmpc(), in the same order.
+  StageTemplate t;
+  const auto x = codegen::symbols("x", 4);
+  const auto u = codegen::symbols("u", 4);
+  const auto s = codegen::symbols("s", 3);
+  const Expr eps = Expr::symbol("eps");
+  const auto xn = codegen::symbols("x_next", 4);
+  const Expr theta_ref = Expr::symbol("theta_ref");
+  const Expr z_req = Expr::symbol("z_req");
+  const Expr r_eff = Expr::symbol("R_eff");
+  t.x = codegen::to_std(x);
+  t.w = codegen::to_std(u);
+  for (int i = 0; i < 3; ++i) t.w.push_back(s[i]);
+  t.w.push_back(eps);
+  for (int i = 0; i < 4; ++i) t.w.push_back(xn[i]);
+  t.q = {theta_ref, z_req, r_eff};
+  const auto& c = o.weights;
+  t.f = c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
+        o.progress_weight * codegen::sqr(xn[3] - theta_ref);
+  const model::Joints<Expr> next = model::euler_step<Expr>(model::Joints<Expr>(x), u, o.dt);
+  for (int i = 0; i < 4; ++i) t.g.push_back(xn[i] - next[i]);
+  for (int i = 0; i < 3; ++i) {
+    t.g.push_back(u[i] - s[i]);
+    t.g.push_back(-u[i] - s[i]);
+  }
+  const model::Vec3<Expr> p4 = model::end_effector<Expr>(o.links, model::Joints<Expr>(xn));
+  t.g.push_back(model::reach_residual<Expr>(p4, r_eff));
+  t.g.push_back(p4[2] + eps - z_req);
+  t.g.push_back(model::ceiling_residual<Expr>(p4, o.feasible.ceiling));
+  t.x_in_w = 8;
+  t.x0_in_p = 0;
+  t.q_offset = {4, 5, 5 + o.horizon};
+  t.q_stride = {0, 1, 0};
+  return t;
+}
+
 }  // namespace rmpc::nlp

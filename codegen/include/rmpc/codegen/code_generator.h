@@ -31,6 +31,11 @@ class CodeGenerator {
   // Throws std::invalid_argument for a function name that is not a C identifier or is added
   // twice.
   void add(const Function& f);
+  // A function written by hand in C: signature gives the name, inputs, outputs and their
+  // sparsity (its own body is ignored), work_size the SZ_W of the hand-written code, and
+  // definition the C text emitted in place of the function's body (file-scope static const
+  // tables may precede the definition of <prefix><name>). Same checks as add().
+  void add_custom(const Function& signature, int work_size, std::string definition);
 
   // Constant data beside the functions (bounds, layouts): a const array <prefix><name> with its
   // size as the macro <PREFIX><NAME>_SIZE, or a macro <PREFIX><NAME>. Names must be C
@@ -56,6 +61,11 @@ class CodeGenerator {
   std::string basename_;
   CodeGenOptions options_;
   std::vector<Function> functions_;
+  struct Custom {
+    int work_size = 0;
+    std::string definition;
+  };
+  std::vector<Custom> custom_;  // parallel to functions_; empty definition: generated body
   struct Data {
     std::string name, comment;
     enum class Kind { kReal, kInt, kString, kDefine } kind;

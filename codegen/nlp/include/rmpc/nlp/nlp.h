@@ -27,17 +27,31 @@ struct Nlp {
   codegen::Expr f;
   std::vector<codegen::Expr> g;
   std::vector<double> lbw, ubw, lbg, ubg;  // +-infinity where unbounded
-  std::vector<codegen::Expr> w0;          // initial guess, a function of p
-  std::vector<Block> p_layout;            // in order, covering p
-  int horizon = 0;                        // stages; w and g are stage by stage
-  int stage_w = 0;                        // variables per stage
-  int stage_g = 0;                        // constraints per stage
+  std::vector<codegen::Expr> w0;           // initial guess, a function of p
+  std::vector<Block> p_layout;             // in order, covering p
+  int horizon = 0;                         // stages; w and g are stage by stage
+  int stage_w = 0;                         // variables per stage
+  int stage_g = 0;                         // constraints per stage
 
   int n_w() const { return static_cast<int>(w.size()); }
   int n_g() const { return static_cast<int>(g.size()); }
   int n_p() const { return static_cast<int>(p.size()); }
   // Throws std::logic_error if sizes disagree or the layout does not cover p.
   void check() const;
+};
+
+// One stage of a stage-structured Nlp, for the horizon-loop form of its package: stage k has the
+// variables w[k stage_w .. (k+1) stage_w), the constraints g[k stage_g .. (k+1) stage_g) and adds
+// f to the objective, all functions of the state x entering it, its variables w and per-stage
+// parameters q. x is p[x0_in_p ..] at k = 0 and w[(k-1) stage_w + x_in_w ..] after;
+// q[i] = p[q_offset[i] + q_stride[i] k].
+struct StageTemplate {
+  std::vector<codegen::Expr> x, w, q;  // symbols
+  codegen::Expr f;
+  std::vector<codegen::Expr> g;
+  int x_in_w = 0;
+  int x0_in_p = 0;
+  std::vector<int> q_offset, q_stride;
 };
 
 }  // namespace rmpc::nlp

@@ -35,4 +35,8 @@ PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon);
 // Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
 Nlp paper_rmpc(const PaperRmpcOptions& options);
 
+// The stage of paper_rmpc(options), for the horizon-loop package: x = x_k, w = (u_k, s_k, eps_k,
+// x_{k+1}), q = (theta_ref, z_req_k, R_eff).
+StageTemplate paper_rmpc_stage(const PaperRmpcOptions& options);
+
 }  // namespace rmpc::nlp
