@@ -64,3 +64,21 @@ set_tests_properties(firmware_qemu_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 6
 # The closed loop: Algorithm 1 with the checked-in package.
 rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::control rmpc::sim)
 target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
+foreach(n 1 3 20)
+  set(forms loop_arm_n${n})
+  if(NOT n EQUAL 20)  # N = 20's straight-line form is the checked-in package
+    list(APPEND forms arm_n${n})
+  endif()
+  foreach(pkg ${forms})
+    set(loop)
+    if(pkg MATCHES "^loop_")
+      set(loop LOOP)
+    endif()
+    rmpc_add_solver_package(${pkg} CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
+                            HORIZON ${n} ${loop})
+  endforeach()
+endforeach()
+rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 arm_n1 arm_n3 loop_arm_n1 loop_arm_n3
+              loop_arm_n20 rmpc::solver)
