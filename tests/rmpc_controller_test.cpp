@@ -24,6 +24,9 @@ rmpc::sim::Scenario paper() {
 rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc) {
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
+  // No wall-clock budget here: the run must not depend on how loaded the machine is (the
+  // budget's fallback is tested on its own below).
+  settings.solve_budget_ms = 1e4;
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                   RMPC_SOLVER_PACKAGE(default_arm_n20_), settings);
   return rmpc::sim::Simulator(sc).run(c);
@@ -90,6 +93,27 @@ TEST_CASE("an object walking into the base stops the arm") {
   bool stopped = false;
   for (const auto& s : r.samples) stopped = stopped || s.mode == Mode::kStopped;
   CHECK(stopped);
+}
+
+TEST_CASE("a solve over its budget falls back to the previous plan, then to a stop") {
+  auto sc = paper();
+  rmpc::control::RmpcSettings settings;
+  settings.link_radius = sc.link_radius;
+  settings.solve_budget_ms = 1e-6;  // every solve is over budget
+  rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                  RMPC_SOLVER_PACKAGE(default_arm_n20_), settings);
+  sc.max_time = 20.0;
+  const auto r = rmpc::sim::Simulator(sc).run(c);
+  int solved = 0, fallback = 0;
+  for (const auto& s : r.samples) {
+    solved += s.solved;
+    fallback += s.fallback;
+    if (s.fallback) CHECK(s.u.isZero());  // no plan was ever accepted: the safe action is a stop
+  }
+  CHECK(solved > 0);
+  CHECK(fallback == solved);
+  CHECK(c.fallbacks() == fallback);
+  CHECK(r.summary.fallbacks == fallback);
 }
 
 TEST_CASE("a controller made for another problem is refused") {
