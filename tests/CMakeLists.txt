@@ -40,6 +40,7 @@ add_test(NAME generated_drift_test
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
           ssm_controller_test)
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
+  target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 

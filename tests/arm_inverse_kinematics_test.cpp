@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "control_fixtures.h"
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -18,11 +20,8 @@ using Joints = rmpc::model::Joints<double>;
 
 namespace {
 
-const rmpc::config::ArmConfig& default_arm() {
-  static const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(
-      std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "arms" / "default-arm.toml");
-  return arm;
-}
+using rmpc::testing::default_arm;
+using rmpc::testing::test_task;
 
 bool within_bounds(const rmpc::config::JointBounds& b, const Joints& x) {
   const auto a = b.as_array();

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "control_fixtures.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -26,22 +28,8 @@ using Joints = rmpc::model::Joints<double>;
 
 namespace {
 
-const rmpc::config::ArmConfig& default_arm() {
-  static const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(
-      std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "arms" / "default-arm.toml");
-  return arm;
-}
-
-PickAndPlaceTask test_task() {
-  PickAndPlaceTask t;
-  t.home = {3.5, 0.0, 1.5};
-  t.pick = {0.0, 3.6, 0.5};
-  t.place = {2.5, -2.5, 0.5};
-  t.approach_height = 1.0;
-  t.dwell = 0.5;
-  t.cycles = 2;
-  return t;
-}
+using rmpc::testing::default_arm;
+using rmpc::testing::test_task;
 
 RobustInvariantSetParameters with_height(double h) {
   RobustInvariantSetParameters p;

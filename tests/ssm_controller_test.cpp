@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "control_fixtures.h"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -23,6 +25,9 @@
 // Every allocation of the program is counted, for the check that step() makes none. All the
 // unaligned forms are replaced, so that each allocation is freed by its own kind (ASan checks).
 namespace {
+
+using rmpc::testing::default_arm;
+using rmpc::testing::test_task;
 std::atomic<long> g_allocations{0};
 void* counted_alloc(std::size_t n) noexcept {
   ++g_allocations;
@@ -73,12 +78,6 @@ using rmpc::control::SsmParameters;
 using Joints = rmpc::model::Joints<double>;
 
 namespace {
-
-const rmpc::config::ArmConfig& default_arm() {
-  static const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(
-      std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "arms" / "default-arm.toml");
-  return arm;
-}
 
 PickAndPlaceTask test_task(int cycles = 2) {
   PickAndPlaceTask t;
