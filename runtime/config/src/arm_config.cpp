@@ -101,21 +101,7 @@ ArmConfig parse_arm_config(std::string_view toml_text, std::string_view source_n
 }
 
 ArmConfig load_arm_config(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(name, 0, "", "cannot read: is a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError(name, 0, "",
-                      "cannot open: " + (err != 0 ? std::generic_category().message(err)
-                                                  : std::string("unknown error")));
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw ConfigError(name, 0, "", "cannot read the file");
-  return parse_arm_config(text, name);
+  return parse_arm_config(toml_reader::read_file(path), path.string());
 }
 
 }  // namespace rmpc::config

@@ -247,21 +247,7 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source_name
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(name, 0, "", "cannot read: is a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError(name, 0, "",
-                      "cannot open: " + (err != 0 ? std::generic_category().message(err)
-                                                  : std::string("unknown error")));
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw ConfigError(name, 0, "", "cannot read the file");
-  return parse_scenario(text, name, path.parent_path());
+  return parse_scenario(config::toml_reader::read_file(path), path.string(), path.parent_path());
 }
 
 }  // namespace rmpc::sim

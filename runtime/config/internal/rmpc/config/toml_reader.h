@@ -5,13 +5,17 @@
 #pragma once
 
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -266,5 +270,25 @@ class Reader {
  private:
   std::string file_;
 };
+
+// The whole text of a configuration file; ConfigError (naming the file) when it is a directory,
+// cannot be opened or cannot be read.
+inline std::string read_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(name, 0, "", "cannot read: is a directory");
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(name, 0, "",
+                      "cannot open: " + (err != 0 ? std::generic_category().message(err)
+                                                  : std::string("unknown error")));
+  }
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw ConfigError(name, 0, "", "cannot read the file");
+  return text;
+}
 
 }  // namespace rmpc::config::toml_reader
