@@ -11,6 +11,7 @@ rmpc_add_test(differentiation_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(function_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(arm_config_test LIBS rmpc::config)
 target_compile_definitions(arm_config_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(arm_config_test PRIVATE support)  # replace_line.h
 
 # The generated C is compiled during the test by the system C compilers; one that is not found
 # is skipped with a warning.
@@ -47,6 +48,7 @@ endforeach()
 # The simulator: scenario files, whole-arm clearance, the sensor model, the closed loop.
 foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test)
   rmpc_add_test(${t} LIBS rmpc::sim rmpc::control rmpc::config)
+  target_include_directories(${t} PRIVATE support)  # replace_line.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 

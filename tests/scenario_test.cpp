@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "replace_line.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -89,17 +91,7 @@ end = 20.0
 
 // kValid with line `line` (1-based) replaced by `text` (which may hold several lines, or none).
 std::string with_line(int line, std::string_view text) {
-  std::string out;
-  std::istringstream in{std::string(kValid)};
-  std::string l;
-  for (int i = 1; std::getline(in, l); ++i) {
-    if (i != line) {
-      out += l + "\n";
-    } else if (!text.empty()) {
-      out += std::string(text) + "\n";
-    }
-  }
-  return out;
+  return rmpc::testing::replace_line(kValid, line, text);
 }
 
 Scenario parse(const std::string& text) {
