@@ -1,4 +1,5 @@
-# rmpc: the closed loop's command line (simulate, compare).
-add_executable(rmpc rmpc.cpp)
+# rmpc: the closed loop's command line, one file per subcommand (see cli_command.h).
+add_executable(rmpc rmpc.cpp cli_command.cpp run_scenario.cpp simulate_command.cpp
+                    compare_command.cpp)
 target_link_libraries(rmpc PRIVATE rmpc::sim rmpc::control rmpc::builder rmpc::solver fmt::fmt
                                    rmpc::compile_options)

@@ -1,0 +1,49 @@
+// CliCommand: one subcommand of the `rmpc` program. Each command lives in its own translation
+// unit (<name>_command.cpp) and is listed once in rmpc.cpp's table.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rmpc::cli {
+
+// A bad command line: rmpc prints the message and the usage, and exits with 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A command's arguments after its name, e.g. {"--scenario", "paper.toml"}.
+using Arguments = std::vector<std::string_view>;
+
+struct CliCommand {
+  std::string_view name;
+  std::string_view usage;  // its lines of the program's usage text
+  // Returns the exit code (0 done, 1 failed); throws UsageError on a bad command line and any
+  // std::exception on failure (printed as "rmpc: <what>", exit code 1).
+  int (*run)(const Arguments& args);
+};
+
+// Walks a command's flags: "--flag value" pairs and bare "--switch"es.
+//   FlagReader r("simulate", args);
+//   while (r.next()) if (r.flag() == "--csv") csv = r.value(); else r.unknown();
+class FlagReader {
+ public:
+  FlagReader(std::string_view command, const Arguments& args) : command_(command), args_(args) {}
+
+  bool next() { return ++i_ < args_.size(); }
+  std::string_view flag() const { return args_[i_]; }
+  std::string value();                // the argument after the flag, which it consumes
+  double number();                    // value() as a finite number
+  long integer();                     // value() as an integer
+  [[noreturn]] void unknown() const;  // "unknown argument '--x' for simulate"
+
+ private:
+  std::string_view command_;
+  const Arguments& args_;
+  std::size_t i_ = static_cast<std::size_t>(-1);
+};
+
+}  // namespace rmpc::cli

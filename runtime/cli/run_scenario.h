@@ -1,0 +1,16 @@
+// run_scenario: one closed-loop run of a scenario with a named controller ("rmpc" or "ssm"), as
+// the commands share it. The RMPC's solver package is generated for the scenario's arm, compiled
+// and cached on first use (rmpc::builder).
+#pragma once
+
+#include <string_view>
+
+#include "rmpc/sim/run_result.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::cli {
+
+// Throws std::invalid_argument for an unknown controller name.
+sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& scenario);
+
+}  // namespace rmpc::cli

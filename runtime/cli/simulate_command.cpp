@@ -1,0 +1,52 @@
+// rmpc simulate: one scenario, one controller.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cli_command.h"
+#include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/summary_table.h"
+#include "run_scenario.h"
+
+namespace rmpc::cli {
+namespace {
+
+int simulate(const Arguments& args) {
+  std::filesystem::path scenario, csv;
+  std::string controller;
+  FlagReader r("simulate", args);
+  while (r.next()) {
+    if (r.flag() == "--scenario")
+      scenario = r.value();
+    else if (r.flag() == "--controller")
+      controller = r.value();
+    else if (r.flag() == "--csv")
+      csv = r.value();
+    else
+      r.unknown();
+  }
+  if (scenario.empty()) throw UsageError("--scenario is required");
+  if (controller != "rmpc" && controller != "ssm")
+    throw UsageError("--controller must be rmpc or ssm");
+
+  const sim::Scenario sc = sim::load_scenario(scenario);
+  const sim::RunResult run = run_scenario(controller, sc);
+  sim::print_summary(stdout, run.summary, run.controller);
+  if (!csv.empty()) {
+    sim::write_run_csv(csv, run);
+    fmt::print("time series written to {}\n", csv.string());
+  }
+  return 0;
+}
+
+}  // namespace
+
+extern const CliCommand kSimulateCommand{
+    "simulate",
+    "  rmpc simulate --scenario FILE --controller rmpc|ssm [--csv FILE]\n"
+    "      runs one scenario with one controller, prints its summary and writes the time series\n",
+    simulate};
+
+}  // namespace rmpc::cli
