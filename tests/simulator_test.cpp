@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rmpc/config/arm_config.h"
+#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_summary.h"
@@ -256,7 +257,7 @@ TEST_CASE("P4's jerk and vertical reversals") {
   CHECK(rmpc::sim::vertical_reversals(flat, dt, 0.005) == 48);
 }
 
-TEST_CASE("the CSV has a header and one row per sample") {
+TEST_CASE("the CSV has a first line, a header and one row per sample") {
   Scenario s = bare(1.0);
   s.objects.push_back(walker(0, {6.0, 2.0}, {-1.0, 0.0}, 1.0, 0.3, 3.0));
   s.objects.push_back(walker(1, {4.0, -2.0}, {0.0, 1.0}, 1.0, 0.3, 2.0));
@@ -269,21 +270,78 @@ TEST_CASE("the CSV has a header and one row per sample") {
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
-  std::filesystem::remove(path);
-  REQUIRE(lines.size() == r.samples.size() + 1);
+  REQUIRE(lines.size() == r.samples.size() + 2);
   CHECK(lines[0] ==
+        "# rmpc run: controller=constant; scenario=test; arm=default-arm; "
+        "arm_fingerprint=" +
+            rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1");
+  CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"
         "obj1_present");
-  CHECK(lines[0] == rmpc::sim::run_csv_header(2));
+  CHECK(lines[1] == rmpc::sim::run_csv_header(2));
   const auto columns = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
-  for (const auto& l : lines) CHECK(columns(l) == 25);
-  CHECK(lines[1].rfind("0,-0.3,0.2,0.5,0,0.1,0,0,0.1,nominal,0,1,1,", 0) == 0);
+  for (std::size_t i = 1; i < lines.size(); ++i) CHECK(columns(lines[i]) == 25);
+  CHECK(lines[2].rfind("0,-0.3,0.2,0.5,0,0.1,0,0,0.1,nominal,0,1,1,", 0) == 0);
   const auto ends_with = [](const std::string& l, const std::string& end) {
     return l.size() >= end.size() && l.compare(l.size() - end.size(), end.size(), end) == 0;
   };
-  CHECK(ends_with(lines[1], ",6,2,3,1,4,-2.5,2,0"));  // object 1 not yet present
+  CHECK(ends_with(lines[2], ",6,2,3,1,4,-2.5,2,0"));  // object 1 not yet present
   CHECK(ends_with(lines.back(), ",1"));
+
+  SECTION("it reads back exactly") {
+    const RunResult back = rmpc::sim::read_run_csv(path);
+    CHECK(back.controller == "constant");
+    CHECK(back.scenario == "test");
+    CHECK(back.arm == "default-arm");
+    CHECK(back.arm_fingerprint == r.arm_fingerprint);
+    CHECK(back.dt == r.dt);
+    CHECK(back.link_radius == r.link_radius);
+    REQUIRE(back.samples.size() == r.samples.size());
+    REQUIRE(back.object_count == 2);
+    for (std::size_t k = 0; k < r.samples.size(); ++k) {
+      CHECK(back.samples[k].t == r.samples[k].t);
+      CHECK(back.samples[k].x == r.samples[k].x);
+      CHECK(back.samples[k].u == r.samples[k].u);
+      CHECK(back.samples[k].mode == r.samples[k].mode);
+      CHECK(back.samples[k].p4 == r.samples[k].p4);
+      CHECK(back.samples[k].clearance == r.samples[k].clearance);
+      for (std::size_t i = 0; i < 2; ++i) {
+        CHECK(back.object(k, i).position == r.object(k, i).position);
+        CHECK(back.object(k, i).present == r.object(k, i).present);
+      }
+    }
+  }
+  SECTION("bad files are named with their line") {
+    const auto bad = std::filesystem::temp_directory_path() / "rmpc_simulator_test_bad.csv";
+    const auto write = [&](const std::vector<std::string>& ls) {
+      std::ofstream o(bad);
+      for (const auto& l : ls) o << l << "\n";
+    };
+    write({lines[1], lines[2]});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad),
+                      Catch::Contains("rmpc_simulator_test_bad.csv:1: the first line must"));
+    write({lines[0]});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("truncated: no header"));
+    write({lines[0], lines[1]});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("no samples"));
+    write({lines[0], lines[1], lines[2].substr(0, 20)});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad),
+                      Catch::Contains(":3: ") && Catch::Contains("truncated?"));
+    std::string unknown_mode = lines[2];
+    unknown_mode.replace(unknown_mode.find("nominal"), 7, "dancing");
+    write({lines[0], lines[1], unknown_mode});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("unknown mode 'dancing'"));
+    std::string renamed = lines[1];
+    renamed.replace(renamed.find("p4z"), 3, "p4w");
+    write({lines[0], renamed, lines[2]});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("column 16 is 'p4w'"));
+    write({"# rmpc run: controller=x; scenario=y", lines[1], lines[2]});
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("the first line has no arm"));
+    std::filesystem::remove(bad);
+    CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("cannot open"));
+  }
+  std::filesystem::remove(path);
 
   CHECK_THROWS_WITH(rmpc::sim::write_run_csv(kSource / "no" / "such" / "dir.csv", r),
                     Catch::Contains("cannot open for writing"));

@@ -35,8 +35,11 @@ int compare(const Arguments& args) {
                a.summary.completion_time / b.summary.completion_time);
   if (!csv_dir.empty()) {
     std::filesystem::create_directories(csv_dir);
-    sim::write_run_csv(csv_dir / "rmpc.csv", a);
-    sim::write_run_csv(csv_dir / "ssm.csv", b);
+    for (const sim::RunResult* run : {&a, &b}) {
+      const std::filesystem::path csv = csv_dir / (run->controller + ".csv");
+      sim::write_run_csv(csv, *run);
+      sim::write_plan_csv(sim::plan_csv_path(csv), *run);
+    }
     fmt::print("time series written to {}\n", csv_dir.string());
   }
   return 0;

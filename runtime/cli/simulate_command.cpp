@@ -36,7 +36,9 @@ int simulate(const Arguments& args) {
   sim::print_summary(stdout, run.summary, run.controller);
   if (!csv.empty()) {
     sim::write_run_csv(csv, run);
-    fmt::print("time series written to {}\n", csv.string());
+    sim::write_plan_csv(sim::plan_csv_path(csv), run);
+    fmt::print("time series written to {} (plans: {})\n", csv.string(),
+               sim::plan_csv_path(csv).string());
   }
   return 0;
 }

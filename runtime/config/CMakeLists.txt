@@ -2,6 +2,7 @@
 # public headers speak only of ArmConfig, the model and the standard library.
 add_library(rmpc_config
   src/arm_config.cpp
+  src/arm_fingerprint.cpp
   src/config_error.cpp)
 add_library(rmpc::config ALIAS rmpc_config)
 target_include_directories(rmpc_config

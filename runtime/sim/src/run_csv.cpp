@@ -1,13 +1,107 @@
 #include "rmpc/sim/run_csv.h"
 
-#include <cerrno>
-#include <cstring>
-#include <memory>
-#include <stdexcept>
-
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
 namespace rmpc::sim {
+namespace {
+
+constexpr std::string_view kMetaPrefix = "# rmpc run: ";
+constexpr std::size_t kFixedColumns = 17;  // t .. clearance
+constexpr std::size_t kObjectColumns = 4;
+
+std::string sanitized(std::string_view name) {
+  std::string s(name);
+  for (char& c : s)
+    if (c == ';' || c == '\n' || c == '\r') c = '_';
+  return s;
+}
+
+using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+File open_for_writing(const std::filesystem::path& path) {
+  errno = 0;
+  File f(std::fopen(path.c_str(), "wb"), &std::fclose);
+  if (!f)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open for writing: {}", path.string(), std::strerror(errno)));
+  return f;
+}
+
+void close_written(File f, const std::filesystem::path& path) {
+  const bool failed = std::ferror(f.get()) != 0;
+  if (std::fclose(f.release()) != 0 || failed)
+    throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
+}
+
+std::vector<std::string_view> split(std::string_view line, char sep) {
+  std::vector<std::string_view> fields;
+  for (std::size_t begin = 0;;) {
+    const std::size_t end = line.find(sep, begin);
+    fields.push_back(line.substr(begin, end == std::string_view::npos ? end : end - begin));
+    if (end == std::string_view::npos) return fields;
+    begin = end + 1;
+  }
+}
+
+std::optional<control::Mode> mode_from_name(std::string_view name) {
+  for (control::Mode m : {control::Mode::kNominal, control::Mode::kRmpc, control::Mode::kRejoin,
+                          control::Mode::kSlowed, control::Mode::kStopped})
+    if (name == control::mode_name(m)) return m;
+  return std::nullopt;
+}
+
+// Reads one file line by line; every error names the file and line.
+class LineReader {
+ public:
+  explicit LineReader(const std::filesystem::path& path) : path_(path), in_(path) {
+    if (!in_) fail_file(fmt::format("cannot open: {}", std::strerror(errno)));
+  }
+  bool next() {
+    if (!std::getline(in_, line_)) return false;
+    ++number_;
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    return true;
+  }
+  const std::string& line() const { return line_; }
+  [[noreturn]] void fail(std::string_view what) const {
+    throw std::runtime_error(fmt::format("{}:{}: {}", path_.string(), number_, what));
+  }
+  [[noreturn]] void fail_file(std::string_view what) const {
+    throw std::runtime_error(fmt::format("{}: {}", path_.string(), what));
+  }
+  double number(std::string_view text, std::string_view column) const {
+    if (text == "inf") return std::numeric_limits<double>::infinity();
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+      fail(fmt::format("column {}: '{}' is not a number", column, text));
+    return v;
+  }
+  bool flag(std::string_view text, std::string_view column) const {
+    if (text != "0" && text != "1")
+      fail(fmt::format("column {}: '{}' is not 0 or 1", column, text));
+    return text == "1";
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::ifstream in_;
+  std::string line_;
+  int number_ = 0;
+};
+
+}  // namespace
+
 std::string run_csv_header(std::size_t object_count) {
   std::string h =
       "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,iterations,"
@@ -18,6 +112,10 @@ std::string run_csv_header(std::size_t object_count) {
 }
 
 void write_run_csv(std::FILE* out, const RunResult& r) {
+  fmt::print(out,
+             "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}\n",
+             kMetaPrefix, sanitized(r.controller), sanitized(r.scenario), sanitized(r.arm),
+             r.arm_fingerprint, r.dt, r.link_radius);
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
   fmt::memory_buffer row;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
@@ -39,15 +137,100 @@ void write_run_csv(std::FILE* out, const RunResult& r) {
 }
 
 void write_run_csv(const std::filesystem::path& path, const RunResult& r) {
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f)
-    throw std::runtime_error(
-        fmt::format("{}: cannot open for writing: {}", path.string(), std::strerror(errno)));
+  File f = open_for_writing(path);
   write_run_csv(f.get(), r);
-  const bool failed = std::ferror(f.get()) != 0;
-  if (std::fclose(f.release()) != 0 || failed)
-    throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
+  close_written(std::move(f), path);
+}
+
+void write_plan_csv(const std::filesystem::path& path, const RunResult& r) {
+  File f = open_for_writing(path);
+  fmt::print(f.get(), "t,step,p4x,p4y,p4z\n");
+  for (const PlanRecord& plan : r.plans)
+    for (std::size_t j = 0; j < plan.p4.size(); ++j)
+      fmt::print(f.get(), "{},{},{},{},{}\n", r.samples.at(plan.sample).t, j + 1, plan.p4[j].x(),
+                 plan.p4[j].y(), plan.p4[j].z());
+  close_written(std::move(f), path);
+}
+
+std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv) {
+  std::filesystem::path p = run_csv;
+  return p.replace_extension(".plan.csv");
+}
+
+RunResult read_run_csv(const std::filesystem::path& path) {
+  LineReader in(path);
+  RunResult r;
+  if (!in.next()) in.fail_file("empty file, not a run of rmpc simulate");
+  if (in.line().rfind(kMetaPrefix, 0) != 0)
+    in.fail(fmt::format("the first line must start with '{}' (a run written by rmpc simulate)",
+                        kMetaPrefix));
+  std::vector<std::string_view> missing = {"controller",      "scenario", "arm",
+                                           "arm_fingerprint", "dt",       "link_radius"};
+  for (std::string_view field :
+       split(std::string_view(in.line()).substr(kMetaPrefix.size()), ';')) {
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    const std::size_t eq = field.find('=');
+    if (eq == std::string_view::npos) in.fail(fmt::format("'{}' is not key=value", field));
+    const std::string_view key = field.substr(0, eq), value = field.substr(eq + 1);
+    std::erase(missing, key);
+    if (key == "controller")
+      r.controller = value;
+    else if (key == "scenario")
+      r.scenario = value;
+    else if (key == "arm")
+      r.arm = value;
+    else if (key == "arm_fingerprint")
+      r.arm_fingerprint = value;
+    else if (key == "dt")
+      r.dt = in.number(value, key);
+    else if (key == "link_radius")
+      r.link_radius = in.number(value, key);
+  }
+  if (!missing.empty()) in.fail(fmt::format("the first line has no {}", missing.front()));
+
+  if (!in.next()) in.fail_file("truncated: no header line");
+  const std::vector<std::string_view> header = split(in.line(), ',');
+  if (header.size() < kFixedColumns || (header.size() - kFixedColumns) % kObjectColumns != 0)
+    in.fail(fmt::format("the header has {} columns, expected 17 + 4 per object", header.size()));
+  r.object_count = (header.size() - kFixedColumns) / kObjectColumns;
+  const std::string expected_header = run_csv_header(r.object_count);
+  const std::vector<std::string_view> expected = split(expected_header, ',');
+  for (std::size_t c = 0; c < expected.size(); ++c)
+    if (header[c] != expected[c])
+      in.fail(fmt::format("column {} is '{}', expected '{}'", c + 1, header[c], expected[c]));
+
+  while (in.next()) {
+    if (in.line().empty()) continue;
+    const std::vector<std::string_view> f = split(in.line(), ',');
+    if (f.size() != header.size())
+      in.fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(),
+                          header.size()));
+    const auto num = [&](std::size_t c) { return in.number(f[c], header[c]); };
+    Sample& s = r.samples.emplace_back();
+    s.t = num(0);
+    for (int j = 0; j < 4; ++j) {
+      s.x[j] = num(1 + static_cast<std::size_t>(j));
+      s.u[j] = num(5 + static_cast<std::size_t>(j));
+    }
+    const std::optional<control::Mode> mode = mode_from_name(f[9]);
+    if (!mode) in.fail(fmt::format("column mode: unknown mode '{}'", f[9]));
+    s.mode = *mode;
+    s.fallback = in.flag(f[10], header[10]);
+    s.solve_ms = num(11);
+    s.iterations = static_cast<int>(num(12));
+    s.solved = s.iterations > 0;
+    s.p4 = Eigen::Vector3d(num(13), num(14), num(15));
+    s.clearance = num(16);
+    for (std::size_t i = 0; i < r.object_count; ++i) {
+      const std::size_t c = kFixedColumns + kObjectColumns * i;
+      r.objects.push_back(ObjectState{Eigen::Vector2d(num(c), num(c + 1)), num(c + 2),
+                                      in.flag(f[c + 3], header[c + 3])});
+    }
+  }
+  if (r.samples.empty()) in.fail_file("truncated: no samples after the header");
+  r.t_final = r.samples.back().t + r.dt;
+  r.x_final = r.samples.back().x + r.dt * r.samples.back().u;
+  return r;
 }
 
 }  // namespace rmpc::sim

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/sensor_model.h"
 #include "summary_statistics.h"
@@ -66,6 +67,11 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
 
   RunResult r;
   r.controller = std::string(controller.name());
+  r.scenario = s.name;
+  r.arm = s.arm.name;
+  r.arm_fingerprint = config::arm_fingerprint(s.arm);
+  r.dt = dt;
+  r.link_radius = s.link_radius;
   r.object_count = n;
   r.samples.reserve(max_samples);
   r.objects.reserve(max_samples * n);
@@ -105,6 +111,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     sample.solve_ms = cmd.solve_ms;
     sample.iterations = cmd.iterations;
     sample.p4 = model::end_effector(s.arm.links, x);
+    if (!cmd.plan.empty()) r.plans.push_back(PlanRecord{k, {cmd.plan.begin(), cmd.plan.end()}});
     for (const Cylinder& c : s.objects)
       r.objects.push_back(ObjectState{c.position(t), c.height, c.present(t)});
 

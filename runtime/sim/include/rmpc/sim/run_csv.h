@@ -1,9 +1,15 @@
-// The time series of a RunResult as CSV: a header, then one row per sample,
+// The time series of a RunResult as CSV. The first line says what the run was made from,
+//   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
+//     dt=0.1; link_radius=0.1            (one line)
+// then a header, then one row per sample,
 //   t, alpha, beta, gamma, theta, u_alpha, u_beta, u_gamma, u_theta, mode, fallback, solve_ms,
 //   iterations, p4x, p4y, p4z, clearance, then obj<i>_x, obj<i>_y, obj<i>_h, obj<i>_present
 // for each object i of the scenario (i = its id). mode is its name (nominal, rmpc, rejoin,
 // slowed, stopped), fallback and obj<i>_present are 0 or 1, clearance is inf when no object is
 // present; numbers are written in the shortest form that reads back exactly.
+//
+// The RMPC's plans go to a second file (write_plan_csv): t, step, p4x, p4y, p4z, one row per
+// planned step (1..N) of every sample that had a plan.
 #pragma once
 
 #include <cstdio>
@@ -18,8 +24,18 @@ namespace rmpc::sim {
 std::string run_csv_header(std::size_t object_count);
 
 // Writes the CSV to an open stream, or to a file (created or replaced); throws
-// std::runtime_error naming the file when it cannot be written.
+// std::runtime_error naming the file when it cannot be written. Names in the first line have
+// ';' and line breaks replaced by '_'.
 void write_run_csv(std::FILE* out, const RunResult& r);
 void write_run_csv(const std::filesystem::path& path, const RunResult& r);
+void write_plan_csv(const std::filesystem::path& path, const RunResult& r);
+// Where the plans of a run written to `run_csv` go: run.csv -> run.plan.csv.
+std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
+
+// Reads a run back: the first line's fields, samples and objects (not the summary, collisions
+// or plans). Throws std::runtime_error naming the file, the line and the column on anything
+// else: a missing or truncated file, a missing first line or column, a value that is not a
+// number, an unknown mode.
+RunResult read_run_csv(const std::filesystem::path& path);
 
 }  // namespace rmpc::sim

@@ -44,13 +44,28 @@ struct CollisionEvent {
   double deepest = 0.0;  // the smallest clearance during the episode (m)
 };
 
+// The RMPC's plan at one sample: the planned end-effector path over the horizon (P4 at steps
+// 1..N after the sample).
+struct PlanRecord {
+  std::size_t sample = 0;  // index into RunResult::samples
+  std::vector<Eigen::Vector3d> p4;
+};
+
 struct RunResult {
-  std::string controller;        // Controller::name()
+  std::string controller;  // Controller::name()
+  // What the run was made from, written into its CSV so tools can check they are given the same
+  // scenario and arm (config::arm_fingerprint).
+  std::string scenario;
+  std::string arm;
+  std::string arm_fingerprint;
+  double dt = 0.0;               // (s)
+  double link_radius = 0.0;      // (m)
   std::size_t object_count = 0;  // the scenario's objects, in its order (index = id)
   std::vector<Sample> samples;
   std::vector<ObjectState> objects;  // samples.size() * object_count, sample-major
   std::vector<CollisionEvent> collisions;
-  double t_final = 0.0;  // (s) when the run ended
+  std::vector<PlanRecord> plans;  // the samples at which the controller reported a plan
+  double t_final = 0.0;           // (s) when the run ended
   model::Joints<double> x_final = model::Joints<double>::Zero();
   RunSummary summary;
 

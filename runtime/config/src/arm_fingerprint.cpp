@@ -1,0 +1,28 @@
+#include "rmpc/config/arm_fingerprint.h"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+
+namespace rmpc::config {
+
+std::string arm_fingerprint(const ArmConfig& a) {
+  fmt::memory_buffer text;
+  auto out = std::back_inserter(text);
+  fmt::format_to(out, "{}|{}|{}|{}", a.name, a.links.l1, a.links.l2, a.links.l3);
+  for (const JointBounds* b : {&a.joint_bounds, &a.rate_bounds})
+    for (const Interval& i : b->as_array()) fmt::format_to(out, "|{}|{}", i.lower, i.upper);
+  fmt::format_to(out, "|{}|{}|{}|{}|{}|{}|{}", a.r_arm, a.z_min, a.z_max, a.delta_v, a.delta_z,
+                 a.dt, a.horizon);
+  for (double w : a.weights) fmt::format_to(out, "|{}", w);
+  fmt::format_to(out, "|{}|{}", a.eps_max, a.w_theta);
+
+  std::uint64_t h = 14695981039346656037ULL;
+  for (char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+}  // namespace rmpc::config
