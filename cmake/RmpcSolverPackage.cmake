@@ -1,13 +1,13 @@
 # rmpc_add_solver_package(<target> CONFIG <arm.toml> [HORIZON <N>] [NAME <name>] [REAL double|float]
-#                         [LOOP])
+#                         [LOOP] [FORMULATION paper-rmpc|whole-arm-rmpc])
 #
 # Generates the C solver package of an arm at build time with rmpc-codegen and compiles it into
 # the static library <target>. Its header is <name>.h (NAME defaults to <target>) and its C symbols
 # start with <name>_, so RMPC_SOLVER_PACKAGE(<name>_) gives the runtime's function table. The
 # package is regenerated whenever the configuration or the generator changes. LOOP gives the
-# horizon-loop form (rmpc-codegen --loop).
+# horizon-loop form (rmpc-codegen --loop); FORMULATION the problem (default paper-rmpc).
 function(rmpc_add_solver_package target)
-  cmake_parse_arguments(ARG "LOOP" "CONFIG;HORIZON;NAME;REAL" "" ${ARGN})
+  cmake_parse_arguments(ARG "LOOP" "CONFIG;HORIZON;NAME;REAL;FORMULATION" "" ${ARGN})
   if(NOT ARG_CONFIG)
     message(FATAL_ERROR "rmpc_add_solver_package(${target}): CONFIG <arm.toml> is required")
   endif()
@@ -21,6 +21,9 @@ function(rmpc_add_solver_package target)
   endif()
   if(ARG_REAL)
     list(APPEND flags --real ${ARG_REAL})
+  endif()
+  if(ARG_FORMULATION)
+    list(APPEND flags --formulation ${ARG_FORMULATION})
   endif()
   if(ARG_LOOP)
     list(APPEND flags --loop)

@@ -65,7 +65,8 @@ add_test(NAME firmware_qemu_test COMMAND firmware_qemu_test)
 set_tests_properties(firmware_qemu_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The closed loop: Algorithm 1 with the checked-in package.
-rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::control rmpc::sim)
+rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::default_arm_whole_n20
+                                         rmpc::control rmpc::sim)
 target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.

@@ -65,6 +65,14 @@ TEST_CASE("a package compiled at run time solves exactly as the linked one") {
   CHECK(rmpc::solver::NlpSolver(other.library.package())
             .solve(rmpc::solver::reference_instance(3, {10, 0.2, 0.1, 4.97}))
             .success);
+  // The closed loop's problem is another package, with its own name and layout.
+  o.horizon = 0;
+  o.formulation = rmpc::nlp::Formulation::kWholeArmRmpc;
+  const auto whole = rmpc::builder::build_package(default_arm(), o);
+  CHECK(whole.hash != built.hash);
+  CHECK(whole.library.package().name() == "default_arm_whole_n20_");
+  CHECK(whole.library.package().n_p() == 3 * 20 + 5);
+  CHECK(whole.library.package().stage_g() == 16);
 }
 
 TEST_CASE("a missing or failing compiler is a clear error") {

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "default_arm_n20.h"
+#include "default_arm_whole_n20.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/sim/scenario.h"
@@ -28,7 +29,7 @@ rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc) {
   // budget's fallback is tested on its own below).
   settings.solve_budget_ms = 1e4;
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
-                                  RMPC_SOLVER_PACKAGE(default_arm_n20_), settings);
+                                  RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
   return rmpc::sim::Simulator(sc).run(c);
 }
 
@@ -101,7 +102,7 @@ TEST_CASE("a solve over its budget falls back to the previous plan, then to a st
   settings.link_radius = sc.link_radius;
   settings.solve_budget_ms = 1e-6;  // every solve is over budget
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
-                                  RMPC_SOLVER_PACKAGE(default_arm_n20_), settings);
+                                  RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
   sc.max_time = 20.0;
   const auto r = rmpc::sim::Simulator(sc).run(c);
   int solved = 0, fallback = 0;
@@ -118,10 +119,14 @@ TEST_CASE("a solve over its budget falls back to the previous plan, then to a st
 
 TEST_CASE("a controller made for another problem is refused") {
   const auto sc = paper();
+  CHECK_THROWS_WITH(
+      rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                    RMPC_SOLVER_PACKAGE(default_arm_n20_)),
+      Catch::Contains("not the whole-arm problem"));
   rmpc::control::RmpcSettings bad;
   bad.solve_budget_ms = 0.0;
   CHECK_THROWS_WITH(
       rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
-                                    RMPC_SOLVER_PACKAGE(default_arm_n20_), bad),
+                                    RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), bad),
       Catch::Contains("budget"));
 }

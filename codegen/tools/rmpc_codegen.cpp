@@ -1,6 +1,6 @@
 // rmpc-codegen: generates the C solver package of an arm's RMPC problem.
 //   rmpc-codegen --config FILE [--horizon N] --out DIR [--prefix NAME] [--real double|float]
-//                [--loop]
+//                [--loop] [--formulation paper-rmpc|whole-arm-rmpc]
 // Exit codes: 0 written, 1 bad configuration or write failure, 2 bad command line.
 #include <fmt/format.h>
 
@@ -16,6 +16,7 @@
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
+#include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/solver_package.h"
 
@@ -23,7 +24,7 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: rmpc-codegen --config FILE --out DIR [options]
 
-Generates the C solver package of the RMPC problem paper-rmpc for the arm described in FILE:
+Generates the C solver package of an RMPC problem for the arm described in FILE:
 objective, gradient, constraints, their sparse Jacobian, the lower triangle of the Lagrangian's
 Hessian, the initial guess, their sparsity, the dimensions, the bounds and the parameter layout,
 as DIR/<NAME>.c and DIR/<NAME>.h.
@@ -38,6 +39,10 @@ options:
   --loop             horizon-loop form: f, grad_f, g, jac_g and hess_l loop over the stages and
                      call functions of one stage, so that the code does not grow with N; same
                      functions, sparsity and results as the default straight-line form
+  --formulation F    paper-rmpc (default): the reference problem of the spec, or
+                     whole-arm-rmpc: the closed loop's problem, which keeps every link clear
+                     (a per-stage disk for P2 and P3, raised floors for P3 and P4); the
+                     default name gets "_whole" (default_arm_whole_n20); not with --loop
   --help             this text
 
 exit codes: 0 written, 1 bad configuration or output, 2 bad command line
@@ -50,6 +55,7 @@ struct Args {
   rmpc::codegen::CodeGenOptions::Real real = rmpc::codegen::CodeGenOptions::Real::kDouble;
   std::string real_name = "double";
   bool loop = false;
+  rmpc::nlp::Formulation formulation = rmpc::nlp::Formulation::kPaperRmpc;
 };
 
 struct UsageError : std::runtime_error {
@@ -87,12 +93,20 @@ Args parse(int argc, char** argv) {
         throw UsageError(fmt::format("--real '{}' must be double or float", a.real_name));
     } else if (flag == "--loop") {
       a.loop = true;
+    } else if (flag == "--formulation") {
+      try {
+        a.formulation = rmpc::nlp::parse_formulation(value());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(fmt::format("--formulation: {}", e.what()));
+      }
     } else {
       throw UsageError(fmt::format("unknown argument '{}'", flag));
     }
   }
   if (a.config.empty()) throw UsageError("--config is required");
   if (a.out.empty()) throw UsageError("--out is required");
+  if (a.loop && a.formulation != rmpc::nlp::Formulation::kPaperRmpc)
+    throw UsageError("--loop is only available for paper-rmpc");
   return a;
 }
 
@@ -125,20 +139,26 @@ int main(int argc, char** argv) {
   try {
     const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(args.config);
     const int n = args.horizon.value_or(arm.horizon);
-    const std::string name = args.name.empty() ? rmpc::nlp::package_name(arm.name, n) : args.name;
+    const std::string name =
+        args.name.empty() ? rmpc::nlp::package_name(args.formulation, arm.name, n) : args.name;
+    const std::string_view problem = rmpc::nlp::formulation_name(args.formulation);
     rmpc::codegen::CodeGenOptions cg;
     cg.prefix = name + "_";
     cg.real = args.real;
-    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}{}",
+    const bool paper = args.formulation == rmpc::nlp::Formulation::kPaperRmpc;
+    // The reference problem's note stays as it was, so generated/ does not change.
+    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}{}{}",
                            args.config.filename().string(), n, name, args.real_name,
-                           args.loop ? " --loop" : ""),
-               fmt::format("Problem paper-rmpc for arm '{}' (config FNV-1a {:016x}).", arm.name,
+                           args.loop ? " --loop" : "",
+                           paper ? "" : fmt::format(" --formulation {}", problem)),
+               fmt::format("Problem {} for arm '{}' (config FNV-1a {:016x}).", problem, arm.name,
                            file_hash(args.config))};
     const auto options = rmpc::nlp::paper_rmpc_options(arm, n);
     const auto package =
-        args.loop ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
-                                                   rmpc::nlp::paper_rmpc_stage(options), name, cg)
-                  : rmpc::nlp::solver_package(rmpc::nlp::paper_rmpc(options), name, cg);
+        args.loop
+            ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
+                                             rmpc::nlp::paper_rmpc_stage(options), name, cg)
+            : rmpc::nlp::solver_package(rmpc::nlp::make_nlp(args.formulation, arm, n), name, cg);
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
     return 0;

@@ -4,5 +4,6 @@ add_library(rmpc_builder src/package_builder.cpp)
 add_library(rmpc::builder ALIAS rmpc_builder)
 target_include_directories(rmpc_builder
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(rmpc_builder PUBLIC rmpc::solver rmpc::config PRIVATE rmpc::nlp fmt::fmt
-                                                                            rmpc::compile_options)
+# rmpc::nlp is public for nlp::Formulation in the options.
+target_link_libraries(rmpc_builder PUBLIC rmpc::solver rmpc::config rmpc::nlp
+                                   PRIVATE fmt::fmt rmpc::compile_options)

@@ -23,7 +23,9 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   if (controller != "rmpc")
     throw std::invalid_argument(fmt::format("unknown controller '{}'", controller));
   // The package outlives the controller that calls into it.
-  const builder::BuiltPackage package = builder::build_package(sc.arm);
+  builder::PackageBuildOptions build;
+  build.formulation = nlp::Formulation::kWholeArmRmpc;
+  const builder::BuiltPackage package = builder::build_package(sc.arm, build);
   control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
   control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(), settings);

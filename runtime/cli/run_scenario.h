@@ -1,6 +1,6 @@
 // run_scenario: one closed-loop run of a scenario with a named controller ("rmpc" or "ssm"), as
-// the commands share it. The RMPC's solver package is generated for the scenario's arm, compiled
-// and cached on first use (rmpc::builder).
+// the commands share it. The RMPC's solver package (whole-arm-rmpc) is generated for the
+// scenario's arm, compiled and cached on first use (rmpc::builder).
 #pragma once
 
 #include <string_view>

@@ -5,9 +5,7 @@
 namespace rmpc::nlp {
 
 void Nlp::check() const {
-  auto fail = [&](const std::string& why) {
-    throw std::logic_error("Nlp '" + name + "': " + why);
-  };
+  auto fail = [&](const std::string& why) { throw std::logic_error("Nlp '" + name + "': " + why); };
   if (lbw.size() != w.size() || ubw.size() != w.size()) fail("variable bounds do not match w");
   if (lbg.size() != g.size() || ubg.size() != g.size()) fail("constraint bounds do not match g");
   if (w0.size() != w.size()) fail("initial guess does not match w");

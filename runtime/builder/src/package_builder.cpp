@@ -14,7 +14,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/solver_package.h"
 
 extern char** environ;
@@ -79,13 +78,13 @@ std::string read_file(const std::filesystem::path& p) {
 
 BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptions& options) {
   const int horizon = options.horizon > 0 ? options.horizon : arm.horizon;
-  const std::string name = nlp::package_name(arm.name, horizon);
+  const std::string name = nlp::package_name(options.formulation, arm.name, horizon);
   codegen::CodeGenOptions cg;
   cg.prefix = name + "_";
-  cg.note = {fmt::format("Built at run time by rmpc::builder for arm '{}', horizon {}.", arm.name,
-                         horizon)};
+  cg.note = {fmt::format("Built at run time by rmpc::builder: {} for arm '{}', horizon {}.",
+                         nlp::formulation_name(options.formulation), arm.name, horizon)};
   const auto package =
-      nlp::solver_package(nlp::paper_rmpc(nlp::paper_rmpc_options(arm, horizon)), name, cg);
+      nlp::solver_package(nlp::make_nlp(options.formulation, arm, horizon), name, cg);
   const std::string header = package.header(), source = package.source();
   const std::uint64_t hash = fnv1a(header, source);
 

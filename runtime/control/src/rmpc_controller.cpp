@@ -22,6 +22,37 @@ double segment_distance(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
   return (a + t * ab - q).norm();
 }
 
+// The largest of cos (or sin) over an interval of angles.
+double max_cos(const model::Interval& i) {
+  if (i.lower <= 0.0 && 0.0 <= i.upper) return 1.0;
+  return std::max(std::cos(i.lower), std::cos(i.upper));
+}
+double max_sin(const model::Interval& i) {
+  constexpr double kHalfPi = 1.5707963267948966;
+  if (i.lower <= kHalfPi && kHalfPi <= i.upper) return 1.0;
+  return std::max(std::sin(i.lower), std::sin(i.upper));
+}
+
+// The smallest radius about the base that holds the whole arm (P2, P3 and P4, so every link) for
+// some joint angles within the bounds, on a grid fine enough for a safety margin's accuracy.
+double smallest_retract_radius(const config::ArmConfig& arm) {
+  constexpr int kGrid = 48;
+  const auto& b = arm.joint_bounds;
+  const auto at = [](const model::Interval& i, int j) {
+    return i.lower + (i.upper - i.lower) * j / (kGrid - 1);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < kGrid; ++a)
+    for (int be = 0; be < kGrid; ++be)
+      for (int g = 0; g < kGrid; ++g) {
+        const double r2 = -arm.links.l1 * std::sin(at(b.alpha, a));
+        const double r3 = r2 + arm.links.l2 * std::cos(at(b.beta, be));
+        const double r4 = r3 + arm.links.l3 * std::sin(at(b.gamma, g));
+        best = std::min(best, std::max({std::abs(r2), std::abs(r3), std::abs(r4)}));
+      }
+  return best;
+}
+
 // Phases in which the task only moves the arm from one place to another: the RMPC may carry
 // them on (by tracking theta); descending, picking and placing wait for the way to clear.
 bool transit(Phase p) {
@@ -38,15 +69,20 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       settings_(settings),
       horizon_(solver_.package().horizon()) {
   const auto& pkg = solver_.package();
-  if (pkg.n_p() != horizon_ + 6 || pkg.stage_w() != 12)
+  if (pkg.n_p() != 3 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 16)
     throw std::invalid_argument("RmpcController: package '" + pkg.name() +
-                                "' is not the reference problem paper-rmpc");
+                                "' is not the whole-arm problem whole-arm-rmpc");
   if (settings_.solve_budget_ms <= 0 || settings_.clear_samples < 1)
     throw std::invalid_argument(
         "RmpcController: the solve budget and clear samples must be positive");
   // The budget also bounds Ipopt itself, so an overrun ends in time.
   solver_.set_options(solver::IpoptOptions().set("max_cpu_time", 1e-3 * settings_.solve_budget_ms));
+  lift_limit_ = arm_.links.l1 * max_cos(arm_.joint_bounds.alpha) +
+                arm_.links.l2 * max_sin(arm_.joint_bounds.beta);
+  retract_radius_ = smallest_retract_radius(arm_);
   z_req_.assign(static_cast<std::size_t>(horizon_), arm_.z_min);
+  r_in_.assign(static_cast<std::size_t>(horizon_), arm_.reach_tightened());
+  r_out_ = r_in_;
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
@@ -57,40 +93,64 @@ int RmpcController::cycles_done() const {
   return done_ ? cycles : std::min(trajectory_.cycles_completed(s_), cycles - 1);
 }
 
-Joints RmpcController::clamp(Joints u) const {
+Joints RmpcController::clamp(Joints u, const Joints& x) const {
+  // Within the rate bounds, and such that the next state stays within the joint bounds (Ipopt's
+  // solutions may overstep a bound by its bound relaxation, about 1e-8).
   const auto lo = arm_.rate_bounds.lower(), hi = arm_.rate_bounds.upper();
-  for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
+  const auto x_lo = arm_.joint_bounds.lower(), x_hi = arm_.joint_bounds.upper();
+  for (int i = 0; i < 4; ++i) {
+    const double u_lo = std::max(lo[i], std::min(0.0, (x_lo[i] - x[i]) / arm_.dt));
+    const double u_hi = std::min(hi[i], std::max(0.0, (x_hi[i] - x[i]) / arm_.dt));
+    u[i] = std::clamp(u[i], u_lo, u_hi);
+  }
   return u;
 }
 
-RmpcController::Threat RmpcController::assess(const Measurement& m, bool use_plan) {
+RmpcController::Threat RmpcController::assess(const Measurement& m) {
   Threat t;
+  const double r_eff = arm_.reach_tightened();
   std::fill(z_req_.begin(), z_req_.end(), arm_.z_min);
+  std::fill(r_in_.begin(), r_in_.end(), r_eff);
+  std::fill(r_out_.begin(), r_out_.end(), r_eff);
   const double dt = arm_.dt;
   const Eigen::Vector2d p4_now = model::end_effector<double>(arm_.links, m.x).head<2>();
   d_min_ = std::numeric_limits<double>::infinity();
   for (const ObjectMeasurement& o : m.objects) {
+    const double z_over = o.height + arm_.delta_z + settings_.height_margin;
+    const bool can_fly = z_over <= lift_limit_ - settings_.lift_reserve;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = o.position + o.velocity * ahead;
       d_min_ = std::min(d_min_, (p - p4_now).norm());
       // The object's reach over this prediction: its radius, the arm's, a margin and delta_r
-      // for every sample of velocity error (W' of eq. 22).
+      // for every sample of velocity error (W' of eq. 22); its inner edge seen from the base.
       const double grow =
           o.radius + settings_.link_radius + settings_.margin + arm_.delta_v * ahead;
+      const double inner = p.norm() - grow;
+      if (inner < retract_radius_ && i * dt <= settings_.stop_horizon) t.stop = true;
+
+      // Algorithm 1's test: does it touch the nominal plan's links?
+      const auto nominal = model::arm_points<double>(arm_.links, trajectory_.x(s_ + i * dt));
+      const Eigen::Vector2d p2 = nominal.p2.head<2>(), p3 = nominal.p3.head<2>(),
+                            p4 = nominal.p4.head<2>();
+      const double d_arm = std::min({segment_distance(p, Eigen::Vector2d::Zero(), p2),
+                                     segment_distance(p, p2, p3), segment_distance(p, p3, p4)});
+      if (d_arm < grow) t.any = true;
+
+      // X_r at this stage: does it stand in the arm's vertical plane (either side of the base,
+      // within reach) where the arm will be?
       const std::size_t k = static_cast<std::size_t>(i - 1);
-      const Joints& x = use_plan ? plan_x_[std::min(k + static_cast<std::size_t>(plan_age_),
-                                                    static_cast<std::size_t>(horizon_ - 1))]
-                                 : trajectory_.x(s_ + i * dt);
-      const auto pts = model::arm_points<double>(arm_.links, x);
-      const Eigen::Vector2d p2 = pts.p2.head<2>(), p3 = pts.p3.head<2>(), p4 = pts.p4.head<2>();
-      const double d_l1 = segment_distance(p, Eigen::Vector2d::Zero(), p2);
-      const double d_upper = std::min(segment_distance(p, p2, p3), segment_distance(p, p3, p4));
-      if (d_l1 < grow && i * dt <= settings_.stop_horizon) t.stop = true;
-      if (std::min(d_l1, d_upper) < grow) {
-        z_req_[k] = std::max(z_req_[k], o.height + arm_.delta_z + settings_.height_margin);
-        t.any = true;
-      }
+      const double theta = have_plan_ ? plan_x_[std::min(k + static_cast<std::size_t>(plan_age_),
+                                                         static_cast<std::size_t>(horizon_ - 1))][3]
+                                      : trajectory_.x(s_ + i * dt)[3];
+      const Eigen::Vector2d reach = arm_.r_arm * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+      if (inner >= r_eff || segment_distance(p, -reach, reach) >= grow) continue;
+      const double edge = std::max(inner, retract_radius_);
+      r_in_[k] = std::min(r_in_[k], edge);
+      if (can_fly)
+        z_req_[k] = std::max(z_req_[k], z_over);
+      else
+        r_out_[k] = std::min(r_out_[k], edge);
     }
   }
   return t;
@@ -98,7 +158,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m, bool use_pla
 
 Command RmpcController::nominal_command(const Joints& x, double factor) {
   Command cmd;
-  cmd.u = clamp(factor * trajectory_.u(s_) + settings_.tracking_gain * (trajectory_.x(s_) - x));
+  cmd.u = clamp(factor * trajectory_.u(s_) + settings_.tracking_gain * (trajectory_.x(s_) - x), x);
   s_ = std::min(s_ + factor * arm_.dt, trajectory_.duration());
   return cmd;
 }
@@ -109,8 +169,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   const int n = horizon_;
   for (int i = 0; i < 4; ++i) params_[static_cast<std::size_t>(i)] = m.x[i];
   params_[4] = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the plan's base rotation ahead
-  std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
-  params_[static_cast<std::size_t>(5 + n)] = arm_.reach_tightened();
+  auto next = std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
+  next = std::copy(r_in_.begin(), r_in_.end(), next);
+  std::copy(r_out_.begin(), r_out_.end(), next);
   const solver::SolveSummary s =
       have_plan_ ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
                  : solver_.solve(params_);
@@ -128,7 +189,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     }
     have_plan_ = true;
     plan_age_ = 0;
-    cmd.u = clamp(plan_u_[0]);
+    cmd.u = clamp(plan_u_[0], m.x);
     cmd.plan.reserve(static_cast<std::size_t>(n));
     for (const Joints& x : plan_x_) cmd.plan.push_back(model::end_effector<double>(arm_.links, x));
   } else {
@@ -137,7 +198,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     ++fallbacks_;
     if (have_plan_ && plan_age_ + 1 < n) {
       ++plan_age_;
-      cmd.u = clamp(plan_u_[static_cast<std::size_t>(plan_age_)]);
+      cmd.u = clamp(plan_u_[static_cast<std::size_t>(plan_age_)], m.x);
     } else {
       cmd.u = Joints::Zero();
       have_plan_ = false;
@@ -154,8 +215,7 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
-  const bool planning = state_ == State::kRmpc && have_plan_;
-  const Threat threat = assess(m, planning);
+  const Threat threat = assess(m);
   if (threat.stop) {
     state_ = State::kStopped;
     have_plan_ = false;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rmpc/config/arm_config.h"
+#include "rmpc/nlp/formulation.h"
 #include "rmpc/solver/package_library.h"
 
 namespace rmpc::builder {
@@ -21,6 +22,7 @@ struct PackageBuildOptions {
   // The C compiler. Empty: $CC, else cc.
   std::string compiler;
   int horizon = 0;  // 0: the arm's controller.horizon
+  nlp::Formulation formulation = nlp::Formulation::kPaperRmpc;
 };
 
 struct BuiltPackage {

@@ -1,20 +1,24 @@
-// RmpcController: Algorithm 1 of the paper. The arm follows the phase-based nominal trajectory
-// while nothing threatens it. Each sample every measured object is predicted over the horizon,
-// p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay), with its radius
-// grown by the arm's capsule radius, a margin and delta_v (age + i dt), the reach the velocity
-// error allows (W'). Where a predicted object touches the arm's footprint at stage i (the arm's
-// links projected on the floor, along the nominal plan or the previous RMPC plan), a collision
-// is imminent: the controller switches to the RMPC of the reference problem, with X tightened
-// into X_r(k) stage by stage — the floor at stage k rises to the object's measured height plus
-// delta_z (and a height margin) where it will be under the arm, the reach shrinks by delta_r —
-// solves it warm-started and applies the first input. The paper's cost has no progress term; the
-// reference problem's theta tracking keeps the task moving: theta_ref is the nominal plan's base
-// rotation one horizon ahead. When the way has been clear for a while the arm rejoins the nominal
-// trajectory at its nearest point ahead, converging to it rather than jumping.
+// RmpcController: Algorithm 1 of the paper, for the whole arm. The arm follows the phase-based
+// nominal trajectory while nothing threatens it. Each sample every measured object is predicted
+// over the horizon, p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay),
+// its radius grown by the arm's capsule radius, a margin and delta_v (age + i dt), the reach the
+// velocity error allows (W'). Where a predicted object touches the footprint of the nominal
+// plan's links (their projection on the floor) within the horizon, a collision is imminent:
+// the controller switches to the RMPC whole-arm-rmpc (nlp/whole_arm_rmpc.h), with X tightened
+// into X_r(k) stage by stage for every object in the arm's vertical plane at that stage:
+//  - flying over, when the arm can lift link L3 above the object's measured height plus delta_z
+//    and a height margin: the floor of P3 and P4 rises to it, and P2 and P3 stay inside the
+//    object's inner edge (its grown distance from the base), so L1 and L2 pass beside it;
+//  - retracting, when it cannot: the whole arm stays inside the object's inner edge;
+// the reach also shrinks by delta_r. It solves warm-started and applies the first input. The
+// paper's cost has no progress term; the reference problem's theta tracking keeps the task
+// moving: theta_ref is the nominal plan's base rotation one horizon ahead. When the nominal plan
+// has been clear for a while the arm rejoins it at its nearest point ahead, converging to it
+// rather than jumping.
 //
 // A solve that fails or runs over its budget falls back to the previous plan's next input, else
-// to a stop, and is counted. An object predicted onto link L1 (the base link, which cannot be
-// lifted) soon triggers a protective stop.
+// to a stop, and is counted. An object whose inner edge comes soon within the smallest radius the
+// arm can retract into (one walking into the base) makes a protective stop.
 #pragma once
 
 #include <string_view>
@@ -31,6 +35,7 @@ struct RmpcSettings {
   double link_radius = 0.1;        // the arm's capsule radius (m)
   double margin = 0.3;             // added to every object's radius for the footprint test (m)
   double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
+  double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
   double solve_budget_ms = 80.0;   // a solve taking longer is not used (< dt)
   int clear_samples = 5;           // samples without threat before rejoining
   double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
@@ -42,8 +47,8 @@ struct RmpcSettings {
 
 class RmpcController final : public Controller {
  public:
-  // package: the reference problem's solver package for this arm (linked, or built at run time
-  // with rmpc::builder). Throws std::invalid_argument if its horizon or sizes do not fit.
+  // package: the whole-arm-rmpc solver package for this arm (linked, or built at run time with
+  // rmpc::builder). Throws std::invalid_argument if its horizon or sizes do not fit.
   RmpcController(const config::ArmConfig& arm, NominalTrajectory trajectory,
                  solver::SolverPackage package, const RmpcSettings& settings = {});
 
@@ -54,20 +59,25 @@ class RmpcController final : public Controller {
 
   double phase_time() const { return s_; }
   double d_min() const { return d_min_; }  // Algorithm 1's d_min at the last sample (m)
+  // The highest P3 can reach (m), and the smallest radius about the base the whole arm can
+  // retract into (m), from the joint bounds.
+  double lift_limit() const { return lift_limit_; }
+  double retract_radius() const { return retract_radius_; }
   int fallbacks() const { return fallbacks_; }
   const NominalTrajectory& trajectory() const { return trajectory_; }
 
  private:
   struct Threat {
-    bool any = false;
-    bool stop = false;
+    bool any = false;   // an object touches the nominal plan's footprint within the horizon
+    bool stop = false;  // no motion of the arm can avoid one soon
   };
-  // Fills z_req_ for the horizon from the predictions; the arm's footprint at stage i is taken
-  // from plan_x_ (RMPC) or the nominal trajectory.
-  Threat assess(const Measurement& m, bool use_plan);
+  // Fills the stage constraints z_req_, r_in_, r_out_ from the predictions; the arm's vertical
+  // plane at stage i is taken from the last RMPC plan while there is one, else from the nominal
+  // trajectory.
+  Threat assess(const Measurement& m);
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
-  model::Joints<double> clamp(model::Joints<double> u) const;
+  model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
   config::ArmConfig arm_;
   NominalTrajectory trajectory_;
@@ -78,7 +88,8 @@ class RmpcController final : public Controller {
   enum class State { kNominal, kRmpc, kRejoin, kStopped } state_ = State::kNominal;
   int clear_count_ = 0, fallbacks_ = 0;
   bool done_ = false, have_plan_ = false;
-  std::vector<double> z_req_, params_;
+  double lift_limit_ = 0.0, retract_radius_ = 0.0;
+  std::vector<double> z_req_, r_in_, r_out_, params_;
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   int plan_age_ = 0;                           // samples since the plan was made

@@ -1,0 +1,30 @@
+// The whole-arm RMPC (`whole-arm-rmpc`): the closed loop's richer formulation of eq. (27). The
+// paper constrains only the end effector P4; here every link is kept clear of the objects by two
+// per-stage constraints that are sufficient for the whole arm and cheap to solve:
+//  - a disk about the base: P2 and P3 (so links L1 and L2) within radius R_in_k, P4 within
+//    R_out_k. An object whose grown footprint lies outside radius R (as seen from the base) can
+//    then not touch L1 or L2, nor L3 when P4 is inside R too (the disk is convex);
+//  - a raised floor for P3 and P4 (so all of L3), z >= z_req_k with the paper's slack eps_k:
+//    with L1 and L2 inside the disk, L3 may then pass over an object lower than z_req_k.
+// The controller sets, per stage and object: "fly over" (R_in at the object's inner edge, the
+// floor above it) when the arm can lift L3 above it, else "retract" (R_in = R_out at its inner
+// edge). With no object, R_in = R_out = R_eff and z_req = z_min: the reference problem's set.
+//
+// Variables as paper-rmpc: stage k holds u_k (4), s_k (3), eps_k (1), x_{k+1} (4). Its 16
+// constraints: dynamics (4), |u| epigraphs (6), reach of P4 <= R_out_k (1), of P3 and P2 <= R_in_k
+// (2), floor of P4 and P3 (2), ceiling of P4 (1). Parameters: x0 (4), theta_ref (1), z_req (N),
+// R_in (N), R_out (N). Same objective, bounds and initial guess as paper-rmpc.
+#pragma once
+
+#include "rmpc/nlp/nlp.h"
+#include "rmpc/nlp/paper_rmpc.h"
+
+namespace rmpc::nlp {
+
+inline constexpr int kWholeArmStageW = 12;
+inline constexpr int kWholeArmStageG = 16;
+
+// Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
+Nlp whole_arm_rmpc(const PaperRmpcOptions& options);
+
+}  // namespace rmpc::nlp
