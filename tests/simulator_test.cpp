@@ -146,7 +146,11 @@ TEST_CASE("a stationary arm hit by an object walking into it: one collision epis
   s.objects.push_back(walker(0, {6.0, 0.0}, {-1.0, 0.0}, 0.5, 0.3, 3.0));
   ConstantRates c(Joints::Zero());
   const RunResult r = Simulator(s).run(c);
-  REQUIRE(r.summary.collisions == 1);
+  // The arm stands still: the object walked into it, which the summary tells apart.
+  CHECK(r.summary.collisions == 0);
+  REQUIRE(r.summary.struck_while_stopped == 1);
+  REQUIRE(r.collisions.size() == 1);
+  CHECK(r.collisions[0].arm_stopped);
   CHECK(r.collisions[0].object_id == 0);
   CHECK(r.summary.min_clearance <= 0.0);
   CHECK(r.collisions[0].deepest == Approx(-0.1));  // it walks through the links
@@ -178,13 +182,13 @@ TEST_CASE("contact between two samples is found by the sub-steps, missed without
   const rmpc::sim::ArmClearance arm(s.arm.links, s.link_radius);
   for (const auto& sample : fine.samples)  // at the sample points alone, no contact
     CHECK(arm.clearance(x0, s.objects[0], sample.t) > 0.0);
-  CHECK(fine.summary.collisions == 1);
+  CHECK(fine.summary.struck_while_stopped == 1);
   CHECK(fine.summary.min_clearance <= 0.0);
 
   s.substeps = 1;  // only the two ends of each interval
   ConstantRates stay_again(Joints::Zero());
   const RunResult coarse = Simulator(s).run(stay_again, x0);
-  CHECK(coarse.summary.collisions == 0);
+  CHECK(coarse.summary.struck_while_stopped == 0);
   CHECK(coarse.summary.min_clearance > 0.0);
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/model/arm_kinematics.h"
 
@@ -12,15 +13,6 @@ namespace rmpc::control {
 namespace {
 
 using Joints = model::Joints<double>;
-
-// Horizontal distance from q to the segment [a, b].
-double segment_distance(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
-}
 
 // The largest of cos (or sin) over an interval of angles.
 double max_cos(const model::Interval& i) {
@@ -53,6 +45,27 @@ double smallest_retract_radius(const config::ArmConfig& arm) {
   return best;
 }
 
+// The closed loop's solver options: the tuned linear solver, and a tolerance that is tight
+// against the constraints' scale (m, rad) but does not chase the last digits of the |u| terms.
+solver::IpoptOptions closed_loop_options() {
+  return solver::IpoptOptions::tuned().set("tol", 1e-6);
+}
+
+// The receding horizon's warm start: from the previous plan shifted by a stage, pushed off its
+// bounds a little and at a barrier parameter small enough to keep most of it, but not so small
+// that a changed constraint set (an object coming or going) stalls the interior point method.
+solver::IpoptOptions closed_loop_warm_start() {
+  solver::IpoptOptions o;
+  o.set("warm_start_init_point", "yes")
+      .set("warm_start_bound_push", 1e-4)
+      .set("warm_start_bound_frac", 1e-4)
+      .set("warm_start_slack_bound_push", 1e-4)
+      .set("warm_start_slack_bound_frac", 1e-4)
+      .set("warm_start_mult_bound_push", 1e-4)
+      .set("mu_init", 1e-3);
+  return o;
+}
+
 // Phases in which the task only moves the arm from one place to another: the RMPC may carry
 // them on (by tracking theta); descending, picking and placing wait for the way to clear.
 bool transit(Phase p) {
@@ -65,7 +78,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
                                solver::SolverPackage package, const RmpcSettings& settings)
     : arm_(arm),
       trajectory_(std::move(trajectory)),
-      solver_(std::move(package), solver::IpoptOptions::tuned()),
+      solver_(std::move(package), closed_loop_options(), closed_loop_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()) {
   const auto& pkg = solver_.package();
@@ -113,7 +126,12 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   std::fill(r_in_.begin(), r_in_.end(), r_eff);
   std::fill(r_out_.begin(), r_out_.end(), r_eff);
   const double dt = arm_.dt;
-  const Eigen::Vector2d p4_now = model::end_effector<double>(arm_.links, m.x).head<2>();
+  const model::ArmPoints<double> now = model::arm_points<double>(arm_.links, m.x);
+  const Eigen::Vector2d p4_now = now.p4.head<2>();
+  // The disks are hard constraints: never ask for more retraction by stage i than the arm can
+  // make from where it is (at retract_speed); the grown footprints leave room for the rest.
+  const double in_now = std::max(now.p2.head<2>().norm(), now.p3.head<2>().norm());
+  const double out_now = p4_now.norm();
   d_min_ = std::numeric_limits<double>::infinity();
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
@@ -130,11 +148,9 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       if (inner < retract_radius_ && i * dt <= settings_.stop_horizon) t.stop = true;
 
       // Algorithm 1's test: does it touch the nominal plan's links?
-      const auto nominal = model::arm_points<double>(arm_.links, trajectory_.x(s_ + i * dt));
-      const Eigen::Vector2d p2 = nominal.p2.head<2>(), p3 = nominal.p3.head<2>(),
-                            p4 = nominal.p4.head<2>();
-      const double d_arm = std::min({segment_distance(p, Eigen::Vector2d::Zero(), p2),
-                                     segment_distance(p, p2, p3), segment_distance(p, p3, p4)});
+      const double d_arm =
+          footprint_distance(model::arm_points<double>(arm_.links, trajectory_.x(s_ + i * dt)), p)
+              .distance;
       if (d_arm < grow) t.any = true;
 
       // X_r at this stage: does it stand in the arm's vertical plane (either side of the base,
@@ -144,13 +160,14 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
                                                          static_cast<std::size_t>(horizon_ - 1))][3]
                                       : trajectory_.x(s_ + i * dt)[3];
       const Eigen::Vector2d reach = arm_.r_arm * Eigen::Vector2d(std::cos(theta), std::sin(theta));
-      if (inner >= r_eff || segment_distance(p, -reach, reach) >= grow) continue;
+      if (inner >= r_eff || segment_distance(p, -reach, reach).distance >= grow) continue;
       const double edge = std::max(inner, retract_radius_);
-      r_in_[k] = std::min(r_in_[k], edge);
+      const double reachable = settings_.retract_speed * i * dt;
+      r_in_[k] = std::min(r_in_[k], std::max(edge, in_now - reachable));
       if (can_fly)
         z_req_[k] = std::max(z_req_[k], z_over);
       else
-        r_out_[k] = std::min(r_out_[k], edge);
+        r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - reachable));
     }
   }
   return t;
@@ -172,9 +189,12 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   auto next = std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
   next = std::copy(r_in_.begin(), r_in_.end(), next);
   std::copy(r_out_.begin(), r_out_.end(), next);
+  // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
+  // short rejoin, so that coming back into the RMPC does not cost a cold solve.
+  const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;
   const solver::SolveSummary s =
-      have_plan_ ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
-                 : solver_.solve(params_);
+      warm ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
+           : solver_.solve(params_);
   cmd.solved = true;
   cmd.solve_ms = s.wall_ms;
   cmd.iterations = s.iterations;
@@ -189,6 +209,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     }
     have_plan_ = true;
     plan_age_ = 0;
+    since_solve_ = 0;
     cmd.u = clamp(plan_u_[0], m.x);
     cmd.plan.reserve(static_cast<std::size_t>(n));
     for (const Joints& x : plan_x_) cmd.plan.push_back(model::end_effector<double>(arm_.links, x));
@@ -208,6 +229,18 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   return cmd;
 }
 
+double RmpcController::rejoin_point(const Joints& x) const {
+  // The nearest point from where the RMPC took over to a window ahead of the phase clock, but
+  // never past a pick or a place: a rejoin must not skip the task's work.
+  double end = std::min(s_ + settings_.rejoin_window, trajectory_.duration());
+  for (double t = s_; t < end; t += arm_.dt)
+    if (const Phase p = trajectory_.phase(t); p == Phase::kPick || p == Phase::kPlace) {
+      end = t;
+      break;
+    }
+  return trajectory_.nearest_ahead(x, s_switch_, end - s_switch_);
+}
+
 Command RmpcController::step(const Measurement& m) {
   if (done_ ||
       (s_ >= trajectory_.duration() &&
@@ -215,6 +248,7 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
+  if (since_solve_ >= 0) ++since_solve_;
   const Threat threat = assess(m);
   if (threat.stop) {
     state_ = State::kStopped;
@@ -238,7 +272,7 @@ Command RmpcController::step(const Measurement& m) {
       // Stay put on the last plan until the way has been clear for a while.
       if (++clear_count_ < settings_.clear_samples && state_ == State::kRmpc)
         return rmpc_command(m);
-      s_ = trajectory_.nearest_ahead(m.x, s_switch_, (s_ - s_switch_) + settings_.rejoin_window);
+      s_ = rejoin_point(m.x);
       state_ = State::kRejoin;
       have_plan_ = false;
       [[fallthrough]];
@@ -247,7 +281,7 @@ Command RmpcController::step(const Measurement& m) {
         state_ = State::kNominal;
         return nominal_command(m.x, 1.0);
       }
-      Command cmd = nominal_command(m.x, 0.5);  // half speed along the plan while converging
+      Command cmd = nominal_command(m.x, settings_.rejoin_speed);
       cmd.mode = Mode::kRejoin;
       return cmd;
     }

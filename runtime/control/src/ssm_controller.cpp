@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "rmpc/control/arm_footprint.h"
+
 namespace rmpc::control {
 namespace {
 
@@ -46,13 +48,15 @@ Command SsmController::step(const Measurement& m) {
   }
 
   // The separation from each object, predicted to now, and the repulsion of those in the band.
-  const Eigen::Vector2d pr = model::end_effector(arm_.links, m.x).head<2>();
+  const model::ArmPoints<double> arm = model::arm_points(arm_.links, m.x);
+  const Eigen::Vector2d pr = arm.p4.head<2>();
   double d_min = std::numeric_limits<double>::infinity();
   Eigen::Vector2d push = Eigen::Vector2d::Zero();  // (m/s)
   for (const ObjectMeasurement& o : m.objects) {
     const Eigen::Vector2d ph = o.position + o.velocity * o.age;
-    const Eigen::Vector2d away = pr - ph;
-    const double centre = away.norm();
+    const FootprintDistance nearest = footprint_distance(arm, ph);
+    const Eigen::Vector2d away = nearest.nearest - ph;
+    const double centre = nearest.distance;
     const double d = centre - o.radius;
     d_min = std::min(d_min, d);
     if (d >= params_.r3 && d <= params_.r2 && centre > 0.0)

@@ -33,7 +33,7 @@ struct ContactTracker {
   std::vector<std::size_t> episode;
   std::vector<CollisionEvent>* events;
 
-  void update(std::size_t i, int id, double t, double clearance) {
+  void update(std::size_t i, int id, double t, double clearance, bool arm_stopped) {
     if (clearance > 0.0) {
       in_contact[i] = 0;
       return;
@@ -41,7 +41,7 @@ struct ContactTracker {
     if (!in_contact[i]) {
       in_contact[i] = 1;
       episode[i] = events->size();
-      events->push_back(CollisionEvent{id, t, t, clearance});
+      events->push_back(CollisionEvent{id, t, t, clearance, arm_stopped});
       return;
     }
     CollisionEvent& e = (*events)[episode[i]];
@@ -132,7 +132,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
         const double cutoff = std::max(sample_min, std::numeric_limits<double>::min());
         const double cl = arm.clearance(p, c.position(ts), c.radius, c.height, cutoff);
         sample_min = std::min(sample_min, cl);
-        contacts.update(i, c.id, ts, cl);
+        contacts.update(i, c.id, ts, cl, cmd.u.isZero());
       }
     }
     sample.clearance = sample_min;
@@ -150,7 +150,8 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   sum.completion_time = done ? t : std::numeric_limits<double>::quiet_NaN();
   sum.cycles_done = controller.cycles_done();
   sum.simulated_time = t;
-  sum.collisions = static_cast<int>(r.collisions.size());
+  for (const CollisionEvent& e : r.collisions)
+    ++(e.arm_stopped ? sum.struck_while_stopped : sum.collisions);
   sum.wall_time = wall;
   sum.real_time_factor = wall > 0.0 ? t / wall : kInf;
   fill_sample_statistics(r, model::end_effector(s.arm.links, x), dt);

@@ -11,7 +11,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 20;
+constexpr std::size_t kRows = 21;
 
 struct Row {
   const char* figure;
@@ -33,7 +33,8 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"simulated time", seconds(s.simulated_time)},
       {"samples", fmt::format("{}", s.samples)},
       {"min whole-arm clearance", clearance},
-      {"collisions", fmt::format("{}", s.collisions)},
+      {"collisions (arm moving)", fmt::format("{}", s.collisions)},
+      {"struck while stopped", fmt::format("{}", s.struck_while_stopped)},
       {"time stopped", seconds(s.time_stopped)},
       {"time in RMPC mode", seconds(s.time_rmpc)},
       {"solves", fmt::format("{}", s.solves)},

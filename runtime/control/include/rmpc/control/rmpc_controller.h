@@ -36,10 +36,13 @@ struct RmpcSettings {
   double margin = 0.3;             // added to every object's radius for the footprint test (m)
   double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
+  double retract_speed = 0.8;      // the disks shrink no faster than this from the arm (m/s)
   double solve_budget_ms = 80.0;   // a solve taking longer is not used (< dt)
   int clear_samples = 5;           // samples without threat before rejoining
   double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
+  double rejoin_speed = 1.0;       // the phase clock's speed while converging to the plan
+  int warm_start_age = 3;          // samples a solution stays a warm start
   double rejoin_tolerance = 0.03;  // back on the trajectory (rad, max over the joints)
   double stop_horizon = 1.0;       // an object this close in time to L1 stops the arm (s)
   double done_tolerance = 0.01;    // at the final state (rad)
@@ -77,6 +80,7 @@ class RmpcController final : public Controller {
   Threat assess(const Measurement& m);
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
+  double rejoin_point(const model::Joints<double>& x) const;
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
   config::ArmConfig arm_;
@@ -93,6 +97,7 @@ class RmpcController final : public Controller {
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   int plan_age_ = 0;                           // samples since the plan was made
+  int since_solve_ = -1;                       // samples since the last good solve (-1: none)
   solver::Solution previous_;
 };
 

@@ -3,8 +3,11 @@
 // the separation from the objects.
 //
 // Each sample, every measured object is predicted to the present, p_h = position + velocity * age,
-// and d = |p_r - p_h| - radius is the horizontal (2-D) distance from the end effector P4 (from the
-// measured joints) to the object's surface; the nearest object's d picks the region:
+// and d = |p_r - p_h| - radius is the horizontal (2-D) distance from the arm to the object's
+// surface, p_r the nearest point of the links' projection on the floor (ArmFootprint, from the
+// measured joints). The paper measures d to the end effector P4 alone; then an object passing
+// under L2 while P4 is away goes unseen and is hit, so the baseline here watches the whole arm,
+// as the RMPC does, and the comparison is of speed alone. The nearest object's d picks the region:
 //  - safe, d > R2: nominal speed, s advances by dt, mode kNominal;
 //  - active, R3 <= d <= R2: reduced speed, s advances by slow_factor dt, mode kSlowed, and the
 //    repulsive term of eq. (29) is added: each object in the band pushes the end effector away

@@ -42,6 +42,9 @@ struct CollisionEvent {
   double t_begin = 0.0;  // (s)
   double t_end = 0.0;    // (s) last check in contact
   double deepest = 0.0;  // the smallest clearance during the episode (m)
+  // The arm stood still (a zero command) when the contact began: the object walked into a
+  // stopped arm, as under a protective stop. Moving objects here do not react to the arm.
+  bool arm_stopped = false;
 };
 
 // The RMPC's plan at one sample: the planned end-effector path over the horizon (P4 at steps

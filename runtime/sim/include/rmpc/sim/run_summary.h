@@ -16,7 +16,10 @@ struct RunSummary {
 
   // Whole-arm safety, over every sub-step check of the run.
   double min_clearance = 0.0;  // (m), +inf when no object was ever present
-  int collisions = 0;          // contact episodes (clearance <= 0), once per object per episode
+  // Contact episodes (clearance <= 0), once per object per episode: those the arm's motion made,
+  // and those where an object walked into the arm standing still (CollisionEvent::arm_stopped).
+  int collisions = 0;
+  int struck_while_stopped = 0;
 
   double time_stopped = 0.0;  // (s) in Mode::kStopped
   double time_rmpc = 0.0;     // (s) in Mode::kRmpc or Mode::kRejoin
