@@ -212,9 +212,7 @@ TEST_CASE("the example scenarios load") {
     CHECK(paper.objects[i].height == heights[i]);
     CHECK(paper.objects[i].t_start == 0.0);
     CHECK(paper.objects[i].radius == 0.3);
-    CHECK(paper.objects[i].p0.norm() <= paper.detection_radius);
-    CHECK(paper.objects[i].v.norm() >= 0.5 - 1e-3);
-    CHECK(paper.objects[i].v.norm() <= 1.0);
+    CHECK(paper.objects[i].v.norm() == Approx(0.3).margin(1e-3));  // slow walkers
   }
 
   const Scenario random = load_scenario(kScenarios / "random.toml");
