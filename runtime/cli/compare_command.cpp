@@ -1,10 +1,14 @@
-// rmpc compare: the RMPC against the speed-and-separation baseline on one scenario.
+// rmpc compare: the RMPC against the speed-and-separation baseline, on one scenario or on a
+// seeded batch of its random variants.
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 
 #include "cli_command.h"
+#include "rmpc/sim/batch_comparison.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/summary_table.h"
 #include "run_scenario.h"
@@ -12,20 +16,20 @@
 namespace rmpc::cli {
 namespace {
 
-int compare(const Arguments& args) {
-  std::filesystem::path scenario, csv_dir;
-  FlagReader r("compare", args);
-  while (r.next()) {
-    if (r.flag() == "--scenario")
-      scenario = r.value();
-    else if (r.flag() == "--csv-dir")
-      csv_dir = r.value();
-    else
-      r.unknown();
+// On a terminal a bar redrawn in place; in a log a line every tenth of the batch.
+void progress(std::size_t done, std::size_t total) {
+  if (isatty(fileno(stderr))) {
+    constexpr int kWidth = 40;
+    const int filled = static_cast<int>(kWidth * done / total);
+    fmt::print(stderr, "\r[{:#<{}}{:-<{}}] {}/{} scenarios", "", filled, "", kWidth - filled, done,
+               total);
+    if (done == total) fmt::print(stderr, "\n");
+  } else if (done == total || (done * 10 / total) != ((done - 1) * 10 / total)) {
+    fmt::print(stderr, "{}/{} scenarios\n", done, total);
   }
-  if (scenario.empty()) throw UsageError("--scenario is required");
+}
 
-  const sim::Scenario sc = sim::load_scenario(scenario);
+int compare_one(const sim::Scenario& sc, const std::filesystem::path& csv_dir) {
   const sim::RunResult a = run_scenario("rmpc", sc);
   const sim::RunResult b = run_scenario("ssm", sc);
   fmt::print("scenario {}\n", sc.name);
@@ -45,12 +49,69 @@ int compare(const Arguments& args) {
   return 0;
 }
 
+int compare_batch(const sim::Scenario& sc, long count, std::uint64_t first_seed,
+                  const std::filesystem::path& csv_dir) {
+  if (sc.random.count == 0)
+    throw UsageError(
+        fmt::format("--batch needs random objects, and scenario '{}' has none "
+                    "([random] count = 0)",
+                    sc.name));
+  sim::BatchComparison batch;
+  batch.scenario = sc.name;
+  const auto total = static_cast<std::size_t>(count);
+  for (std::size_t i = 0; i < total; ++i) {
+    const std::uint64_t seed = first_seed + i;
+    const sim::Scenario variant = sim::reseeded(sc, seed);
+    batch.add(seed, run_scenario("rmpc", variant), run_scenario("ssm", variant));
+    progress(i + 1, total);
+  }
+  fmt::print("seeds {} to {}\n", first_seed, first_seed + total - 1);
+  sim::print_batch_table(stdout, batch);
+  if (!csv_dir.empty()) {
+    std::filesystem::create_directories(csv_dir);
+    sim::write_batch_csv(csv_dir / "batch.csv", batch);
+    fmt::print("per-scenario figures written to {}\n", (csv_dir / "batch.csv").string());
+  }
+  return 0;
+}
+
+int compare(const Arguments& args) {
+  std::filesystem::path scenario, csv_dir;
+  long batch = 0, seed = -1;
+  FlagReader r("compare", args);
+  while (r.next()) {
+    if (r.flag() == "--scenario")
+      scenario = r.value();
+    else if (r.flag() == "--csv-dir")
+      csv_dir = r.value();
+    else if (r.flag() == "--batch")
+      batch = r.integer();
+    else if (r.flag() == "--seed")
+      seed = r.integer();
+    else
+      r.unknown();
+  }
+  if (scenario.empty()) throw UsageError("--scenario is required");
+  if (batch < 0) throw UsageError("--batch must be at least 1");
+  if (seed < -1 || (seed >= 0 && batch == 0)) throw UsageError("--seed needs --batch and >= 0");
+
+  const sim::Scenario sc = sim::load_scenario(scenario);
+  if (batch == 0) return compare_one(sc, csv_dir);
+  return compare_batch(sc, batch, seed >= 0 ? static_cast<std::uint64_t>(seed) : sc.random.seed,
+                       csv_dir);
+}
+
 }  // namespace
 
 extern const CliCommand kCompareCommand{
     "compare",
     "  rmpc compare --scenario FILE [--csv-dir DIR]\n"
-    "      runs the RMPC and the speed-and-separation baseline on the scenario, side by side\n",
+    "      runs the RMPC and the speed-and-separation baseline on the scenario, side by side,\n"
+    "      and writes DIR/rmpc.csv, DIR/ssm.csv and their plans\n"
+    "  rmpc compare --scenario FILE --batch K [--seed S] [--csv-dir DIR]\n"
+    "      the same over K variants of the scenario, its random objects and sensor errors drawn\n"
+    "      from seeds S, S+1, ... (default: the scenario's [random] seed); prints the paired\n"
+    "      table and writes DIR/batch.csv\n",
     compare};
 
 }  // namespace rmpc::cli

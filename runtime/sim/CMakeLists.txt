@@ -2,11 +2,13 @@
 # the loop over a control::Controller, and its CSV and summary output. toml++ and fmt stay private.
 add_library(rmpc_sim
   src/arm_clearance.cpp
+  src/batch_comparison.cpp
   src/object_generator.cpp
   src/run_csv.cpp
   src/run_summary.cpp
   src/scenario.cpp
   src/sensor_model.cpp
+  src/sorted_statistics.cpp
   src/simulator.cpp
   src/summary_statistics.cpp
   src/summary_table.cpp)

@@ -228,11 +228,21 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   s.objects.reserve(listed.size() + static_cast<std::size_t>(s.random.count));
   for (const Table& o : listed)
     s.objects.push_back(read_object(r, o, static_cast<int>(s.objects.size())));
+  s.listed_objects = s.objects.size();
   draw_objects(s.random, s.detection_radius, static_cast<int>(s.objects.size()), s.objects);
   return s;
 }
 
 }  // namespace
+
+Scenario reseeded(const Scenario& scenario, std::uint64_t seed) {
+  Scenario s = scenario;
+  s.random.seed = seed;
+  s.sensor.seed = seed;
+  s.objects.resize(s.listed_objects);
+  draw_objects(s.random, s.detection_radius, static_cast<int>(s.listed_objects), s.objects);
+  return s;
+}
 
 Scenario parse_scenario(std::string_view toml_text, std::string_view source_name,
                         const std::filesystem::path& base_dir) {

@@ -1,5 +1,7 @@
 #include "summary_statistics.h"
 
+#include "rmpc/sim/sorted_statistics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -28,15 +30,9 @@ void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, doubl
   s.time_rmpc = rmpc * dt;
 
   s.solves = static_cast<int>(solve_ms.size());
-  if (!solve_ms.empty()) {
-    std::sort(solve_ms.begin(), solve_ms.end());
-    const std::size_t n = solve_ms.size();
-    s.solve_ms_median =
-        n % 2 == 1 ? solve_ms[n / 2] : 0.5 * (solve_ms[n / 2 - 1] + solve_ms[n / 2]);
-    const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
-    s.solve_ms_p99 = solve_ms[std::max<std::size_t>(rank, 1) - 1];
-    s.solve_ms_max = solve_ms.back();
-  }
+  s.solve_ms_median = median(solve_ms);
+  s.solve_ms_p99 = nearest_rank(solve_ms, 0.99);
+  s.solve_ms_max = solve_ms.empty() ? 0.0 : solve_ms.back();  // sorted by the two above
   s.rms_jerk = rms_jerk(p4, dt);
   s.vertical_reversals = vertical_reversals(p4, dt);
 }

@@ -46,6 +46,7 @@ struct Scenario {
   control::PickAndPlaceTask task;
   double detection_radius = 8.0;  // objects inside it are measured (m)
   std::vector<Cylinder> objects;  // listed ones, then drawn ones
+  std::size_t listed_objects = 0;
   RandomObjects random;
   SensorSettings sensor;
   double link_radius = 0.1;  // L1, L2, L3 are capsules of this radius (m)
@@ -62,6 +63,10 @@ struct Scenario {
 // task point out of reach (with the gripper vertical) is reported at its key, any other
 // objection of control::NominalTrajectory at the [task] table.
 Scenario load_scenario(const std::filesystem::path& path);
+
+// The same scenario with its random objects drawn anew and its sensor errors from `seed` (both
+// random.seed and sensor.seed set to it), for seeded batches of scenarios.
+Scenario reseeded(const Scenario& scenario, std::uint64_t seed);
 Scenario parse_scenario(std::string_view toml_text, std::string_view source_name,
                         const std::filesystem::path& base_dir);
 

@@ -1,0 +1,42 @@
+// BatchComparison: the RMPC and the baseline paired over a seeded batch of random scenarios
+// (rmpc compare --batch): one entry per seed with both runs' summaries, every RMPC solve time of
+// the batch pooled, and the table and CSV made from them.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rmpc/sim/run_result.h"
+
+namespace rmpc::sim {
+
+struct BatchEntry {
+  std::uint64_t seed = 0;
+  RunSummary rmpc, ssm;
+};
+
+struct BatchComparison {
+  std::string scenario;
+  std::vector<BatchEntry> entries;
+  std::vector<double> rmpc_solve_ms;  // every solve of every RMPC run (ms)
+  double simulated_time = 0.0;        // (s) over both controllers' runs
+  double wall_time = 0.0;             // (s)
+
+  void add(std::uint64_t seed, const RunResult& rmpc, const RunResult& ssm);
+};
+
+// The paired figures: tasks done, completion time (median, mean) and the ratio rmpc/ssm per
+// scenario (median, mean, worst), collisions and contacts with a standing arm (totals, and the
+// scenarios with any), the worst clearance, time stopped and in RMPC mode, solve times pooled
+// (median, p99, max), fallbacks, and the batch's real-time factor.
+void print_batch_table(std::FILE* out, const BatchComparison& batch);
+
+// One row per scenario: seed, then for rmpc and ssm: done, completion time, min clearance,
+// collisions, struck while stopped, time stopped; and the ratio. Throws std::runtime_error naming
+// the file when it cannot be written.
+void write_batch_csv(const std::filesystem::path& path, const BatchComparison& batch);
+
+}  // namespace rmpc::sim

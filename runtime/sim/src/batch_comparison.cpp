@@ -1,0 +1,123 @@
+#include "rmpc/sim/batch_comparison.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "rmpc/sim/sorted_statistics.h"
+
+namespace rmpc::sim {
+namespace {
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// A figure of either controller, over the batch.
+struct Column {
+  int done = 0, collisions = 0, with_collision = 0, struck = 0, with_struck = 0, fallbacks = 0;
+  double worst_clearance = std::numeric_limits<double>::infinity();
+  std::vector<double> completion, stopped, rmpc_time;
+};
+
+Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
+  Column c;
+  for (const BatchEntry& e : b.entries) {
+    const RunSummary& s = e.*which;
+    c.done += s.task_done ? 1 : 0;
+    if (s.task_done) c.completion.push_back(s.completion_time);
+    c.collisions += s.collisions;
+    c.with_collision += s.collisions > 0 ? 1 : 0;
+    c.struck += s.struck_while_stopped;
+    c.with_struck += s.struck_while_stopped > 0 ? 1 : 0;
+    c.fallbacks += s.fallbacks;
+    c.worst_clearance = std::min(c.worst_clearance, s.min_clearance);
+    c.stopped.push_back(s.time_stopped);
+    c.rmpc_time.push_back(s.time_rmpc);
+  }
+  return c;
+}
+
+}  // namespace
+
+void BatchComparison::add(std::uint64_t seed, const RunResult& rmpc, const RunResult& ssm) {
+  entries.push_back(BatchEntry{seed, rmpc.summary, ssm.summary});
+  for (const Sample& s : rmpc.samples)
+    if (s.solved) rmpc_solve_ms.push_back(s.solve_ms);
+  for (const RunResult* r : {&rmpc, &ssm}) {
+    simulated_time += r->summary.simulated_time;
+    wall_time += r->summary.wall_time;
+  }
+}
+
+void print_batch_table(std::FILE* out, const BatchComparison& b) {
+  Column r = column(b, &BatchEntry::rmpc), s = column(b, &BatchEntry::ssm);
+  std::vector<double> ratios;
+  for (const BatchEntry& e : b.entries)
+    if (e.rmpc.task_done && e.ssm.task_done)
+      ratios.push_back(e.rmpc.completion_time / e.ssm.completion_time);
+  const double worst_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+  const double mean_ratio = mean(ratios);
+  std::vector<double> solves = b.rmpc_solve_ms;
+
+  const auto n = b.entries.size();
+  fmt::print(out, "batch of {} scenarios from '{}'\n", n, b.scenario);
+  const auto row = [&](std::string_view figure, const std::string& a, const std::string& c) {
+    fmt::print(out, "{:<34}{:>16}{:>16}\n", figure, a, c);
+  };
+  row("", "rmpc", "ssm");
+  row("tasks done", fmt::format("{}/{}", r.done, n), fmt::format("{}/{}", s.done, n));
+  const double r_mean = mean(r.completion), s_mean = mean(s.completion);
+  row("completion time median", fmt::format("{:.2f} s", median(r.completion)),
+      fmt::format("{:.2f} s", median(s.completion)));
+  row("completion time mean", fmt::format("{:.2f} s", r_mean), fmt::format("{:.2f} s", s_mean));
+  row("collisions (arm moving)", fmt::format("{} in {}", r.collisions, r.with_collision),
+      fmt::format("{} in {}", s.collisions, s.with_collision));
+  row("struck while stopped", fmt::format("{} in {}", r.struck, r.with_struck),
+      fmt::format("{} in {}", s.struck, s.with_struck));
+  row("worst min whole-arm clearance", fmt::format("{:.3f} m", r.worst_clearance),
+      fmt::format("{:.3f} m", s.worst_clearance));
+  row("time stopped mean", fmt::format("{:.2f} s", mean(r.stopped)),
+      fmt::format("{:.2f} s", mean(s.stopped)));
+  row("time in RMPC mode mean", fmt::format("{:.2f} s", mean(r.rmpc_time)), "");
+  const double solve_median = median(solves), solve_p99 = nearest_rank(solves, 0.99);
+  row("solves", fmt::format("{}", solves.size()), "");
+  row("solve time median (pooled)", fmt::format("{:.3f} ms", solve_median), "");
+  row("solve time p99 (pooled)", fmt::format("{:.3f} ms", solve_p99), "");
+  row("solve time max", fmt::format("{:.3f} ms", solves.empty() ? 0.0 : solves.back()), "");
+  row("fallbacks", fmt::format("{}", r.fallbacks), fmt::format("{}", s.fallbacks));
+  fmt::print(out,
+             "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
+             "worst {:.3f} (the paper: 0.603)\n",
+             ratios.size(), median(ratios), mean_ratio, worst_ratio);
+  fmt::print(out, "simulated {:.0f} s in {:.1f} s: {:.1f}x real time\n", b.simulated_time,
+             b.wall_time, b.wall_time > 0 ? b.simulated_time / b.wall_time : 0.0);
+}
+
+void write_batch_csv(const std::filesystem::path& path, const BatchComparison& b) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path.string()));
+  out << "seed";
+  for (const char* c : {"rmpc", "ssm"})
+    out << fmt::format(
+        ",{0}_done,{0}_completion_time,{0}_min_clearance,{0}_collisions,"
+        "{0}_struck_while_stopped,{0}_time_stopped",
+        c);
+  out << ",ratio\n";
+  for (const BatchEntry& e : b.entries) {
+    out << e.seed;
+    for (const RunSummary* s : {&e.rmpc, &e.ssm})
+      out << fmt::format(",{:d},{},{},{},{},{}", s->task_done, s->completion_time, s->min_clearance,
+                         s->collisions, s->struck_while_stopped, s->time_stopped);
+    out << fmt::format(",{}\n", e.rmpc.completion_time / e.ssm.completion_time);
+  }
+  out.close();
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
+}
+
+}  // namespace rmpc::sim
