@@ -71,8 +71,8 @@ TEST_CASE("a package compiled at run time solves exactly as the linked one") {
   const auto whole = rmpc::builder::build_package(default_arm(), o);
   CHECK(whole.hash != built.hash);
   CHECK(whole.library.package().name() == "default_arm_whole_n20_");
-  CHECK(whole.library.package().n_p() == 3 * 20 + 5);
-  CHECK(whole.library.package().stage_g() == 16);
+  CHECK(whole.library.package().n_p() == 5 * 20 + 5);
+  CHECK(whole.library.package().stage_g() == 18);
 }
 
 TEST_CASE("a missing or failing compiler is a clear error") {

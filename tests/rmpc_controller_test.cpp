@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "default_arm_n20.h"
 #include "default_arm_whole_n20.h"
+#include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/scenario.h"
 #include "rmpc/sim/simulator.h"
 
@@ -84,6 +87,99 @@ TEST_CASE("an object crossing the path switches to the RMPC, which lifts the arm
   CHECK(t_rmpc < t_mid);
   CHECK(z_max > z_switch + 0.5);
   CHECK(r.samples.back().mode == Mode::kNominal);  // rejoined, not left in the safety mode
+}
+
+// One object of the given height timed to cross the end effector's arc (radius 3.5 m) where the
+// first transfer passes theta = 0, walking slowly across it (0.3 m/s); returns when it is there.
+double crossing_at_transfer(rmpc::sim::Scenario& sc, double height) {
+  const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
+  double t_mid = 0.0;
+  for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
+    if (nominal.phase(t) == rmpc::control::Phase::kTransfer && nominal.x(t)[3] >= 0.0) {
+      t_mid = t;
+      break;
+    }
+  rmpc::sim::Cylinder crossing;
+  crossing.v = Eigen::Vector2d(0.0, -0.3);
+  crossing.p0 = Eigen::Vector2d(3.5, 0.0) - crossing.v * t_mid;
+  crossing.radius = 0.3;
+  crossing.height = height;
+  sc.objects = {crossing};
+  return t_mid;
+}
+
+TEST_CASE("over a low object the arm rises above it in time, and no link passes under it low") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 3.3);  // when it is on the nominal path
+  const double top = sc.objects[0].height + sc.arm.delta_z;
+  const auto r = run_rmpc(sc);
+  REQUIRE(r.summary.task_done);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.struck_while_stopped == 0);
+  double t_rise = -1.0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    const auto pts = rmpc::model::arm_points<double>(sc.arm.links, s.x);
+    const Eigen::Vector2d c = r.object(k, 0).position;
+    const double d = rmpc::control::footprint_distance(pts, c).distance;
+    if (t_rise < 0 && s.p4.z() > top) t_rise = s.t;
+    // Wherever the links' footprint is over the object, L3 is above its top: the part over it
+    // can only be L3, L1 and L2 being inside its edge.
+    if (d < sc.objects[0].radius + sc.link_radius) {
+      CHECK(pts.p3.z() > top);
+      CHECK(pts.p4.z() > top);
+    }
+  }
+  REQUIRE(t_rise >= 0.0);
+  CHECK(t_rise < t_mid);  // up before the object reached the nominal path
+  CHECK(r.samples.back().mode == Mode::kNominal);
+}
+
+TEST_CASE("an object too tall to fly over: the arm retracts inside its edge") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 4.4);
+  const auto r = run_rmpc(sc);
+  REQUIRE(r.summary.task_done);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.min_clearance > 0.0);
+  // Around the crossing, the end effector is pulled in well inside the arc of radius 3.5 m.
+  double r4_min = 1e9;
+  for (const auto& s : r.samples)
+    if (std::abs(s.t - t_mid) < 1.0) r4_min = std::min(r4_min, s.p4.head<2>().norm());
+  CHECK(r4_min < 3.5 - 0.3);
+  // It never rose over the object's top: the floor raising is only for what it can clear.
+  for (const auto& s : r.samples) CHECK(s.p4.z() < 4.4 + 0.3);
+}
+
+TEST_CASE("lift limit and retract radius from the joint bounds, by hand") {
+  const auto sc = paper();
+  const rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                        RMPC_SOLVER_PACKAGE(default_arm_whole_n20_));
+  // P3 highest with L1 upright (alpha = 0) and L2 as steep as beta allows (1.4 rad).
+  CHECK(c.lift_limit() == Approx(2.5 + 2.0 * std::sin(1.4)));
+  // Smallest disk about the base holding the arm: L2 as steep as it goes (beta = 1.4, 0.340 m
+  // out), L3 hanging down from P3 (gamma = 0), L1 leaning back by half of that so that P2 and P3
+  // are 0.170 m either side of the axis; the grid search finds it from above.
+  CHECK(c.retract_radius() >= 0.5 * 2.0 * std::cos(1.4) - 1e-9);
+  CHECK(c.retract_radius() <= 0.5 * 2.0 * std::cos(1.4) + 0.05);
+}
+
+TEST_CASE("no collision of a moving arm on seeded random traffic, for both controllers") {
+  const auto base = rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/random.toml");
+  for (std::uint64_t seed : {1, 2, 3}) {
+    INFO("seed " << seed);
+    const auto sc = rmpc::sim::reseeded(base, seed);
+    const auto r = run_rmpc(sc);
+    CHECK(r.summary.task_done);
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.struck_while_stopped == 0);
+    CHECK(r.summary.min_clearance > 0.0);
+    rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                     sc.ssm);
+    const auto b = rmpc::sim::Simulator(sc).run(ssm);
+    CHECK(b.summary.task_done);
+    CHECK(b.summary.collisions == 0);  // it may be walked into while it stands still
+  }
 }
 
 TEST_CASE("an object walking into the base stops the arm") {

@@ -217,8 +217,8 @@ TEST_CASE("the example scenarios load") {
 
   const Scenario random = load_scenario(kScenarios / "random.toml");
   CHECK(random.name == "random");
-  CHECK(random.objects.size() == 6);
-  CHECK(random.random.count == 6);
+  CHECK(random.objects.size() == 8);
+  CHECK(random.random.count == 8);
 
   const Scenario intrusion = load_scenario(kScenarios / "base-intrusion.toml");
   CHECK(intrusion.name == "base-intrusion");

@@ -41,8 +41,9 @@ options:
                      functions, sparsity and results as the default straight-line form
   --formulation F    paper-rmpc (default): the reference problem of the spec, or
                      whole-arm-rmpc: the closed loop's problem, which keeps every link clear
-                     (a per-stage disk for P2 and P3, raised floors for P3 and P4); the
-                     default name gets "_whole" (default_arm_whole_n20); not with --loop
+                     (per-stage disks about the base, raised floors for P3 and P4, an
+                     interval for the base rotation); the default name gets "_whole"
+                     (default_arm_whole_n20); not with --loop
   --help             this text
 
 exit codes: 0 written, 1 bad configuration or output, 2 bad command line

@@ -11,12 +11,12 @@ extern "C" {
 
 typedef double default_arm_whole_n20_real_t;
 
-/* default_arm_whole_n20_f: w[240], p[65] -> f[1x1, nnz 1] */
+/* default_arm_whole_n20_f: w[240], p[105] -> f[1x1, nnz 1] */
 #define DEFAULT_ARM_WHOLE_N20_F_SZ_W 12
 #define DEFAULT_ARM_WHOLE_N20_F_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_F_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_F_NNZ_IN_0 240
-#define DEFAULT_ARM_WHOLE_N20_F_NNZ_IN_1 65
+#define DEFAULT_ARM_WHOLE_N20_F_NNZ_IN_1 105
 #define DEFAULT_ARM_WHOLE_N20_F_NNZ_OUT_0 1
 int default_arm_whole_n20_f(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_f_work_size(void);
@@ -27,12 +27,12 @@ const char* default_arm_whole_n20_f_name_out(int i);
 const int* default_arm_whole_n20_f_sparsity_in(int i);
 const int* default_arm_whole_n20_f_sparsity_out(int i);
 
-/* default_arm_whole_n20_grad_f: w[240], p[65] -> grad_f[240x1, nnz 240] */
+/* default_arm_whole_n20_grad_f: w[240], p[105] -> grad_f[240x1, nnz 240] */
 #define DEFAULT_ARM_WHOLE_N20_GRAD_F_SZ_W 1
 #define DEFAULT_ARM_WHOLE_N20_GRAD_F_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_GRAD_F_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_GRAD_F_NNZ_IN_0 240
-#define DEFAULT_ARM_WHOLE_N20_GRAD_F_NNZ_IN_1 65
+#define DEFAULT_ARM_WHOLE_N20_GRAD_F_NNZ_IN_1 105
 #define DEFAULT_ARM_WHOLE_N20_GRAD_F_NNZ_OUT_0 240
 int default_arm_whole_n20_grad_f(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_grad_f_work_size(void);
@@ -43,13 +43,13 @@ const char* default_arm_whole_n20_grad_f_name_out(int i);
 const int* default_arm_whole_n20_grad_f_sparsity_in(int i);
 const int* default_arm_whole_n20_grad_f_sparsity_out(int i);
 
-/* default_arm_whole_n20_g: w[240], p[65] -> g[320x1, nnz 320] */
+/* default_arm_whole_n20_g: w[240], p[105] -> g[360x1, nnz 360] */
 #define DEFAULT_ARM_WHOLE_N20_G_SZ_W 7
 #define DEFAULT_ARM_WHOLE_N20_G_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_G_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_G_NNZ_IN_0 240
-#define DEFAULT_ARM_WHOLE_N20_G_NNZ_IN_1 65
-#define DEFAULT_ARM_WHOLE_N20_G_NNZ_OUT_0 320
+#define DEFAULT_ARM_WHOLE_N20_G_NNZ_IN_1 105
+#define DEFAULT_ARM_WHOLE_N20_G_NNZ_OUT_0 360
 int default_arm_whole_n20_g(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_g_work_size(void);
 int default_arm_whole_n20_g_n_in(void);
@@ -59,13 +59,13 @@ const char* default_arm_whole_n20_g_name_out(int i);
 const int* default_arm_whole_n20_g_sparsity_in(int i);
 const int* default_arm_whole_n20_g_sparsity_out(int i);
 
-/* default_arm_whole_n20_jac_g: w[240], p[65] -> jac_g[320x240, nnz 856] */
+/* default_arm_whole_n20_jac_g: w[240], p[105] -> jac_g[360x240, nnz 896] */
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_SZ_W 17
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_IN_0 240
-#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_IN_1 65
-#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_OUT_0 856
+#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_IN_1 105
+#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_OUT_0 896
 int default_arm_whole_n20_jac_g(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_jac_g_work_size(void);
 int default_arm_whole_n20_jac_g_n_in(void);
@@ -75,14 +75,14 @@ const char* default_arm_whole_n20_jac_g_name_out(int i);
 const int* default_arm_whole_n20_jac_g_sparsity_in(int i);
 const int* default_arm_whole_n20_jac_g_sparsity_out(int i);
 
-/* default_arm_whole_n20_hess_l: w[240], p[65], sigma[1], lambda[320] -> hess_l[240x240, nnz 200] */
+/* default_arm_whole_n20_hess_l: w[240], p[105], sigma[1], lambda[360] -> hess_l[240x240, nnz 200] */
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_SZ_W 32
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_N_IN 4
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_0 240
-#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_1 65
+#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_1 105
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_2 1
-#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_3 320
+#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_3 360
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_OUT_0 200
 int default_arm_whole_n20_hess_l(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_hess_l_work_size(void);
@@ -93,11 +93,11 @@ const char* default_arm_whole_n20_hess_l_name_out(int i);
 const int* default_arm_whole_n20_hess_l_sparsity_in(int i);
 const int* default_arm_whole_n20_hess_l_sparsity_out(int i);
 
-/* default_arm_whole_n20_w0: p[65] -> w0[240x1, nnz 240] */
+/* default_arm_whole_n20_w0: p[105] -> w0[240x1, nnz 240] */
 #define DEFAULT_ARM_WHOLE_N20_W0_SZ_W 1
 #define DEFAULT_ARM_WHOLE_N20_W0_N_IN 1
 #define DEFAULT_ARM_WHOLE_N20_W0_N_OUT 1
-#define DEFAULT_ARM_WHOLE_N20_W0_NNZ_IN_0 65
+#define DEFAULT_ARM_WHOLE_N20_W0_NNZ_IN_0 105
 #define DEFAULT_ARM_WHOLE_N20_W0_NNZ_OUT_0 240
 int default_arm_whole_n20_w0(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_w0_work_size(void);
@@ -111,15 +111,15 @@ const int* default_arm_whole_n20_w0_sparsity_out(int i);
 /* decision variables */
 #define DEFAULT_ARM_WHOLE_N20_N_W 240
 /* constraints */
-#define DEFAULT_ARM_WHOLE_N20_N_G 320
+#define DEFAULT_ARM_WHOLE_N20_N_G 360
 /* parameters */
-#define DEFAULT_ARM_WHOLE_N20_N_P 65
+#define DEFAULT_ARM_WHOLE_N20_N_P 105
 /* stages; w and g are stored stage by stage */
 #define DEFAULT_ARM_WHOLE_N20_HORIZON 20
 /* variables per stage */
 #define DEFAULT_ARM_WHOLE_N20_STAGE_W 12
 /* constraints per stage */
-#define DEFAULT_ARM_WHOLE_N20_STAGE_G 16
+#define DEFAULT_ARM_WHOLE_N20_STAGE_G 18
 /* n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks */
 #define DEFAULT_ARM_WHOLE_N20_DIMS_SIZE 7
 extern const int default_arm_whole_n20_dims[7];
@@ -129,17 +129,17 @@ extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbw[240];
 #define DEFAULT_ARM_WHOLE_N20_UBW_SIZE 240
 extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubw[240];
 /* constraint bounds */
-#define DEFAULT_ARM_WHOLE_N20_LBG_SIZE 320
-extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbg[320];
-#define DEFAULT_ARM_WHOLE_N20_UBG_SIZE 320
-extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubg[320];
+#define DEFAULT_ARM_WHOLE_N20_LBG_SIZE 360
+extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbg[360];
+#define DEFAULT_ARM_WHOLE_N20_UBG_SIZE 360
+extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubg[360];
 /* parameter layout: block names, offsets and sizes in p */
-#define DEFAULT_ARM_WHOLE_N20_P_NAMES_SIZE 5
-extern const char* const default_arm_whole_n20_p_names[5];
-#define DEFAULT_ARM_WHOLE_N20_P_OFFSETS_SIZE 5
-extern const int default_arm_whole_n20_p_offsets[5];
-#define DEFAULT_ARM_WHOLE_N20_P_SIZES_SIZE 5
-extern const int default_arm_whole_n20_p_sizes[5];
+#define DEFAULT_ARM_WHOLE_N20_P_NAMES_SIZE 7
+extern const char* const default_arm_whole_n20_p_names[7];
+#define DEFAULT_ARM_WHOLE_N20_P_OFFSETS_SIZE 7
+extern const int default_arm_whole_n20_p_offsets[7];
+#define DEFAULT_ARM_WHOLE_N20_P_SIZES_SIZE 7
+extern const int default_arm_whole_n20_p_sizes[7];
 
 #ifdef __cplusplus
 }

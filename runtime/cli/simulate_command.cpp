@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -16,6 +17,7 @@ namespace {
 int simulate(const Arguments& args) {
   std::filesystem::path scenario, csv;
   std::string controller;
+  long seed = -1;
   FlagReader r("simulate", args);
   while (r.next()) {
     if (r.flag() == "--scenario")
@@ -24,6 +26,8 @@ int simulate(const Arguments& args) {
       controller = r.value();
     else if (r.flag() == "--csv")
       csv = r.value();
+    else if (r.flag() == "--seed")
+      seed = r.integer();
     else
       r.unknown();
   }
@@ -31,7 +35,9 @@ int simulate(const Arguments& args) {
   if (controller != "rmpc" && controller != "ssm")
     throw UsageError("--controller must be rmpc or ssm");
 
-  const sim::Scenario sc = sim::load_scenario(scenario);
+  if (seed < -1) throw UsageError("--seed must be >= 0");
+  sim::Scenario sc = sim::load_scenario(scenario);
+  if (seed >= 0) sc = sim::reseeded(sc, static_cast<std::uint64_t>(seed));
   const sim::RunResult run = run_scenario(controller, sc);
   sim::print_summary(stdout, run.summary, run.controller);
   if (!csv.empty()) {
@@ -47,8 +53,9 @@ int simulate(const Arguments& args) {
 
 extern const CliCommand kSimulateCommand{
     "simulate",
-    "  rmpc simulate --scenario FILE --controller rmpc|ssm [--csv FILE]\n"
-    "      runs one scenario with one controller, prints its summary and writes the time series\n",
+    "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
+    "      runs one scenario with one controller, prints its summary and writes the time series\n"
+    "      (and the plans beside it); --seed draws its random objects and sensor errors anew\n",
     simulate};
 
 }  // namespace rmpc::cli

@@ -34,15 +34,19 @@ Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
   const auto z_req = codegen::symbols("z_req", n);
   const auto r_in = codegen::symbols("R_in", n);
   const auto r_out = codegen::symbols("R_out", n);
+  const auto theta_lo = codegen::symbols("theta_lo", n);
+  const auto theta_hi = codegen::symbols("theta_hi", n);
   nlp.p = codegen::to_std(x0);
   nlp.p.push_back(theta_ref);
-  for (const auto* block : {&z_req, &r_in, &r_out})
+  for (const auto* block : {&z_req, &r_in, &r_out, &theta_lo, &theta_hi})
     for (int k = 0; k < n; ++k) nlp.p.push_back((*block)[k]);
   nlp.p_layout = {{"x0", 0, 4},
                   {"theta_ref", 4, 1},
                   {"z_req", 5, n},
                   {"R_in", 5 + n, n},
-                  {"R_out", 5 + 2 * n, n}};
+                  {"R_out", 5 + 2 * n, n},
+                  {"theta_lo", 5 + 3 * n, n},
+                  {"theta_hi", 5 + 4 * n, n}};
 
   const auto& c = o.weights;
   model::Joints<Expr> x = x0;
@@ -87,6 +91,8 @@ Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
     constrain(pts.p4[2] + eps - z_req[k], 0.0, kInf);
     constrain(pts.p3[2] + eps - z_req[k], 0.0, kInf);
     constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
+    constrain(xn[3] - theta_hi[k], -kInf, 0.0);
+    constrain(theta_lo[k] - xn[3], -kInf, 0.0);
     x = xn;
   }
   nlp.check();

@@ -13,6 +13,7 @@ namespace rmpc::control {
 namespace {
 
 using Joints = model::Joints<double>;
+constexpr double kPi = 3.141592653589793;
 
 // The largest of cos (or sin) over an interval of angles.
 double max_cos(const model::Interval& i) {
@@ -82,7 +83,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       settings_(settings),
       horizon_(solver_.package().horizon()) {
   const auto& pkg = solver_.package();
-  if (pkg.n_p() != 3 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 16)
+  if (pkg.n_p() != 5 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 18)
     throw std::invalid_argument("RmpcController: package '" + pkg.name() +
                                 "' is not the whole-arm problem whole-arm-rmpc");
   if (settings_.solve_budget_ms <= 0 || settings_.clear_samples < 1)
@@ -96,6 +97,8 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   z_req_.assign(static_cast<std::size_t>(horizon_), arm_.z_min);
   r_in_.assign(static_cast<std::size_t>(horizon_), arm_.reach_tightened());
   r_out_ = r_in_;
+  theta_lo_ = r_in_;
+  theta_hi_ = r_in_;
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
@@ -125,13 +128,16 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   std::fill(z_req_.begin(), z_req_.end(), arm_.z_min);
   std::fill(r_in_.begin(), r_in_.end(), r_eff);
   std::fill(r_out_.begin(), r_out_.end(), r_eff);
+  std::fill(theta_lo_.begin(), theta_lo_.end(), arm_.joint_bounds.theta.lower);
+  std::fill(theta_hi_.begin(), theta_hi_.end(), arm_.joint_bounds.theta.upper);
   const double dt = arm_.dt;
   const model::ArmPoints<double> now = model::arm_points<double>(arm_.links, m.x);
   const Eigen::Vector2d p4_now = now.p4.head<2>();
-  // The disks are hard constraints: never ask for more retraction by stage i than the arm can
-  // make from where it is (at retract_speed); the grown footprints leave room for the rest.
+  // Where the arm is: the radius of L1 and L2 (P2, P3) and of P4, the height of L3 (P3, P4).
   const double in_now = std::max(now.p2.head<2>().norm(), now.p3.head<2>().norm());
   const double out_now = p4_now.norm();
+  const double low_now = std::min(now.p3.z(), now.p4.z());
+  const double theta_now = m.x[3];
   d_min_ = std::numeric_limits<double>::infinity();
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
@@ -152,22 +158,37 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
           footprint_distance(model::arm_points<double>(arm_.links, trajectory_.x(s_ + i * dt)), p)
               .distance;
       if (d_arm < grow) t.any = true;
+      if (inner >= r_eff) continue;  // beyond the arm's reach
 
-      // X_r at this stage: does it stand in the arm's vertical plane (either side of the base,
-      // within reach) where the arm will be?
+      // X_r at this stage. What the arm must do to have this object in its vertical plane:
+      // retract inside its edge, or (flying over) keep L1 and L2 inside it and lift L3 above it.
       const std::size_t k = static_cast<std::size_t>(i - 1);
+      const double edge = std::max(inner, retract_radius_);
+      const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
+      const bool ready = can_fly ? in_now - moved <= edge && low_now + moved >= z_over
+                                 : std::max(in_now, out_now) - moved <= edge;
+      // Until it can be ready, the arm must not turn into the object's sector; from outside it,
+      // theta stays on its side (the arm's plane within `grow` of the axis bounds the sector).
+      const double phi = std::atan2(p.y(), p.x());
+      const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
+      const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
+      if (!ready && ahead_angle - half > 0.0)
+        theta_hi_[k] = std::min(theta_hi_[k], theta_now + ahead_angle - half);
+      else if (!ready && ahead_angle + half < 0.0)
+        theta_lo_[k] = std::max(theta_lo_[k], theta_now + ahead_angle + half);
+
+      // Where the plan puts the arm's plane over it (either side of the base, within reach),
+      // the disks and floors hold; no more retraction is asked for than the arm can make.
       const double theta = have_plan_ ? plan_x_[std::min(k + static_cast<std::size_t>(plan_age_),
                                                          static_cast<std::size_t>(horizon_ - 1))][3]
                                       : trajectory_.x(s_ + i * dt)[3];
       const Eigen::Vector2d reach = arm_.r_arm * Eigen::Vector2d(std::cos(theta), std::sin(theta));
-      if (inner >= r_eff || segment_distance(p, -reach, reach).distance >= grow) continue;
-      const double edge = std::max(inner, retract_radius_);
-      const double reachable = settings_.retract_speed * i * dt;
-      r_in_[k] = std::min(r_in_[k], std::max(edge, in_now - reachable));
+      if (segment_distance(p, -reach, reach).distance >= grow) continue;
+      r_in_[k] = std::min(r_in_[k], std::max(edge, in_now - moved));
       if (can_fly)
         z_req_[k] = std::max(z_req_[k], z_over);
       else
-        r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - reachable));
+        r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - moved));
     }
   }
   return t;
@@ -188,7 +209,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   params_[4] = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the plan's base rotation ahead
   auto next = std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
   next = std::copy(r_in_.begin(), r_in_.end(), next);
-  std::copy(r_out_.begin(), r_out_.end(), next);
+  next = std::copy(r_out_.begin(), r_out_.end(), next);
+  next = std::copy(theta_lo_.begin(), theta_lo_.end(), next);
+  std::copy(theta_hi_.begin(), theta_hi_.end(), next);
   // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
   // short rejoin, so that coming back into the RMPC does not cost a cold solve.
   const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;

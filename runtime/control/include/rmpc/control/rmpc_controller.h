@@ -10,7 +10,8 @@
 //    and a height margin: the floor of P3 and P4 rises to it, and P2 and P3 stay inside the
 //    object's inner edge (its grown distance from the base), so L1 and L2 pass beside it;
 //  - retracting, when it cannot: the whole arm stays inside the object's inner edge;
-// the reach also shrinks by delta_r. It solves warm-started and applies the first input. The
+// and until the arm can have retracted or lifted for an object, its base rotation stays out of
+// the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the first input. The
 // paper's cost has no progress term; the reference problem's theta tracking keeps the task
 // moving: theta_ref is the nominal plan's base rotation one horizon ahead. When the nominal plan
 // has been clear for a while the arm rejoins it at its nearest point ahead, converging to it
@@ -33,7 +34,7 @@ namespace rmpc::control {
 
 struct RmpcSettings {
   double link_radius = 0.1;        // the arm's capsule radius (m)
-  double margin = 0.3;             // added to every object's radius for the footprint test (m)
+  double margin = 0.15;             // added to every object's radius for the footprint test (m)
   double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;      // the disks shrink no faster than this from the arm (m/s)
@@ -74,9 +75,9 @@ class RmpcController final : public Controller {
     bool any = false;   // an object touches the nominal plan's footprint within the horizon
     bool stop = false;  // no motion of the arm can avoid one soon
   };
-  // Fills the stage constraints z_req_, r_in_, r_out_ from the predictions; the arm's vertical
-  // plane at stage i is taken from the last RMPC plan while there is one, else from the nominal
-  // trajectory.
+  // Fills the stage constraints z_req_, r_in_, r_out_, theta_lo_, theta_hi_ from the
+  // predictions; the arm's vertical plane at stage i is taken from the last RMPC plan while there
+  // is one, else from the nominal trajectory.
   Threat assess(const Measurement& m);
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
@@ -93,7 +94,7 @@ class RmpcController final : public Controller {
   int clear_count_ = 0, fallbacks_ = 0;
   bool done_ = false, have_plan_ = false;
   double lift_limit_ = 0.0, retract_radius_ = 0.0;
-  std::vector<double> z_req_, r_in_, r_out_, params_;
+  std::vector<double> z_req_, r_in_, r_out_, theta_lo_, theta_hi_, params_;
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   int plan_age_ = 0;                           // samples since the plan was made
