@@ -36,6 +36,25 @@ rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc) {
   return rmpc::sim::Simulator(sc).run(c);
 }
 
+// One object of the given height timed to cross the end effector's arc (radius 3.5 m) where the
+// first transfer passes theta = 0, walking across it at `speed`; returns when it is there.
+double crossing_at_transfer(rmpc::sim::Scenario& sc, double height, double speed) {
+  const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
+  double t_mid = 0.0;
+  for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
+    if (nominal.phase(t) == rmpc::control::Phase::kTransfer && nominal.x(t)[3] >= 0.0) {
+      t_mid = t;
+      break;
+    }
+  rmpc::sim::Cylinder crossing;
+  crossing.v = Eigen::Vector2d(0.0, -speed);
+  crossing.p0 = Eigen::Vector2d(3.5, 0.0) - crossing.v * t_mid;
+  crossing.radius = 0.3;
+  crossing.height = height;
+  sc.objects = {crossing};
+  return t_mid;
+}
+
 }  // namespace
 
 TEST_CASE("with nothing in the way the RMPC controller follows the nominal trajectory") {
@@ -52,22 +71,7 @@ TEST_CASE("with nothing in the way the RMPC controller follows the nominal traje
 
 TEST_CASE("an object crossing the path switches to the RMPC, which lifts the arm and rejoins") {
   auto sc = paper();
-  // One 2.8 m object timed to cross the end effector's arc (radius 3.5 m) where the first
-  // transfer passes theta = 0, walking across it at 0.6 m/s.
-  const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
-  double t_mid = 0.0;
-  for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
-    if (nominal.phase(t) == rmpc::control::Phase::kTransfer && nominal.x(t)[3] >= 0.0) {
-      t_mid = t;
-      break;
-    }
-  REQUIRE(t_mid > 0.0);
-  rmpc::sim::Cylinder crossing;
-  crossing.v = Eigen::Vector2d(0.0, -0.6);
-  crossing.p0 = Eigen::Vector2d(3.5, 0.0) - crossing.v * t_mid;
-  crossing.radius = 0.3;
-  crossing.height = 2.8;
-  sc.objects = {crossing};
+  const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
   const auto r = run_rmpc(sc);
   REQUIRE(r.summary.task_done);
   CHECK(r.summary.collisions == 0);
@@ -89,28 +93,9 @@ TEST_CASE("an object crossing the path switches to the RMPC, which lifts the arm
   CHECK(r.samples.back().mode == Mode::kNominal);  // rejoined, not left in the safety mode
 }
 
-// One object of the given height timed to cross the end effector's arc (radius 3.5 m) where the
-// first transfer passes theta = 0, walking slowly across it (0.3 m/s); returns when it is there.
-double crossing_at_transfer(rmpc::sim::Scenario& sc, double height) {
-  const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
-  double t_mid = 0.0;
-  for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
-    if (nominal.phase(t) == rmpc::control::Phase::kTransfer && nominal.x(t)[3] >= 0.0) {
-      t_mid = t;
-      break;
-    }
-  rmpc::sim::Cylinder crossing;
-  crossing.v = Eigen::Vector2d(0.0, -0.3);
-  crossing.p0 = Eigen::Vector2d(3.5, 0.0) - crossing.v * t_mid;
-  crossing.radius = 0.3;
-  crossing.height = height;
-  sc.objects = {crossing};
-  return t_mid;
-}
-
 TEST_CASE("over a low object the arm rises above it in time, and no link passes under it low") {
   auto sc = paper();
-  const double t_mid = crossing_at_transfer(sc, 3.3);  // when it is on the nominal path
+  const double t_mid = crossing_at_transfer(sc, 3.3, 0.3);  // when it is on the nominal path
   const double top = sc.objects[0].height + sc.arm.delta_z;
   const auto r = run_rmpc(sc);
   REQUIRE(r.summary.task_done);
@@ -137,7 +122,7 @@ TEST_CASE("over a low object the arm rises above it in time, and no link passes 
 
 TEST_CASE("an object too tall to fly over: the arm retracts inside its edge") {
   auto sc = paper();
-  const double t_mid = crossing_at_transfer(sc, 4.4);
+  const double t_mid = crossing_at_transfer(sc, 4.4, 0.6);
   const auto r = run_rmpc(sc);
   REQUIRE(r.summary.task_done);
   CHECK(r.summary.collisions == 0);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "rmpc/codegen/expr_num_traits.h"
+#include "rmpc_stages.h"
 
 namespace rmpc::nlp {
 
@@ -48,52 +49,18 @@ Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
                   {"theta_lo", 5 + 3 * n, n},
                   {"theta_hi", 5 + 4 * n, n}};
 
-  const auto& c = o.weights;
-  model::Joints<Expr> x = x0;
-  nlp.f = 0.0;
-  auto bound = [&](const Expr& v, double lo, double hi, const Expr& guess) {
-    nlp.w.push_back(v);
-    nlp.lbw.push_back(lo);
-    nlp.ubw.push_back(hi);
-    nlp.w0.push_back(guess);
-  };
-  auto constrain = [&](const Expr& e, double lo, double hi) {
-    nlp.g.push_back(e);
-    nlp.lbg.push_back(lo);
-    nlp.ubg.push_back(hi);
-  };
+  RmpcStages stages(nlp, o, x0);
   for (int k = 0; k < n; ++k) {
-    const std::string sk = std::to_string(k);
-    const auto u = codegen::symbols("u" + sk, 4);
-    const auto s = codegen::symbols("s" + sk, 3);
-    const Expr eps = Expr::symbol("eps" + sk);
-    const auto xn = codegen::symbols("x" + std::to_string(k + 1), 4);
-    for (int i = 0; i < 4; ++i)
-      bound(u[i], o.feasible.rates[i].lower, o.feasible.rates[i].upper, 0.0);
-    for (int i = 0; i < 3; ++i) bound(s[i], 0.0, kInf, 0.0);
-    bound(eps, 0.0, o.slack_max, 0.0);
-    for (int i = 0; i < 4; ++i)
-      bound(xn[i], o.feasible.joints[i].lower, o.feasible.joints[i].upper, x0[i]);
-
-    nlp.f += c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
-             o.progress_weight * codegen::sqr(xn[3] - theta_ref);
-
-    const model::Joints<Expr> next = model::euler_step<Expr>(x, u, o.dt);
-    for (int i = 0; i < 4; ++i) constrain(xn[i] - next[i], 0.0, 0.0);
-    for (int i = 0; i < 3; ++i) {
-      constrain(u[i] - s[i], -kInf, 0.0);
-      constrain(-u[i] - s[i], -kInf, 0.0);
-    }
-    const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, model::Joints<Expr>(xn));
-    constrain(model::reach_residual<Expr>(pts.p4, r_out[k]), -kInf, 0.0);
-    constrain(horizontal_sq(pts.p3) - r_in[k] * r_in[k], -kInf, 0.0);
-    constrain(horizontal_sq(pts.p2) - r_in[k] * r_in[k], -kInf, 0.0);
-    constrain(pts.p4[2] + eps - z_req[k], 0.0, kInf);
-    constrain(pts.p3[2] + eps - z_req[k], 0.0, kInf);
-    constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
-    constrain(xn[3] - theta_hi[k], -kInf, 0.0);
-    constrain(theta_lo[k] - xn[3], -kInf, 0.0);
-    x = xn;
+    const RmpcStages::Stage st = stages.next(k, theta_ref);
+    const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, st.x_next);
+    stages.constrain(model::reach_residual<Expr>(pts.p4, r_out[k]), -kInf, 0.0);
+    stages.constrain(horizontal_sq(pts.p3) - r_in[k] * r_in[k], -kInf, 0.0);
+    stages.constrain(horizontal_sq(pts.p2) - r_in[k] * r_in[k], -kInf, 0.0);
+    stages.constrain(pts.p4[2] + st.eps - z_req[k], 0.0, kInf);
+    stages.constrain(pts.p3[2] + st.eps - z_req[k], 0.0, kInf);
+    stages.constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
+    stages.constrain(st.x_next[3] - theta_hi[k], -kInf, 0.0);
+    stages.constrain(theta_lo[k] - st.x_next[3], -kInf, 0.0);
   }
   nlp.check();
   return nlp;

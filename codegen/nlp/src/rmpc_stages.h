@@ -1,0 +1,78 @@
+// RmpcStages: what every RMPC formulation's stage holds, written once: the variables u_k (4),
+// s_k (3), eps_k (1), x_{k+1} (4) with their bounds and initial guess, the objective term (eq. 27's
+// weighted |u| as epigraphs, the slack, the progress term on theta), and the first 10 constraints
+// (dynamics, then the |u| epigraphs). Each formulation adds its geometry after them.
+#pragma once
+
+#include <string>
+
+#include "rmpc/codegen/expr_num_traits.h"
+#include "rmpc/model/arm_kinematics.h"
+#include "rmpc/nlp/nlp.h"
+#include "rmpc/nlp/paper_rmpc.h"
+
+namespace rmpc::nlp {
+
+class RmpcStages {
+ public:
+  struct Stage {
+    model::Joints<codegen::Expr> x_next;
+    codegen::Expr eps;
+  };
+
+  // Starts the stages at the parameter x0 of `nlp` (whose p the caller has laid out).
+  RmpcStages(Nlp& nlp, const PaperRmpcOptions& o, const model::Joints<codegen::Expr>& x0)
+      : nlp_(nlp), o_(o), x_(x0), x0_(x0) {
+    nlp_.f = 0.0;
+  }
+
+  // Stage k's variables, objective term and first 10 constraints; the next stage starts from
+  // its x_{k+1}.
+  Stage next(int k, const codegen::Expr& theta_ref) {
+    using codegen::Expr;
+    const std::string sk = std::to_string(k);
+    const auto u = codegen::symbols("u" + sk, 4);
+    const auto s = codegen::symbols("s" + sk, 3);
+    const Expr eps = Expr::symbol("eps" + sk);
+    const auto xn = codegen::symbols("x" + std::to_string(k + 1), 4);
+    for (int i = 0; i < 4; ++i)
+      bound(u[i], o_.feasible.rates[i].lower, o_.feasible.rates[i].upper, 0.0);
+    for (int i = 0; i < 3; ++i) bound(s[i], 0.0, kInf, 0.0);
+    bound(eps, 0.0, o_.slack_max, 0.0);
+    for (int i = 0; i < 4; ++i)
+      bound(xn[i], o_.feasible.joints[i].lower, o_.feasible.joints[i].upper, x0_[i]);
+
+    const auto& c = o_.weights;
+    nlp_.f += c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
+              o_.progress_weight * codegen::sqr(xn[3] - theta_ref);
+
+    const model::Joints<Expr> stepped = model::euler_step<Expr>(x_, u, o_.dt);
+    for (int i = 0; i < 4; ++i) constrain(xn[i] - stepped[i], 0.0, 0.0);
+    for (int i = 0; i < 3; ++i) {
+      constrain(u[i] - s[i], -kInf, 0.0);
+      constrain(-u[i] - s[i], -kInf, 0.0);
+    }
+    x_ = xn;
+    return {model::Joints<Expr>(xn), eps};
+  }
+
+  void constrain(const codegen::Expr& e, double lo, double hi) {
+    nlp_.g.push_back(e);
+    nlp_.lbg.push_back(lo);
+    nlp_.ubg.push_back(hi);
+  }
+
+ private:
+  void bound(const codegen::Expr& v, double lo, double hi, const codegen::Expr& guess) {
+    nlp_.w.push_back(v);
+    nlp_.lbw.push_back(lo);
+    nlp_.ubw.push_back(hi);
+    nlp_.w0.push_back(guess);
+  }
+
+  Nlp& nlp_;
+  const PaperRmpcOptions& o_;
+  model::Joints<codegen::Expr> x_, x0_;
+};
+
+}  // namespace rmpc::nlp
