@@ -34,6 +34,7 @@ int compare_one(const sim::Scenario& sc, const std::filesystem::path& csv_dir) {
   const sim::RunResult b = run_scenario("ssm", sc);
   fmt::print("scenario {}\n", sc.name);
   sim::print_summary_pair(stdout, a.summary, "rmpc", b.summary, "ssm");
+  print_invariant_set_check(stdout, sc);
   if (a.summary.task_done && b.summary.task_done)
     fmt::print("completion time rmpc/ssm: {:.3f} (the paper: 41.46 s / 68.75 s = 0.603)\n",
                a.summary.completion_time / b.summary.completion_time);

@@ -2,13 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "rmpc/builder/package_builder.h"
+#include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/robust_invariant_set.h"
 #include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/simulator.h"
 
@@ -30,6 +35,36 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   settings.link_radius = sc.link_radius;
   control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(), settings);
   return sim::Simulator(sc).run(rmpc);
+}
+
+void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
+  control::RobustInvariantSetParameters z;
+  z.detection_radius = sc.detection_radius;
+  z.clearance = sc.link_radius;
+  // Ask for the objects the RMPC flies over; those it cannot clear it retracts from.
+  const control::RmpcSettings settings;
+  const double lift = control::arm_envelope(sc.arm).lift_limit;
+  z.object_height = 0.0;
+  z.object_speed = sc.random.count > 0 ? sc.random.speed_max : 0.0;
+  z.object_radius = sc.random.count > 0 ? sc.random.radius_max : 0.0;
+  for (const sim::Cylinder& c : sc.objects) {
+    z.object_speed = std::max(z.object_speed, c.v.norm());
+    z.object_radius = std::max(z.object_radius, c.radius);
+    if (c.height + sc.arm.delta_z + settings.height_margin <= lift - settings.lift_reserve)
+      z.object_height = std::max(z.object_height, c.height);
+  }
+  const control::RobustInvariantSet set(sc.arm, z);
+  const control::NominalTrajectory trajectory(sc.arm, sc.task);
+  const std::optional<double> exit = set.first_exit(trajectory);
+  fmt::print(out,
+             "robust invariant set Z (lift over {:.2f} m within {} samples of an object at "
+             "{:.2f} m/s): ",
+             z.object_height, set.available_steps(), z.object_speed);
+  if (!exit)
+    fmt::print(out, "the nominal trajectory stays inside\n");
+  else
+    fmt::print(out, "the nominal trajectory leaves it at s = {:.1f} s ({})\n", *exit,
+               control::phase_name(trajectory.phase(*exit)));
 }
 
 }  // namespace rmpc::cli

@@ -3,6 +3,7 @@
 // scenario's arm, compiled and cached on first use (rmpc::builder).
 #pragma once
 
+#include <cstdio>
 #include <string_view>
 
 #include "rmpc/sim/run_result.h"
@@ -12,5 +13,10 @@ namespace rmpc::cli {
 
 // Throws std::invalid_argument for an unknown controller name.
 sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& scenario);
+
+// Prints whether the task's nominal trajectory stays inside the robust invariant set Z
+// (control::RobustInvariantSet) for the scenario's worst object that the arm can lift over
+// (taller ones it retracts from), and where it first leaves Z if it does.
+void print_invariant_set_check(std::FILE* out, const sim::Scenario& scenario);
 
 }  // namespace rmpc::cli

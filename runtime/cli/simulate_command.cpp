@@ -1,8 +1,8 @@
 // rmpc simulate: one scenario, one controller.
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -40,6 +40,7 @@ int simulate(const Arguments& args) {
   if (seed >= 0) sc = sim::reseeded(sc, static_cast<std::uint64_t>(seed));
   const sim::RunResult run = run_scenario(controller, sc);
   sim::print_summary(stdout, run.summary, run.controller);
+  print_invariant_set_check(stdout, sc);
   if (!csv.empty()) {
     sim::write_run_csv(csv, run);
     sim::write_plan_csv(sim::plan_csv_path(csv), run);

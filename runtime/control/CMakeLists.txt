@@ -3,6 +3,7 @@
 # phase-based nominal trajectory, the robust invariant set Z and the speed-and-separation
 # baseline. Allocation-free once built (every controller's step()).
 add_library(rmpc_control
+  src/arm_envelope.cpp
   src/arm_footprint.cpp
   src/arm_inverse_kinematics.cpp
   src/command.cpp

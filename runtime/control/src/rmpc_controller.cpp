@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/model/arm_kinematics.h"
@@ -14,37 +15,6 @@ namespace {
 
 using Joints = model::Joints<double>;
 constexpr double kPi = 3.141592653589793;
-
-// The largest of cos (or sin) over an interval of angles.
-double max_cos(const model::Interval& i) {
-  if (i.lower <= 0.0 && 0.0 <= i.upper) return 1.0;
-  return std::max(std::cos(i.lower), std::cos(i.upper));
-}
-double max_sin(const model::Interval& i) {
-  constexpr double kHalfPi = 1.5707963267948966;
-  if (i.lower <= kHalfPi && kHalfPi <= i.upper) return 1.0;
-  return std::max(std::sin(i.lower), std::sin(i.upper));
-}
-
-// The smallest radius about the base that holds the whole arm (P2, P3 and P4, so every link) for
-// some joint angles within the bounds, on a grid fine enough for a safety margin's accuracy.
-double smallest_retract_radius(const config::ArmConfig& arm) {
-  constexpr int kGrid = 48;
-  const auto& b = arm.joint_bounds;
-  const auto at = [](const model::Interval& i, int j) {
-    return i.lower + (i.upper - i.lower) * j / (kGrid - 1);
-  };
-  double best = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < kGrid; ++a)
-    for (int be = 0; be < kGrid; ++be)
-      for (int g = 0; g < kGrid; ++g) {
-        const double r2 = -arm.links.l1 * std::sin(at(b.alpha, a));
-        const double r3 = r2 + arm.links.l2 * std::cos(at(b.beta, be));
-        const double r4 = r3 + arm.links.l3 * std::sin(at(b.gamma, g));
-        best = std::min(best, std::max({std::abs(r2), std::abs(r3), std::abs(r4)}));
-      }
-  return best;
-}
 
 // The closed loop's solver options: the tuned linear solver, and a tolerance that is tight
 // against the constraints' scale (m, rad) but does not chase the last digits of the |u| terms.
@@ -91,9 +61,9 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
         "RmpcController: the solve budget and clear samples must be positive");
   // The budget also bounds Ipopt itself, so an overrun ends in time.
   solver_.set_options(solver::IpoptOptions().set("max_cpu_time", 1e-3 * settings_.solve_budget_ms));
-  lift_limit_ = arm_.links.l1 * max_cos(arm_.joint_bounds.alpha) +
-                arm_.links.l2 * max_sin(arm_.joint_bounds.beta);
-  retract_radius_ = smallest_retract_radius(arm_);
+  const ArmEnvelope envelope = arm_envelope(arm_);
+  lift_limit_ = envelope.lift_limit;
+  retract_radius_ = envelope.retract_radius;
   z_req_.assign(static_cast<std::size_t>(horizon_), arm_.z_min);
   r_in_.assign(static_cast<std::size_t>(horizon_), arm_.reach_tightened());
   r_out_ = r_in_;

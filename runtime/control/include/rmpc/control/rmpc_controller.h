@@ -11,11 +11,11 @@
 //    object's inner edge (its grown distance from the base), so L1 and L2 pass beside it;
 //  - retracting, when it cannot: the whole arm stays inside the object's inner edge;
 // and until the arm can have retracted or lifted for an object, its base rotation stays out of
-// the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the first input. The
-// paper's cost has no progress term; the reference problem's theta tracking keeps the task
-// moving: theta_ref is the nominal plan's base rotation one horizon ahead. When the nominal plan
-// has been clear for a while the arm rejoins it at its nearest point ahead, converging to it
-// rather than jumping.
+// the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the
+// first input. The paper's cost has no progress term; the reference problem's theta tracking keeps
+// the task moving: theta_ref is the nominal plan's base rotation one horizon ahead. When the
+// nominal plan has been clear for a while the arm rejoins it at its nearest point ahead, converging
+// to it rather than jumping.
 //
 // A solve that fails or runs over its budget falls back to the previous plan's next input, else
 // to a stop, and is counted. An object whose inner edge comes soon within the smallest radius the
@@ -34,7 +34,7 @@ namespace rmpc::control {
 
 struct RmpcSettings {
   double link_radius = 0.1;        // the arm's capsule radius (m)
-  double margin = 0.15;             // added to every object's radius for the footprint test (m)
+  double margin = 0.15;            // added to every object's radius for the footprint test (m)
   double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;      // the disks shrink no faster than this from the arm (m/s)
