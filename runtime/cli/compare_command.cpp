@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 #include "cli_command.h"
 #include "rmpc/sim/batch_comparison.h"
@@ -50,13 +51,12 @@ int compare_one(const sim::Scenario& sc, const std::filesystem::path& csv_dir) {
   return 0;
 }
 
-int compare_batch(const sim::Scenario& sc, long count, std::uint64_t first_seed,
-                  const std::filesystem::path& csv_dir) {
+int compare_batch(const std::filesystem::path& file, const sim::Scenario& sc, long count,
+                  std::uint64_t first_seed, const std::filesystem::path& csv_dir) {
   if (sc.random.count == 0)
-    throw UsageError(
-        fmt::format("--batch needs random objects, and scenario '{}' has none "
-                    "([random] count = 0)",
-                    sc.name));
+    throw std::runtime_error(fmt::format(
+        "{}: random.count is 0: --batch draws the random objects anew, and there are none",
+        file.string()));
   sim::BatchComparison batch;
   batch.scenario = sc.name;
   const auto total = static_cast<std::size_t>(count);
@@ -98,8 +98,8 @@ int compare(const Arguments& args) {
 
   const sim::Scenario sc = sim::load_scenario(scenario);
   if (batch == 0) return compare_one(sc, csv_dir);
-  return compare_batch(sc, batch, seed >= 0 ? static_cast<std::uint64_t>(seed) : sc.random.seed,
-                       csv_dir);
+  return compare_batch(scenario, sc, batch,
+                       seed >= 0 ? static_cast<std::uint64_t>(seed) : sc.random.seed, csv_dir);
 }
 
 }  // namespace
