@@ -86,3 +86,22 @@ foreach(n 1 3 20)
 endforeach()
 rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 arm_n1 arm_n3 loop_arm_n1 loop_arm_n3
               loop_arm_n20 rmpc::solver)
+
+# The rmpc command line: usage, bad arguments and input named, a small seeded batch end to end
+# (its solver package built at run time into the build tree's cache).
+set(rmpc_scenarios ${PROJECT_SOURCE_DIR}/examples/scenarios)
+add_test(NAME rmpc_cli_help COMMAND rmpc --help)
+add_test(NAME rmpc_cli_unknown_flag COMMAND rmpc simulate --scenario x.toml --bogus 1)
+add_test(NAME rmpc_cli_batch_needs_random
+         COMMAND rmpc compare --scenario ${rmpc_scenarios}/paper.toml --batch 2)
+add_test(NAME rmpc_cli_batch
+         COMMAND rmpc compare --scenario ${rmpc_scenarios}/random.toml --batch 2 --seed 3
+                 --csv-dir ${CMAKE_CURRENT_BINARY_DIR}/cli_batch)
+set_tests_properties(rmpc_cli_help PROPERTIES PASS_REGULAR_EXPRESSION "rmpc compare --scenario FILE --batch K")
+set_tests_properties(rmpc_cli_unknown_flag PROPERTIES
+  PASS_REGULAR_EXPRESSION "rmpc: unknown argument '--bogus' for simulate")
+set_tests_properties(rmpc_cli_batch_needs_random PROPERTIES
+  PASS_REGULAR_EXPRESSION "paper.toml: random.count is 0")
+set_tests_properties(rmpc_cli_batch PROPERTIES
+  PASS_REGULAR_EXPRESSION "batch of 2 scenarios from 'random'.*collisions \\(arm moving\\) +0 in 0"
+  ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache" TIMEOUT 600)
