@@ -64,11 +64,9 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   const ArmEnvelope envelope = arm_envelope(arm_);
   lift_limit_ = envelope.lift_limit;
   retract_radius_ = envelope.retract_radius;
-  z_req_.assign(static_cast<std::size_t>(horizon_), arm_.z_min);
-  r_in_.assign(static_cast<std::size_t>(horizon_), arm_.reach_tightened());
-  r_out_ = r_in_;
-  theta_lo_ = r_in_;
-  theta_hi_ = r_in_;
+  // Sized once; assess() fills them every sample.
+  for (auto* stage : {&z_req_, &r_in_, &r_out_, &theta_lo_, &theta_hi_})
+    stage->assign(static_cast<std::size_t>(horizon_), 0.0);
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
