@@ -1,7 +1,6 @@
 #include "ldl_kernel.h"
 
 #include <amd.h>
-#include <camd.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -13,7 +12,7 @@ namespace rmpc::solver::ldl {
 // ci gets nz slots although C has only nnz_c <= nz entries: the pattern is first laid out with
 // its duplicates, then merged in place.
 std::int64_t Sizes::ints() const {
-  return 2LL * n + (n + 1) + nz + nz + (n + 1) + nnz_l + 4LL * n + std::max(nz, n);
+  return 2LL * n + (n + 1) + nz + nz + 2LL * (n + 1) + 3LL * nnz_l + 4LL * n + std::max(nz, n);
 }
 
 std::int64_t Sizes::reals() const {
@@ -29,11 +28,10 @@ Symbolic layout(const Sizes& s, int* p) {
   y.map = y.ci + s.nz;
   y.lp = y.map + s.nz;
   y.li = y.lp + s.n + 1;
-  y.parent = y.li + s.nnz_l;
-  y.lnz = y.parent + s.n;
-  y.flag = y.lnz + s.n;
-  y.pattern = y.flag + s.n;
-  y.scratch = y.pattern + s.n;
+  y.rp = y.li + s.nnz_l;
+  y.rj = y.rp + s.n + 1;
+  y.rpos = y.rj + s.nnz_l;
+  y.scratch = y.rpos + s.nnz_l;
   return y;
 }
 
@@ -49,8 +47,7 @@ Numeric layout(const Sizes& s, double* p) {
   return m;
 }
 
-bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
-           const int* zero_diagonal) {
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm) {
   // AMD wants the pattern column by column; it symmetrises and ignores duplicates itself.
   // Runs once per sparsity pattern, so its own allocation here is outside the hot path.
   const int off = one_based ? 1 : 0;
@@ -68,25 +65,14 @@ bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* p
     ai[static_cast<std::size_t>(next[static_cast<std::size_t>(c)]++)] = r;
     if (r != c) ai[static_cast<std::size_t>(next[static_cast<std::size_t>(r)]++)] = c;
   }
-  if (zero_diagonal) {
-    double control[CAMD_CONTROL], info[CAMD_INFO];
-    camd_defaults(control);
-    const int status = camd_order(n, ap.data(), ai.data(), perm, control, info, zero_diagonal);
-    return status == CAMD_OK || status == CAMD_OK_BUT_JUMBLED;
-  }
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
   const int status = amd_order(n, ap.data(), ai.data(), perm, control, info);
   return status == AMD_OK || status == AMD_OK_BUT_JUMBLED;
 }
 
-void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
-                    double* diag, int* flags) {
-  const int off = one_based ? 1 : 0;
-  std::fill(diag, diag + n, 0.0);
-  for (int k = 0; k < nz; ++k)
-    if (irn[k] == jcn[k]) diag[irn[k] - off] += a[k];
-  for (int i = 0; i < n; ++i) flags[i] = diag[i] == 0.0 ? 1 : 0;
+void delay(int n, int* perm, int k) {
+  std::rotate(perm + k, perm + k + 1, perm + n);
 }
 
 namespace {
@@ -177,12 +163,40 @@ void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const 
 
 void analyse(const Sizes& s, const int* irn, const int* jcn, bool one_based, const int* perm,
              const Symbolic& y) {
-  std::copy(perm, perm + s.n, y.perm);
-  for (int k = 0; k < s.n; ++k) y.pinv[y.perm[k]] = k;
-  build_c(s.n, s.nz, irn, jcn, one_based ? 1 : 0, y.pinv, y.cp, y.ci, y.map, y.flag, y.scratch);
-  etree(s.n, y.cp, y.ci, y.parent, y.lnz, y.flag);
+  const int n = s.n;
+  int* parent = y.scratch;
+  int* lnz = parent + n;
+  int* flag = lnz + n;
+  int* next = flag + n;
+  std::copy(perm, perm + n, y.perm);
+  for (int k = 0; k < n; ++k) y.pinv[y.perm[k]] = k;
+  build_c(n, s.nz, irn, jcn, one_based ? 1 : 0, y.pinv, y.cp, y.ci, y.map, flag, next + n);
+  etree(n, y.cp, y.ci, parent, lnz, flag);
   y.lp[0] = 0;
-  for (int k = 0; k < s.n; ++k) y.lp[k + 1] = y.lp[k] + y.lnz[k];
+  for (int k = 0; k < n; ++k) y.lp[k + 1] = y.lp[k] + lnz[k];
+  // Row k of L is the set of nodes met walking up the tree from C's entries of column k; k
+  // grows, so every column receives its rows in ascending order.
+  std::copy(y.lp, y.lp + n, next);
+  for (int k = 0; k < n; ++k) {
+    flag[k] = k;
+    for (int p = y.cp[k]; p < y.cp[k + 1]; ++p)
+      for (int i = y.ci[p]; i < k && flag[i] != k; i = parent[i]) {
+        y.li[next[i]++] = k;
+        flag[i] = k;
+      }
+  }
+  // The same pattern by rows (columns ascending: a topological order of the tree), with each
+  // entry's position in the column storage.
+  std::fill(y.rp, y.rp + n + 1, 0);
+  for (int p = 0; p < s.nnz_l; ++p) ++y.rp[y.li[p] + 1];
+  for (int k = 0; k < n; ++k) y.rp[k + 1] += y.rp[k];
+  std::copy(y.rp, y.rp + n, next);
+  for (int j = 0; j < n; ++j)
+    for (int p = y.lp[j]; p < y.lp[j + 1]; ++p) {
+      const int q = next[y.li[p]]++;
+      y.rj[q] = j;
+      y.rpos[q] = p;
+    }
 }
 
 Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double* a, double pivtol) {
@@ -201,40 +215,24 @@ Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double*
   Result r;
   std::fill(m.y, m.y + n, 0.0);
   for (int k = 0; k < n; ++k) {
-    // Scatter column k of C and find the nonzero pattern of row k of L (up-looking).
-    int top = n;
-    y.flag[k] = k;
-    y.lnz[k] = 0;
-    for (int p = y.cp[k]; p < y.cp[k + 1]; ++p) {
-      int i = y.ci[p];
-      m.y[i] += m.cx[p];
-      int len = 0;
-      for (; i < k && y.flag[i] != k; i = y.parent[i]) {
-        y.pattern[len++] = i;
-        y.flag[i] = k;
-      }
-      while (len > 0) y.pattern[--top] = y.pattern[--len];
-    }
-    double dk = m.y[k];
+    // Up-looking: row k of L solves L(0:k, 0:k) y = C(0:k, k), over its precomputed pattern.
+    for (int p = y.cp[k]; p < y.cp[k + 1]; ++p) m.y[y.ci[p]] += m.cx[p];
+    double dk = m.y[k], gross = std::abs(dk);
     m.y[k] = 0.0;
-    for (; top < n; ++top) {
-      const int i = y.pattern[top];
+    for (int q = y.rp[k]; q < y.rp[k + 1]; ++q) {
+      const int i = y.rj[q], end = y.rpos[q];
       const double yi = m.y[i];
       m.y[i] = 0.0;
-      const int end = y.lp[i] + y.lnz[i];
       for (int p = y.lp[i]; p < end; ++p) m.y[y.li[p]] -= m.lx[p] * yi;
       const double lki = yi / m.d[i];
       dk -= lki * yi;
-      y.li[end] = k;
+      gross += std::abs(lki * yi);
       m.lx[end] = lki;
-      ++y.lnz[i];
     }
     m.d[k] = dk;
-    if (!std::isfinite(dk) || std::abs(dk) <= std::max(DBL_MIN, pivtol * DBL_EPSILON * amax[k])) {
+    if (!std::isfinite(dk) ||
+        std::abs(dk) <= std::max({DBL_MIN, pivtol * DBL_EPSILON * amax[k], DBL_EPSILON * gross})) {
       r.singular_at = k;
-      for (int p = y.cp[k]; p < y.cp[k + 1]; ++p)
-        if (y.ci[p] == k) r.zero_diagonal_pivot = m.cx[p] == 0.0;
-      if (y.cp[k] == y.cp[k + 1] || y.ci[y.cp[k + 1] - 1] != k) r.zero_diagonal_pivot = true;
       std::fill(m.y, m.y + n, 0.0);
       return r;
     }

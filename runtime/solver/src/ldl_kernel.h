@@ -17,8 +17,8 @@ struct Sizes {
   std::int64_t reals() const;  // excluding the nz input values
 };
 
-// Integer storage: permutation, the permuted matrix's pattern, the triplet map, L's pattern and
-// the elimination tree, and scratch; all views into one caller-owned array.
+// Integer storage: permutation, the permuted matrix's pattern, the triplet map, L's pattern by
+// columns and by rows, and scratch; all views into one caller-owned array.
 struct Symbolic {
   int* perm;     // perm[k]: original index of pivot k
   int* pinv;     // pinv[i]: pivot position of original index i
@@ -26,12 +26,11 @@ struct Symbolic {
   int* ci;       // nnz_c used, nz reserved
   int* map;      // nz: triplet -> its entry of C
   int* lp;       // n + 1: columns of L
-  int* li;       // nnz_l
-  int* parent;   // n: elimination tree
-  int* lnz;      // n
-  int* flag;     // n
-  int* pattern;  // n
-  int* scratch;  // max(nz, n)
+  int* li;       // nnz_l: row indices, ascending in each column
+  int* rp;       // n + 1: rows of L
+  int* rj;       // nnz_l: column indices, ascending in each row
+  int* rpos;     // nnz_l: where L(k, rj[q]) sits in li and the values
+  int* scratch;  // 4n + max(nz, n): work for the analysis only
 };
 Symbolic layout(const Sizes& s, int* ints);
 
@@ -48,28 +47,27 @@ struct Numeric {
 Numeric layout(const Sizes& s, double* reals);
 
 // The AMD ordering of the pattern of (irn, jcn), 1-based as in MA27 when one_based; writes perm.
-// With zero_diagonal (n flags) it is CAMD's instead, every flagged node after all others: the
-// quasi-definite order (primal variables, then constraints) under which a KKT matrix whose
-// Hessian block is positive definite needs no pivoting. Returns false if the ordering fails.
-bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
-           const int* zero_diagonal = nullptr);
+// Returns false if the ordering fails.
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm);
 
-// Flags (1/0) the nodes whose diagonal sums to zero in the values a.
-void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
-                    double* diag_work, int* flags);
+// Moves pivot k of perm to the end: how a pivot that vanished is delayed. Its node is then
+// eliminated last, against the Schur complement of all others, which is zero only if the matrix
+// is singular. At most kMaxDelays per analysis; a matrix still failing is reported singular.
+void delay(int n, int* perm, int k);
+inline constexpr int kMaxDelays = 32;
 
 // Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
 void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
            int* work, int& nnz_c, int& nnz_l);
 
-// Fills the pattern of C, the triplet map and L's structure (sizes.nnz_c, nnz_l set by count).
+// Fills the pattern of C, the triplet map and L's structure, by columns and by rows, so that the
+// numeric factorization follows precomputed lists (sizes.nnz_c, nnz_l set by count).
 void analyse(const Sizes& sizes, const int* irn, const int* jcn, bool one_based, const int* perm,
              const Symbolic& sym);
 
 struct Result {
   int negative = 0;      // negative entries of D: the inertia's negative count (Sylvester)
   int singular_at = -1;  // first pivot found singular, -1 if none
-  bool zero_diagonal_pivot = false;  // ... and that pivot's own diagonal entry was zero
 };
 
 // Numeric factorization of the matrix with triplet values a. A pivot is singular when it is not

@@ -23,6 +23,42 @@ constexpr int kHeader = 8;           // magic0, magic1, n, nz, id, nnz_c, nnz_l,
 
 std::atomic<int> g_next_id{1};
 
+// AMD orderings by sparsity pattern. Ipopt calls MA27AD at the start of every solve, with the
+// same pattern each time for a given problem; AMD costs more than a whole numeric factorization,
+// so it runs once per pattern. The last few patterns are kept (a program may alternate problems).
+class OrderCache {
+ public:
+  // Writes the ordering of (irn, icn) into perm; false if AMD fails.
+  bool order(int n, int nz, const int* irn, const int* icn, int* perm) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_)
+      if (e.n == n && e.irn.size() == static_cast<std::size_t>(nz) &&
+          std::equal(e.irn.begin(), e.irn.end(), irn) &&
+          std::equal(e.icn.begin(), e.icn.end(), icn)) {
+        std::copy(e.perm.begin(), e.perm.end(), perm);
+        return true;
+      }
+    Entry e{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
+            std::vector<int>(static_cast<std::size_t>(n))};
+    if (!ldl::order(n, nz, irn, icn, true, e.perm.data())) return false;
+    std::copy(e.perm.begin(), e.perm.end(), perm);
+    if (entries_.size() == kCapacity) entries_.erase(entries_.begin());
+    entries_.push_back(std::move(e));
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 8;
+  struct Entry {
+    int n;
+    std::vector<int> irn, icn, perm;
+  };
+  std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+OrderCache g_orders;
+
 int ceil5(std::int64_t v) {
   return static_cast<int>((v + 4) / 5) + 1;
 }
@@ -74,9 +110,8 @@ void ma27ad(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, ipfint*
       info[0] = *iflag = -1;  // MA27: N or NZ out of range
       return;
     }
-  // AMD wants 0-based indices; ldl::order converts from MA27's 1-based ones.
   std::vector<int> perm(static_cast<std::size_t>(n));
-  if (!ldl::order(n, nz, irn, icn, true, perm.data())) {
+  if (!g_orders.order(n, nz, irn, icn, perm.data())) {
     info[0] = *iflag = -1;
     return;
   }
@@ -85,7 +120,7 @@ void ma27ad(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, ipfint*
   ldl::count(n, nz, irn, icn, true, perm.data(), work.data(), nnz_c, nnz_l);
   std::copy(perm.begin(), perm.end(), ikeep);
   ikeep[n] = g_next_id.fetch_add(1);  // IKEEP has 3N entries: room for the id and a flag
-  ikeep[n + 1] = 0;                   // 1 once the quasi-definite order replaced AMD's
+  ikeep[n + 1] = 0;                   // pivots delayed since
   const ldl::Sizes s{n, nz, nnz_c, nnz_l};
   info[4] = ceil5(nz + s.reals());      // Ipopt allocates LA = max(NZ, 5 INFO(5))
   info[5] = ceil5(kHeader + s.ints());  // and LIW = 5 INFO(6)
@@ -109,23 +144,20 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
     return;
   }
   auto r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
-  if (r.singular_at >= 0 && r.zero_diagonal_pivot && ikeep[n + 1] != 1) {
-    // A zero diagonal came first: order the zero-diagonal nodes (the constraint rows) last,
-    // once, recording it in IKEEP (3N entries: perm, id, this flag) so later calls keep it.
-    std::vector<double> diag(static_cast<std::size_t>(n));
-    std::vector<int> flags(static_cast<std::size_t>(n));
-    ldl::zero_diagonals(n, nz, irn, icn, true, a, diag.data(), flags.data());
-    if (ldl::order(n, nz, irn, icn, true, ikeep, flags.data())) {
-      ikeep[n] = g_next_id.fetch_add(1);
-      ikeep[n + 1] = 1;
-      if (!ensure_symbolic(n, nz, irn, icn, iw, *liw, ikeep, info, s)) return;
-      if (*la < nz + s.reals()) {
-        info[0] = -4;
-        info[1] = static_cast<int>(nz + s.reals());
-        return;
-      }
-      r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
+  // A vanished pivot (a zero diagonal met first, or cancellation) is delayed as MA27 would:
+  // the node moves to the end of the order, kept in IKEEP (perm, id, delays so far) for the
+  // rest of this analysis, and the factorization starts again.
+  while (r.singular_at >= 0 && ikeep[n + 1] < ldl::kMaxDelays) {
+    ldl::delay(n, ikeep, r.singular_at);
+    ikeep[n] = g_next_id.fetch_add(1);
+    ++ikeep[n + 1];
+    if (!ensure_symbolic(n, nz, irn, icn, iw, *liw, ikeep, info, s)) return;
+    if (*la < nz + s.reals()) {
+      info[0] = -4;
+      info[1] = static_cast<int>(nz + s.reals());
+      return;
     }
+    r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
   }
   *maxfrt = std::max(1, n);
   *nsteps = 1;

@@ -175,6 +175,8 @@ struct NlpSolver::Impl {
   // MUMPS, made when the sparse LDL^T first fails in a way Ipopt cannot recover from.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
+  // Applications that have run OptimizeTNLP on tnlp since their options last changed.
+  std::vector<const Ipopt::IpoptApplication*> optimized;
 
   SolveSummary run(const std::vector<double>& p, const Solution* start);
   SolveSummary optimize(Ipopt::IpoptApplication& app, const Solution* start);
@@ -197,6 +199,7 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   apply(*impl_->warm, options);
   apply(*impl_->warm, impl_->warm_options);
   impl_->mumps_cold = impl_->mumps_warm = nullptr;  // remade with the new options if needed
+  impl_->optimized.clear();                         // rebuild the algorithms with the new options
 }
 
 SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
@@ -236,7 +239,12 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
   tnlp->set_start(start);
   tnlp->reset_timers();
   const auto t0 = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus status = app.OptimizeTNLP(tnlp);
+  // Once an application has built its algorithm for this problem, ReOptimizeTNLP reuses it
+  // instead of building it again: the same iterations, without rereading every option.
+  const bool again = std::find(optimized.begin(), optimized.end(), &app) != optimized.end();
+  const Ipopt::ApplicationReturnStatus status =
+      again ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
+  if (!again) optimized.push_back(&app);
   const auto t1 = std::chrono::steady_clock::now();
   tnlp->set_start(nullptr);
 

@@ -15,40 +15,37 @@ SparseLdl::SparseLdl(int n, std::vector<int> rows, std::vector<int> cols)
     if (rows_[k] < 0 || rows_[k] >= n || cols_[k] < 0 || cols_[k] >= n)
       throw std::invalid_argument("SparseLdl: triplet " + std::to_string(k) + " is outside " +
                                   std::to_string(n) + "x" + std::to_string(n));
-  analyse(nullptr);
+  perm_.resize(static_cast<std::size_t>(n_));
+  if (!ldl::order(n_, static_cast<int>(rows_.size()), rows_.data(), cols_.data(), false,
+                  perm_.data()))
+    throw std::runtime_error("SparseLdl: the fill-reducing ordering failed");
+  analyse();
 }
 
-void SparseLdl::analyse(const int* zero_diagonal) {
+void SparseLdl::analyse() {
   const int nz = static_cast<int>(rows_.size());
-  std::vector<int> perm(static_cast<std::size_t>(n_)), work(static_cast<std::size_t>(6 * n_ + 1));
-  if (!ldl::order(n_, nz, rows_.data(), cols_.data(), false, perm.data(), zero_diagonal))
-    throw std::runtime_error("SparseLdl: the fill-reducing ordering failed");
-  ldl::count(n_, nz, rows_.data(), cols_.data(), false, perm.data(), work.data(), nnz_c_, nnz_l_);
+  std::vector<int> work(static_cast<std::size_t>(6 * n_ + 1));
+  ldl::count(n_, nz, rows_.data(), cols_.data(), false, perm_.data(), work.data(), nnz_c_, nnz_l_);
   const ldl::Sizes s{n_, nz, nnz_c_, nnz_l_};
   ints_.assign(static_cast<std::size_t>(s.ints()), 0);
   reals_.assign(static_cast<std::size_t>(s.reals()), 0.0);
-  ldl::analyse(s, rows_.data(), cols_.data(), false, perm.data(), ldl::layout(s, ints_.data()));
+  ldl::analyse(s, rows_.data(), cols_.data(), false, perm_.data(), ldl::layout(s, ints_.data()));
 }
 
 SparseLdl::Factorization SparseLdl::factor(const std::vector<double>& values, double pivtol) {
   if (values.size() != rows_.size())
     throw std::invalid_argument("SparseLdl::factor: " + std::to_string(values.size()) +
                                 " values for " + std::to_string(rows_.size()) + " triplets");
-  const int nz = static_cast<int>(rows_.size());
   auto run = [&] {
-    const ldl::Sizes s{n_, nz, nnz_c_, nnz_l_};
+    const ldl::Sizes s{n_, static_cast<int>(rows_.size()), nnz_c_, nnz_l_};
     return ldl::factor(s, ldl::layout(s, ints_.data()), ldl::layout(s, reals_.data()),
                        values.data(), pivtol);
   };
   auto r = run();
-  if (r.singular_at >= 0 && r.zero_diagonal_pivot && !quasi_definite_order_) {
-    // A zero diagonal came first: order the zero-diagonal nodes last, once and for all.
-    std::vector<double> diag(static_cast<std::size_t>(n_));
-    std::vector<int> flags(static_cast<std::size_t>(n_));
-    ldl::zero_diagonals(n_, nz, rows_.data(), cols_.data(), false, values.data(), diag.data(),
-                        flags.data());
-    analyse(flags.data());
-    quasi_definite_order_ = true;
+  while (r.singular_at >= 0 && delays_ < ldl::kMaxDelays) {
+    ldl::delay(n_, perm_.data(), r.singular_at);
+    ++delays_;
+    analyse();
     r = run();
   }
   return {r.singular_at >= 0, r.negative};

@@ -1,13 +1,14 @@
 // SparseLdl: a sparse symmetric indefinite LDL^T factorization for Ipopt's augmented systems.
 // The fill-reducing ordering (SuiteSparse's AMD) and the symbolic analysis are done once per
-// sparsity pattern; each numeric factorization reuses them and allocates nothing. No pivoting:
-// the AMD order of Ipopt's systems needs none. Should a zero diagonal (a constraint row) come up
-// as a pivot, the analysis is redone once with CAMD, those rows last: the quasi-definite order
-// in which, once Ipopt's inertia correction has made the Hessian block positive definite, every
-// pivot is nonzero. A pivot that is still not finite or vanishes against its row (scaled by the
-// pivot tolerance) is reported as singular, as MA27 reports a rank-deficient matrix. The negative
-// entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind Ipopt's
-// MA27 interface (register_sparse_ldl_with_ipopt).
+// sparsity pattern; each numeric factorization follows the precomputed pattern and allocates
+// nothing. No pivoting: the AMD order of Ipopt's systems needs none, except that a pivot can
+// vanish (a zero diagonal met before its neighbours, or cancellation late in a solve, when the
+// barrier terms span sixteen orders of magnitude). Such a pivot is delayed, as MA27 would: its
+// node moves to the end of the order and the factorization starts again (at most 8 times per
+// analysis). A pivot that is not finite or vanishes against its row (scaled by the pivot
+// tolerance) even then is reported as singular, as MA27 reports a rank-deficient matrix. The
+// negative entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind
+// Ipopt's MA27 interface (register_sparse_ldl_with_ipopt).
 #pragma once
 
 #include <vector>
@@ -31,14 +32,14 @@ class SparseLdl {
 
   int n() const { return n_; }
   int nnz_l() const;  // strictly lower entries of L: the fill
-  bool quasi_definite_order() const { return quasi_definite_order_; }
+  int delayed_pivots() const { return delays_; }
 
  private:
-  void analyse(const int* zero_diagonal);
+  void analyse();
 
   int n_;
-  bool quasi_definite_order_ = false;
-  std::vector<int> rows_, cols_, ints_;
+  int delays_ = 0;
+  std::vector<int> rows_, cols_, perm_, ints_;
   mutable std::vector<double> reals_;
   int nnz_c_ = 0, nnz_l_ = 0;
 };
