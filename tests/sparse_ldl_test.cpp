@@ -70,6 +70,7 @@ TEST_CASE("the sparse LDL^T solves KKT systems and reports their inertia") {
     rmpc::solver::SparseLdl ldl(k.n, k.rows, k.cols);
     const auto f = ldl.factor(k.values);
     INFO("trial " << trial << " delays " << ldl.delayed_pivots());
+    WARN("delays " << ldl.delayed_pivots());
     REQUIRE_FALSE(f.singular);
     CHECK(f.negative_eigenvalues == negative_eigenvalues(k.dense));
     CHECK(f.negative_eigenvalues == m);  // H positive definite, J of full rank

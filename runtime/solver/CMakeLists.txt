@@ -10,7 +10,7 @@ target_include_directories(rmpc_solver
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE src)
 target_compile_features(rmpc_solver PUBLIC cxx_std_20)
-target_link_libraries(rmpc_solver PRIVATE Ipopt::Ipopt AMD::AMD ${CMAKE_DL_LIBS} rmpc::compile_options)
+target_link_libraries(rmpc_solver PRIVATE Ipopt::Ipopt AMD::AMD AMD::CAMD ${CMAKE_DL_LIBS} rmpc::compile_options)
 # Nothing calls ipopt_clock.cpp's Ipopt::CpuTime by name: it replaces libipopt's own. This makes
 # the linker take it from the static library into every program that uses rmpc::solver.
 target_link_options(rmpc_solver INTERFACE "LINKER:--undefined=_ZN5Ipopt7CpuTimeEv")

@@ -1,6 +1,7 @@
 #include "ldl_kernel.h"
 
 #include <amd.h>
+#include <camd.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -47,7 +48,8 @@ Numeric layout(const Sizes& s, double* p) {
   return m;
 }
 
-bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm) {
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
+           const int* zero_diagonal) {
   // AMD wants the pattern column by column; it symmetrises and ignores duplicates itself.
   // Runs once per sparsity pattern, so its own allocation here is outside the hot path.
   const int off = one_based ? 1 : 0;
@@ -65,10 +67,25 @@ bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* p
     ai[static_cast<std::size_t>(next[static_cast<std::size_t>(c)]++)] = r;
     if (r != c) ai[static_cast<std::size_t>(next[static_cast<std::size_t>(r)]++)] = c;
   }
+  if (zero_diagonal) {
+    double control[CAMD_CONTROL], info[CAMD_INFO];
+    camd_defaults(control);
+    const int status = camd_order(n, ap.data(), ai.data(), perm, control, info, zero_diagonal);
+    return status == CAMD_OK || status == CAMD_OK_BUT_JUMBLED;
+  }
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
   const int status = amd_order(n, ap.data(), ai.data(), perm, control, info);
   return status == AMD_OK || status == AMD_OK_BUT_JUMBLED;
+}
+
+void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
+                    double* diag, int* flags) {
+  const int off = one_based ? 1 : 0;
+  std::fill(diag, diag + n, 0.0);
+  for (int k = 0; k < nz; ++k)
+    if (irn[k] == jcn[k]) diag[irn[k] - off] += a[k];
+  for (int i = 0; i < n; ++i) flags[i] = diag[i] == 0.0 ? 1 : 0;
 }
 
 void delay(int n, int* perm, int k) {
@@ -233,6 +250,8 @@ Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double*
     if (!std::isfinite(dk) ||
         std::abs(dk) <= std::max({DBL_MIN, pivtol * DBL_EPSILON * amax[k], DBL_EPSILON * gross})) {
       r.singular_at = k;
+      r.zero_diagonal_pivot =
+          y.cp[k] == y.cp[k + 1] || y.ci[y.cp[k + 1] - 1] != k || m.cx[y.cp[k + 1] - 1] == 0.0;
       std::fill(m.y, m.y + n, 0.0);
       return r;
     }

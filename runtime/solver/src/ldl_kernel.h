@@ -47,14 +47,21 @@ struct Numeric {
 Numeric layout(const Sizes& s, double* reals);
 
 // The AMD ordering of the pattern of (irn, jcn), 1-based as in MA27 when one_based; writes perm.
-// Returns false if the ordering fails.
-bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm);
+// With zero_diagonal (n flags) it is CAMD's instead, every flagged node after all others: the
+// quasi-definite order (primal variables, then constraints) under which a KKT matrix whose
+// Hessian block is positive definite needs no pivoting. Returns false if the ordering fails.
+bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
+           const int* zero_diagonal = nullptr);
 
-// Moves pivot k of perm to the end: how a pivot that vanished is delayed. Its node is then
-// eliminated last, against the Schur complement of all others, which is zero only if the matrix
+// Flags (1/0) the nodes whose diagonal sums to zero in the values a.
+void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
+                    double* diag_work, int* flags);
+
+// Moves pivot k of perm to the end: how a pivot lost to cancellation is delayed. Its node is then
+// eliminated last, against the Schur complement of all others, which vanishes only if the matrix
 // is singular. At most kMaxDelays per analysis; a matrix still failing is reported singular.
 void delay(int n, int* perm, int k);
-inline constexpr int kMaxDelays = 32;
+inline constexpr int kMaxDelays = 8;
 
 // Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
 void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
@@ -68,10 +75,12 @@ void analyse(const Sizes& sizes, const int* irn, const int* jcn, bool one_based,
 struct Result {
   int negative = 0;      // negative entries of D: the inertia's negative count (Sylvester)
   int singular_at = -1;  // first pivot found singular, -1 if none
+  bool zero_diagonal_pivot = false;  // ... and that pivot's own diagonal entry was zero
 };
 
 // Numeric factorization of the matrix with triplet values a. A pivot is singular when it is not
-// finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|).
+// finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|, eps * g_k), g_k the sum of the
+// magnitudes that made d_k: below that, cancellation has left no correct digit.
 Result factor(const Sizes& sizes, const Symbolic& sym, const Numeric& num, const double* a,
               double pivtol);
 

@@ -121,6 +121,7 @@ void ma27ad(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, ipfint*
   std::copy(perm.begin(), perm.end(), ikeep);
   ikeep[n] = g_next_id.fetch_add(1);  // IKEEP has 3N entries: room for the id and a flag
   ikeep[n + 1] = 0;                   // pivots delayed since
+  ikeep[n + 2] = 0;                   // 1 once the quasi-definite order replaced AMD's
   const ldl::Sizes s{n, nz, nnz_c, nnz_l};
   info[4] = ceil5(nz + s.reals());      // Ipopt allocates LA = max(NZ, 5 INFO(5))
   info[5] = ceil5(kHeader + s.ints());  // and LIW = 5 INFO(6)
@@ -144,13 +145,24 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
     return;
   }
   auto r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
-  // A vanished pivot (a zero diagonal met first, or cancellation) is delayed as MA27 would:
-  // the node moves to the end of the order, kept in IKEEP (perm, id, delays so far) for the
-  // rest of this analysis, and the factorization starts again.
-  while (r.singular_at >= 0 && ikeep[n + 1] < ldl::kMaxDelays) {
-    ldl::delay(n, ikeep, r.singular_at);
+  // A vanished pivot is delayed. A zero diagonal met first (a constraint row before its
+  // variables) switches to the quasi-definite order, once; one lost to cancellation moves to the
+  // end of the order. Both are kept in IKEEP (3N entries: perm, id, delays, quasi-definite)
+  // for the rest of this analysis, and the factorization starts again.
+  while (r.singular_at >= 0) {
+    if (r.zero_diagonal_pivot && ikeep[n + 2] == 0 && ikeep[n + 1] == 0) {
+      std::vector<double> diag(static_cast<std::size_t>(n));
+      std::vector<int> flags(static_cast<std::size_t>(n));
+      ldl::zero_diagonals(n, nz, irn, icn, true, a, diag.data(), flags.data());
+      if (!ldl::order(n, nz, irn, icn, true, ikeep, flags.data())) break;
+      ikeep[n + 2] = 1;
+    } else if (ikeep[n + 1] < ldl::kMaxDelays) {
+      ldl::delay(n, ikeep, r.singular_at);
+      ++ikeep[n + 1];
+    } else {
+      break;
+    }
     ikeep[n] = g_next_id.fetch_add(1);
-    ++ikeep[n + 1];
     if (!ensure_symbolic(n, nz, irn, icn, iw, *liw, ikeep, info, s)) return;
     if (*la < nz + s.reals()) {
       info[0] = -4;

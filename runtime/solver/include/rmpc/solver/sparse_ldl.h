@@ -2,13 +2,15 @@
 // The fill-reducing ordering (SuiteSparse's AMD) and the symbolic analysis are done once per
 // sparsity pattern; each numeric factorization follows the precomputed pattern and allocates
 // nothing. No pivoting: the AMD order of Ipopt's systems needs none, except that a pivot can
-// vanish (a zero diagonal met before its neighbours, or cancellation late in a solve, when the
-// barrier terms span sixteen orders of magnitude). Such a pivot is delayed, as MA27 would: its
-// node moves to the end of the order and the factorization starts again (at most 8 times per
-// analysis). A pivot that is not finite or vanishes against its row (scaled by the pivot
-// tolerance) even then is reported as singular, as MA27 reports a rank-deficient matrix. The
-// negative entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind
-// Ipopt's MA27 interface (register_sparse_ldl_with_ipopt).
+// vanish. A zero diagonal (a constraint row) met before its variables switches the analysis,
+// once, to CAMD's order with those rows last: the quasi-definite order in which, once Ipopt's
+// inertia correction has made the Hessian block positive definite, every pivot is nonzero. A
+// pivot lost to cancellation (late in a solve the barrier terms span sixteen orders of magnitude)
+// is delayed to the end of the order, at most 8 times per analysis. A pivot that is then still
+// not finite, or vanishes against its row (scaled by the pivot tolerance) or against the terms
+// that made it, is reported as singular, as MA27 reports a rank-deficient matrix. The negative
+// entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind Ipopt's
+// MA27 interface (register_sparse_ldl_with_ipopt).
 #pragma once
 
 #include <vector>
@@ -31,14 +33,16 @@ class SparseLdl {
   void solve(std::vector<double>& b) const;
 
   int n() const { return n_; }
-  int nnz_l() const;  // strictly lower entries of L: the fill
-  int delayed_pivots() const { return delays_; }
+  int nnz_l() const;                              // strictly lower entries of L: the fill
+  int delayed_pivots() const { return delays_; }  // pivots lost to cancellation, delayed
+  bool quasi_definite_order() const { return quasi_definite_order_; }
 
  private:
   void analyse();
 
   int n_;
   int delays_ = 0;
+  bool quasi_definite_order_ = false;
   std::vector<int> rows_, cols_, perm_, ints_;
   mutable std::vector<double> reals_;
   int nnz_c_ = 0, nnz_l_ = 0;
