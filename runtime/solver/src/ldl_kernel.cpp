@@ -273,11 +273,15 @@ void substitute(int n, const Symbolic& y, const Numeric& m, double* x) {
 
 }  // namespace
 
-void solve(const Sizes& s, const Symbolic& y, const Numeric& m, double* b) {
+void solve(const Sizes& s, const Symbolic& y, const Numeric& m, double* b, bool refine) {
   const int n = s.n;
   double* x = m.x;
   for (int k = 0; k < n; ++k) x[k] = m.b[k] = b[y.perm[k]];
   substitute(n, y, m, x);
+  if (!refine) {
+    for (int k = 0; k < n; ++k) b[y.perm[k]] = x[k];
+    return;
+  }
   // One step of iterative refinement against C (its upper triangle stands for both): without
   // pivoting, late interior-point systems lose digits that this recovers at the cost of a
   // product and a substitution.

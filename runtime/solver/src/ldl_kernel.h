@@ -61,7 +61,7 @@ void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_base
 // eliminated last, against the Schur complement of all others, which vanishes only if the matrix
 // is singular. At most kMaxDelays per analysis; a matrix still failing is reported singular.
 void delay(int n, int* perm, int k);
-inline constexpr int kMaxDelays = 8;
+inline constexpr int kMaxDelays = 4;
 
 // Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
 void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
@@ -84,7 +84,7 @@ struct Result {
 Result factor(const Sizes& sizes, const Symbolic& sym, const Numeric& num, const double* a,
               double pivtol);
 
-// Overwrites b with the solution of A x = b (one step of iterative refinement included).
-void solve(const Sizes& sizes, const Symbolic& sym, const Numeric& num, double* b);
+// Overwrites b with the solution of A x = b, with one step of iterative refinement if refine.
+void solve(const Sizes& sizes, const Symbolic& sym, const Numeric& num, double* b, bool refine);
 
 }  // namespace rmpc::solver::ldl

@@ -185,7 +185,9 @@ void ma27cd(ipfint* N, double* a, ipfint* /*la*/, ipfint* iw, ipfint* /*liw*/, d
             ipfint* /*maxfrt*/, double* rhs, ipfint* /*iw1*/, ipfint* /*nsteps*/, ipfint* /*icntl*/,
             double* /*cntl*/) {
   const ldl::Sizes s{*N, iw[3], iw[5], iw[6]};
-  ldl::solve(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + s.nz), rhs);
+  // No refinement here: Ipopt refines every solve against the full primal-dual system
+  // (PDFullSpaceSolver, min_refinement_steps 1), which recovers the same digits.
+  ldl::solve(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + s.nz), rhs, false);
 }
 
 }  // namespace

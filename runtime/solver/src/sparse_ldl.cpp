@@ -65,13 +65,13 @@ SparseLdl::Factorization SparseLdl::factor(const std::vector<double>& values, do
   return {r.singular_at >= 0, r.negative};
 }
 
-void SparseLdl::solve(std::vector<double>& b) const {
+void SparseLdl::solve(std::vector<double>& b, bool refine) const {
   if (static_cast<int>(b.size()) != n_)
     throw std::invalid_argument("SparseLdl::solve: right-hand side of the wrong size");
   const ldl::Sizes s{n_, static_cast<int>(rows_.size()), nnz_c_, nnz_l_};
   // The kernel's views are non-const; the solve only reads the integer storage.
   ldl::solve(s, ldl::layout(s, const_cast<int*>(ints_.data())), ldl::layout(s, reals_.data()),
-             b.data());
+             b.data(), refine);
 }
 
 int SparseLdl::nnz_l() const {

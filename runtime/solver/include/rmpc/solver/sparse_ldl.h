@@ -6,7 +6,7 @@
 // once, to CAMD's order with those rows last: the quasi-definite order in which, once Ipopt's
 // inertia correction has made the Hessian block positive definite, every pivot is nonzero. A
 // pivot lost to cancellation (late in a solve the barrier terms span sixteen orders of magnitude)
-// is delayed to the end of the order, at most 8 times per analysis. A pivot that is then still
+// is delayed to the end of the order, at most 4 times per analysis. A pivot that is then still
 // not finite, or vanishes against its row (scaled by the pivot tolerance) or against the terms
 // that made it, is reported as singular, as MA27 reports a rank-deficient matrix. The negative
 // entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind Ipopt's
@@ -29,8 +29,9 @@ class SparseLdl {
   };
   // values[k] belongs to triplet k. pivtol plays the role of MA27's CNTL(1).
   Factorization factor(const std::vector<double>& values, double pivtol = 1e-8);
-  // Solves A x = b in place with the last successful factorization.
-  void solve(std::vector<double>& b) const;
+  // Solves A x = b in place with the last successful factorization; refine adds one step of
+  // iterative refinement (Ipopt, which refines on its own, solves without).
+  void solve(std::vector<double>& b, bool refine = true) const;
 
   int n() const { return n_; }
   int nnz_l() const;                              // strictly lower entries of L: the fill
