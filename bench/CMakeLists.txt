@@ -3,13 +3,13 @@ add_executable(codegen_benchmark codegen_benchmark.cpp)
 target_link_libraries(codegen_benchmark
   PRIVATE rmpc::codegen rmpc::test_support fmt::fmt rmpc::compile_options)
 
-# solver_benchmark: the reference problem over the generated packages, N = 10, 20, 40, 80. N = 20
-# is the checked-in package; the others are generated at build time from the same arm.
-foreach(n 10 40 80)
+# solver_benchmark: the reference problem over the generated packages, N = 10, 20, 40, 80, 160.
+# N = 20 is the checked-in package; the others are generated at build time from the same arm.
+foreach(n 10 40 80 160)
   rmpc_add_solver_package(default_arm_n${n} CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
                           HORIZON ${n})
 endforeach()
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE rmpc::solver rmpc::default_arm_n20 default_arm_n10
-                                               default_arm_n40 default_arm_n80 fmt::fmt
+                                               default_arm_n40 default_arm_n80 default_arm_n160 fmt::fmt
                                                rmpc::compile_options)

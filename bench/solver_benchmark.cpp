@@ -1,29 +1,36 @@
 // solver_benchmark: the reference problem paper-rmpc solved by Ipopt over the generated
-// packages. Prints successes, median/p90/max milliseconds and mean iterations of the 200 cold
-// instances with the spec's options (and writes them to --csv FILE), the median per horizon,
-// the same with the tuned options, a receding-horizon sequence warm- against cold-started, where
-// the time goes, and the cost of each generated callback.
+// packages, with the spec's options (MUMPS) and the tuned ones (the project's sparse LDL^T behind
+// Ipopt's MA27 interface) side by side in the same run. Prints successes, median/p90/max
+// milliseconds and mean iterations of the 200 cold instances (and writes the reference run to
+// --csv FILE), how often the iteration counts agree, where the time goes, the linear solver
+// alone on the matrices Ipopt factored, the cost per horizon N = 10 .. 160, a receding-horizon
+// sequence warm- against cold-started, and the cost of each generated callback.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "default_arm_n10.h"
+#include "default_arm_n160.h"
 #include "default_arm_n20.h"
 #include "default_arm_n40.h"
 #include "default_arm_n80.h"
 #include "rmpc/solver/nlp_solver.h"
 #include "rmpc/solver/reference_instances.h"
+#include "rmpc/solver/sparse_ldl.h"
 
 namespace {
 
 using rmpc::solver::IpoptOptions;
+using rmpc::solver::KktMatrix;
 using rmpc::solver::NlpSolver;
 using rmpc::solver::SolverPackage;
 using rmpc::solver::SolveSummary;
@@ -98,6 +105,113 @@ double ns_per_call(const rmpc::solver::PackageFunction& fn, const double** arg, 
   }
 }
 
+// Same iteration counts and the largest relative objective difference of b against a.
+struct Agreement {
+  int same_iterations = 0;
+  double objective = 0.0;
+};
+Agreement agreement(const Batch& a, const Batch& b) {
+  Agreement g;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    g.same_iterations += a.runs[i].iterations == b.runs[i].iterations;
+    g.objective = std::max(g.objective, std::abs(a.runs[i].objective - b.runs[i].objective) /
+                                            std::max(1.0, std::abs(a.runs[i].objective)));
+  }
+  return g;
+}
+
+// The linear solver alone on the matrices Ipopt factored: each is factored (from its own AMD
+// analysis, as each solve starts) and solved as Ipopt does behind MA27, without refinement, many
+// times over; medians over the matrices of the per-call medians, in microseconds.
+struct KernelTiming {
+  int matrices = 0, n = 0, triplets = 0, nnz_l = 0, singular = 0;
+  double factor_us = 0.0, solve_us = 0.0;
+};
+KernelTiming time_kernel(const std::vector<KktMatrix>& captured) {
+  using Clock = std::chrono::steady_clock;
+  KernelTiming t;
+  std::vector<double> factor_us, solve_us;
+  for (const KktMatrix& m : captured) {
+    rmpc::solver::SparseLdl ldl(m.n, m.rows, m.cols);
+    if (ldl.factor(m.values, m.pivtol).singular) {
+      ++t.singular;
+      continue;
+    }
+    const std::vector<double> rhs(static_cast<std::size_t>(m.n), 1.0);
+    std::vector<double> b, f, s;
+    for (int r = 0; r < 15; ++r) {
+      const auto t0 = Clock::now();
+      ldl.factor(m.values, m.pivtol);
+      const auto t1 = Clock::now();
+      b = rhs;
+      const auto t2 = Clock::now();
+      ldl.solve(b, false);
+      const auto t3 = Clock::now();
+      f.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      s.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    }
+    factor_us.push_back(percentile(f, 0.5));
+    solve_us.push_back(percentile(s, 0.5));
+    t.n = m.n;
+    t.triplets = static_cast<int>(m.rows.size());
+    t.nnz_l = ldl.nnz_l();
+  }
+  t.matrices = static_cast<int>(factor_us.size());
+  t.factor_us = percentile(factor_us, 0.5);
+  t.solve_us = percentile(solve_us, 0.5);
+  return t;
+}
+
+// Solves the first count instances with the tuned solver, capturing what Ipopt factored in the
+// first `captured` of them, and counting factorizations and solves per iteration in all.
+struct TunedRun {
+  Batch batch;
+  KernelTiming kernel;
+  double factorizations_per_iter = 0.0, solves_per_iter = 0.0;
+};
+TunedRun run_tuned(NlpSolver& solver, int count, int captured) {
+  TunedRun t;
+  rmpc::solver::ReferenceInstanceSettings settings;
+  settings.horizon = solver.package().horizon();
+  std::vector<KktMatrix> matrices;
+  const auto calls0 = rmpc::solver::ma27_calls();
+  for (int i = 0; i < count; ++i) {
+    rmpc::solver::capture_factorizations(i < captured ? &matrices : nullptr);
+    t.batch.runs.push_back(solver.solve(rmpc::solver::reference_instance(i, settings)));
+  }
+  rmpc::solver::capture_factorizations(nullptr);
+  const auto calls1 = rmpc::solver::ma27_calls();
+  const double iters = t.batch.mean_iters() * static_cast<double>(t.batch.runs.size());
+  t.factorizations_per_iter =
+      static_cast<double>(calls1.factorizations - calls0.factorizations) / iters;
+  t.solves_per_iter = static_cast<double>(calls1.solves - calls0.solves) / iters;
+  t.kernel = time_kernel(matrices);
+  return t;
+}
+
+double ms_per_iter(const Batch& b) {
+  return b.sum(&SolveSummary::wall_ms) / (b.mean_iters() * static_cast<double>(b.runs.size()));
+}
+
+// The kernel's share of one Ipopt iteration of the tuned solver.
+double kernel_us_per_iter(const TunedRun& t) {
+  return t.factorizations_per_iter * t.kernel.factor_us + t.solves_per_iter * t.kernel.solve_us;
+}
+
+void print_where(const char* label, const Batch& b) {
+  const double w = b.sum(&SolveSummary::wall_ms), c = b.sum(&SolveSummary::callback_ms),
+               a = b.sum(&SolveSummary::adapter_ms);
+  int fallbacks = 0;
+  for (const auto& r : b.runs) fallbacks += r.linear_solver_fallback;
+  fmt::print("{:<28} callbacks {:.2f}%, adapter {:.2f}%, Ipopt {:.2f}%; MUMPS fallbacks {}\n",
+             label, 100 * c / w, 100 * a / w, 100 * (w - c - a) / w, fallbacks);
+}
+
+struct Horizon {
+  int n;
+  SolverPackage package;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,19 +231,32 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
+  // MUMPS allocates at every factorization; both solvers run with freed heap kept in the process.
+  rmpc::solver::retain_freed_heap();
+  const int captured = std::min(count, 10);
 
   NlpSolver reference(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::reference());
+  NlpSolver tuned(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
   const SolverPackage& pkg = reference.package();
   fmt::print(
       "paper-rmpc, default arm, N = {}: {} variables, {} constraints, jac_g nnz {}, "
       "hess_l nnz {}\n\n",
       pkg.horizon(), pkg.n_w(), pkg.n_g(), pkg.jac_g().nnz(), pkg.hess_l().nnz());
 
-  // 1. The contract: cold solves with the spec's options.
+  // 1. Cold solves: the contract's options (MUMPS) and the tuned ones (the sparse LDL^T).
   const Batch ref = solve_all(reference, count);
-  fmt::print("Cold solves, spec options (tol 1e-8, exact Hessian, MUMPS, max_iter 200)\n");
+  const TunedRun tun = run_tuned(tuned, count, captured);
+  const Agreement agree = agreement(ref, tun.batch);
+  fmt::print("Cold solves, N = 20: spec options (tol 1e-8, exact Hessian, MUMPS, max_iter 200)\n");
+  fmt::print("against tuned (linear_solver rmpc_ldl: the project's sparse LDL^T)\n");
   print_header();
-  print_batch("N = 20, reference", ref);
+  print_batch("reference (MUMPS)", ref);
+  print_batch("tuned (sparse LDL^T)", tun.batch);
+  fmt::print(
+      "tuned/reference median time {:.3f}; same iteration count on {}/{}; objectives agree to "
+      "{:.1e} relative\n",
+      percentile(tun.batch.ms(), 0.5) / percentile(ref.ms(), 0.5), agree.same_iterations,
+      ref.runs.size(), agree.objective);
   if (!csv_path.empty()) {
     std::ofstream csv(csv_path);
     csv << "instance,iters,obj,status,ms\n";
@@ -143,65 +270,66 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  const double wall = ref.sum(&SolveSummary::wall_ms), cb = ref.sum(&SolveSummary::callback_ms),
-               ad = ref.sum(&SolveSummary::adapter_ms);
-  fmt::print(
-      "\nWhere the time goes (N = 20, reference, all instances): callbacks {:.2f}%, adapter "
-      "{:.2f}%, Ipopt with MUMPS {:.2f}%\n",
-      100 * cb / wall, 100 * ad / wall, 100 * (wall - cb - ad) / wall);
+  fmt::print("\nWhere the time goes (N = 20, all instances)\n");
+  print_where("reference (MUMPS)", ref);
+  print_where("tuned (sparse LDL^T)", tun.batch);
 
-  // 2. Horizons.
-  fmt::print("\nCold solves per horizon, spec options\n");
-  print_header();
+  // 2. The linear solver alone on what Ipopt factored.
   {
-    NlpSolver n10(RMPC_SOLVER_PACKAGE(default_arm_n10_));
-    print_batch("N = 10", solve_all(n10, count));
-    print_batch("N = 20", ref);
-    NlpSolver n40(RMPC_SOLVER_PACKAGE(default_arm_n40_));
-    print_batch("N = 40", solve_all(n40, count));
-    NlpSolver n80(RMPC_SOLVER_PACKAGE(default_arm_n80_));
-    print_batch("N = 80", solve_all(n80, count));
-  }
-
-  // 3. Tuned: the sparse LDL^T instead of MUMPS, and freed heap kept in the process (from here
-  // on; it matters for MUMPS, which allocates at every factorization).
-  rmpc::solver::retain_freed_heap();
-  NlpSolver tuned(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
-  const Batch tun = solve_all(tuned, count);
-  int same_iters = 0;
-  double max_obj_diff = 0;
-  for (std::size_t i = 0; i < ref.runs.size(); ++i) {
-    same_iters += ref.runs[i].iterations == tun.runs[i].iterations;
-    max_obj_diff = std::max(max_obj_diff, std::abs(ref.runs[i].objective - tun.runs[i].objective) /
-                                              std::max(1.0, std::abs(ref.runs[i].objective)));
-  }
-  fmt::print("\nCold solves, tuned (linear_solver rmpc_ldl: the project's sparse LDL^T)\n");
-  print_header();
-  print_batch("N = 20, reference", ref);
-  print_batch("N = 20, tuned", tun);
-  fmt::print(
-      "tuned/reference median time {:.2f}; same iteration count on {}/{}; objectives agree "
-      "to {:.1e} relative\n",
-      percentile(tun.ms(), 0.5) / percentile(ref.ms(), 0.5), same_iters, ref.runs.size(),
-      max_obj_diff);
-  {
-    const double w = tun.sum(&SolveSummary::wall_ms), c = tun.sum(&SolveSummary::callback_ms),
-                 a = tun.sum(&SolveSummary::adapter_ms);
-    int fallbacks = 0;
-    for (const auto& r : tun.runs) fallbacks += r.linear_solver_fallback;
+    const KernelTiming& k = tun.kernel;
+    const double per_iter_us = kernel_us_per_iter(tun);
     fmt::print(
-        "where the time goes (tuned): callbacks {:.2f}%, adapter {:.2f}%, Ipopt with the sparse "
-        "LDL^T {:.2f}%; MUMPS fallbacks {}\n",
-        100 * c / w, 100 * a / w, 100 * (w - c - a) / w, fallbacks);
+        "\nSparse LDL^T alone, N = 20: {} matrices Ipopt factored in instances 0..{} (n {}, {} "
+        "triplets, nnz(L) {}; {} singular, not timed)\n",
+        k.matrices, captured - 1, k.n, k.triplets, k.nnz_l, k.singular);
+    fmt::print("  factorization {:.1f} us, solve {:.1f} us, factorization + solve {:.1f} us\n",
+               k.factor_us, k.solve_us, k.factor_us + k.solve_us);
+    fmt::print(
+        "  per Ipopt iteration: {:.2f} factorizations, {:.2f} solves = {:.1f} us, {:.1f}% of the "
+        "tuned {:.3f} ms/iter (MUMPS: {:.3f} ms/iter)\n",
+        tun.factorizations_per_iter, tun.solves_per_iter, per_iter_us,
+        100 * per_iter_us / (1e3 * ms_per_iter(tun.batch)), ms_per_iter(tun.batch),
+        ms_per_iter(ref));
   }
 
-  // 4. Receding horizon: each step starts where the previous plan's first state ended.
+  // 3. Horizons: the cost should grow linearly with N.
+  fmt::print("\nCold solves per horizon: median ms (ms/iter), MUMPS against the sparse LDL^T\n");
+  fmt::print("{:>5} {:>6} {:>8} {:>20} {:>20} {:>10} {:>16}\n", "N", "n", "nnz(L)", "MUMPS",
+             "sparse LDL^T", "same iters", "LDL^T f+s us");
+  {
+    std::vector<Horizon> horizons;
+    horizons.push_back({10, RMPC_SOLVER_PACKAGE(default_arm_n10_)});
+    horizons.push_back({20, RMPC_SOLVER_PACKAGE(default_arm_n20_)});
+    horizons.push_back({40, RMPC_SOLVER_PACKAGE(default_arm_n40_)});
+    horizons.push_back({80, RMPC_SOLVER_PACKAGE(default_arm_n80_)});
+    horizons.push_back({160, RMPC_SOLVER_PACKAGE(default_arm_n160_)});
+    for (const Horizon& h : horizons) {
+      const bool n20 = h.n == 20;
+      std::unique_ptr<NlpSolver> m, t;
+      if (!n20) {
+        m = std::make_unique<NlpSolver>(h.package, IpoptOptions::reference());
+        t = std::make_unique<NlpSolver>(h.package, IpoptOptions::tuned());
+      }
+      const Batch mb = n20 ? ref : solve_all(*m, count);
+      const TunedRun tr = n20 ? tun : run_tuned(*t, count, captured);
+      fmt::print(
+          "{:>5} {:>6} {:>8} {:>9.2f} ({:>7.3f}) {:>9.2f} ({:>7.3f}) {:>6}/{:<3} {:>16.1f}\n", h.n,
+          tr.kernel.n, tr.kernel.nnz_l, percentile(mb.ms(), 0.5), ms_per_iter(mb),
+          percentile(tr.batch.ms(), 0.5), ms_per_iter(tr.batch),
+          agreement(mb, tr.batch).same_iterations, mb.runs.size(),
+          tr.kernel.factor_us + tr.kernel.solve_us);
+    }
+  }
+
+  // 4. Receding horizon: each step starts where the previous plan's first state ended; warm
+  // starts from the previous step's solution, shifted, with each linear solver.
+  NlpSolver mumps_warm(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::reference());
   const int sequences = std::min(count, 10), steps = 30;
-  Batch cold_rh, warm_rh;
+  Batch cold_rh, warm_rh, mumps_rh;
   int warm_worse = 0;
   for (int i = 0; i < sequences; ++i) {
     std::vector<double> x0;
-    rmpc::solver::Solution previous;
+    rmpc::solver::Solution previous, previous_mumps;
     for (int t = 0; t < steps; ++t) {
       const auto p = rmpc::solver::receding_horizon_step(i, t, x0);
       const SolveSummary c = tuned.solve(p);
@@ -211,18 +339,22 @@ int main(int argc, char** argv) {
         cold_rh.runs.push_back(c);
         warm_rh.runs.push_back(w);
         warm_worse += w.iterations > c.iterations;
-        previous = tuned.solution();
+        mumps_rh.runs.push_back(
+            mumps_warm.solve(p, NlpSolver::shifted(previous_mumps, mumps_warm.package())));
       } else {
-        previous = tuned.solution();
+        mumps_warm.solve(p);
       }
+      previous = tuned.solution();
+      previous_mumps = mumps_warm.solution();
       x0.assign(cold_w.begin() + rmpc::solver::kFirstStateOffset,
                 cold_w.begin() + rmpc::solver::kFirstStateOffset + 4);
     }
   }
-  fmt::print("\nReceding horizon, {} sequences of {} steps, tuned options\n", sequences, steps - 1);
+  fmt::print("\nReceding horizon, N = 20, {} sequences of {} steps\n", sequences, steps - 1);
   print_header();
-  print_batch("cold-started", cold_rh);
-  print_batch("warm-started (shifted)", warm_rh);
+  print_batch("tuned, cold-started", cold_rh);
+  print_batch("tuned, warm-started", warm_rh);
+  print_batch("MUMPS, warm-started", mumps_rh);
   fmt::print(
       "warm/cold median time {:.2f}; warm needed more iterations than cold on {} of {} steps\n",
       percentile(warm_rh.ms(), 0.5) / percentile(cold_rh.ms(), 0.5), warm_worse,

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -22,42 +23,66 @@ constexpr int kMagic1 = 0x6c646c21;  // "ldl!"
 constexpr int kHeader = 8;           // magic0, magic1, n, nz, id, nnz_c, nnz_l, spare
 
 std::atomic<int> g_next_id{1};
+std::atomic<long long> g_factorizations{0}, g_solves{0};
+std::vector<KktMatrix>* g_capture = nullptr;
 
-// AMD orderings by sparsity pattern. Ipopt calls MA27AD at the start of every solve, with the
-// same pattern each time for a given problem; AMD costs more than a whole numeric factorization,
-// so it runs once per pattern. The last few patterns are kept (a program may alternate problems).
-class OrderCache {
+void capture(int n, int nz, const int* irn, const int* icn, const double* a, double pivtol) {
+  KktMatrix m{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
+              std::vector<double>(a, a + nz), pivtol};
+  for (int k = 0; k < nz; ++k) {
+    --m.rows[static_cast<std::size_t>(k)];
+    --m.cols[static_cast<std::size_t>(k)];
+  }
+  g_capture->push_back(std::move(m));
+}
+
+// The analysis of each sparsity pattern: AMD's ordering and the symbolic factorization over it.
+// Ipopt calls MA27AD at the start of every solve, with the same pattern each time for a given
+// problem; the ordering alone costs more than a numeric factorization, the symbolic analysis
+// about as much, which matters most to warm solves of one or two iterations. So both are made
+// once per pattern and copied into the arrays of each solve. The last few patterns are kept (a
+// program may alternate problems); entries are immutable and shared, so threads may use them.
+struct Analysis {
+  int n = 0;
+  std::vector<int> irn, icn, perm;
+  ldl::Sizes sizes;
+  std::vector<int> symbolic;  // ldl::layout's integer storage for perm
+};
+
+class AnalysisCache {
  public:
-  // Writes the ordering of (irn, icn) into perm; false if AMD fails.
-  bool order(int n, int nz, const int* irn, const int* icn, int* perm) {
+  // The analysis of (irn, icn), made if new; nullptr if AMD fails.
+  std::shared_ptr<const Analysis> get(int n, int nz, const int* irn, const int* icn) {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const Entry& e : entries_)
-      if (e.n == n && e.irn.size() == static_cast<std::size_t>(nz) &&
-          std::equal(e.irn.begin(), e.irn.end(), irn) &&
-          std::equal(e.icn.begin(), e.icn.end(), icn)) {
-        std::copy(e.perm.begin(), e.perm.end(), perm);
-        return true;
-      }
-    Entry e{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
-            std::vector<int>(static_cast<std::size_t>(n))};
-    if (!ldl::order(n, nz, irn, icn, true, e.perm.data())) return false;
-    std::copy(e.perm.begin(), e.perm.end(), perm);
+    for (const auto& e : entries_)
+      if (e->n == n && e->irn.size() == static_cast<std::size_t>(nz) &&
+          std::equal(e->irn.begin(), e->irn.end(), irn) &&
+          std::equal(e->icn.begin(), e->icn.end(), icn))
+        return e;
+    auto e = std::make_shared<Analysis>();
+    e->n = n;
+    e->irn.assign(irn, irn + nz);
+    e->icn.assign(icn, icn + nz);
+    e->perm.resize(static_cast<std::size_t>(n));
+    if (!ldl::order(n, nz, irn, icn, true, e->perm.data())) return nullptr;
+    std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
+    e->sizes = {n, nz, 0, 0};
+    ldl::count(n, nz, irn, icn, true, e->perm.data(), work.data(), e->sizes.nnz_c, e->sizes.nnz_l);
+    e->symbolic.resize(static_cast<std::size_t>(e->sizes.ints()));
+    ldl::analyse(e->sizes, irn, icn, true, e->perm.data(),
+                 ldl::layout(e->sizes, e->symbolic.data()));
     if (entries_.size() == kCapacity) entries_.erase(entries_.begin());
-    entries_.push_back(std::move(e));
-    return true;
+    entries_.push_back(e);
+    return e;
   }
 
  private:
   static constexpr std::size_t kCapacity = 8;
-  struct Entry {
-    int n;
-    std::vector<int> irn, icn, perm;
-  };
   std::mutex mutex_;
-  std::vector<Entry> entries_;
+  std::vector<std::shared_ptr<const Analysis>> entries_;
 };
 
-OrderCache g_orders;
+AnalysisCache g_analyses;
 
 int ceil5(std::int64_t v) {
   return static_cast<int>((v + 4) / 5) + 1;
@@ -72,24 +97,36 @@ bool ensure_symbolic(int n, int nz, const int* irn, const int* icn, int* iw, int
     s = {n, nz, iw[5], iw[6]};
     return true;
   }
-  std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
-  int nnz_c = 0, nnz_l = 0;
-  ldl::count(n, nz, irn, icn, true, ikeep, work.data(), nnz_c, nnz_l);
-  s = {n, nz, nnz_c, nnz_l};
+  // AMD's order, untouched by delays: the cached analysis. Otherwise a new one.
+  std::shared_ptr<const Analysis> cached;
+  if (ikeep[n + 1] == 0 && ikeep[n + 2] == 0) {
+    cached = g_analyses.get(n, nz, irn, icn);
+    if (cached && !std::equal(cached->perm.begin(), cached->perm.end(), ikeep)) cached = nullptr;
+  }
+  if (cached) {
+    s = cached->sizes;
+  } else {
+    std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
+    s = {n, nz, 0, 0};
+    ldl::count(n, nz, irn, icn, true, ikeep, work.data(), s.nnz_c, s.nnz_l);
+  }
   const std::int64_t need = kHeader + s.ints();
   if (liw < need) {
     info[0] = -3;  // Ipopt grows IW to INFO(2) and calls again
     info[1] = static_cast<int>(need);
     return false;
   }
-  ldl::analyse(s, irn, icn, true, ikeep, ldl::layout(s, iw + kHeader));
+  if (cached)
+    std::copy(cached->symbolic.begin(), cached->symbolic.end(), iw + kHeader);
+  else
+    ldl::analyse(s, irn, icn, true, ikeep, ldl::layout(s, iw + kHeader));
   iw[0] = kMagic0;
   iw[1] = kMagic1;
   iw[2] = n;
   iw[3] = nz;
   iw[4] = id;
-  iw[5] = nnz_c;
-  iw[6] = nnz_l;
+  iw[5] = s.nnz_c;
+  iw[6] = s.nnz_l;
   iw[7] = 0;
   return true;
 }
@@ -110,24 +147,21 @@ void ma27ad(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, ipfint*
       info[0] = *iflag = -1;  // MA27: N or NZ out of range
       return;
     }
-  std::vector<int> perm(static_cast<std::size_t>(n));
-  if (!g_orders.order(n, nz, irn, icn, perm.data())) {
+  const auto analysis = g_analyses.get(n, nz, irn, icn);
+  if (!analysis) {
     info[0] = *iflag = -1;
     return;
   }
-  std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
-  int nnz_c = 0, nnz_l = 0;
-  ldl::count(n, nz, irn, icn, true, perm.data(), work.data(), nnz_c, nnz_l);
-  std::copy(perm.begin(), perm.end(), ikeep);
-  ikeep[n] = g_next_id.fetch_add(1);  // IKEEP has 3N entries: room for the id and a flag
+  std::copy(analysis->perm.begin(), analysis->perm.end(), ikeep);
+  ikeep[n] = g_next_id.fetch_add(1);  // IKEEP has 3N entries: room for the id and two counts
   ikeep[n + 1] = 0;                   // pivots delayed since
   ikeep[n + 2] = 0;                   // 1 once the quasi-definite order replaced AMD's
-  const ldl::Sizes s{n, nz, nnz_c, nnz_l};
+  const ldl::Sizes& s = analysis->sizes;
   info[4] = ceil5(nz + s.reals());      // Ipopt allocates LA = max(NZ, 5 INFO(5))
   info[5] = ceil5(kHeader + s.ints());  // and LIW = 5 INFO(6)
   *nsteps = 1;
   *iflag = 0;
-  *ops = 2.0 * nnz_l + n;
+  *ops = 2.0 * s.nnz_l + n;
   (void)iw;
   (void)liw;
 }
@@ -144,6 +178,8 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
     info[1] = static_cast<int>(nz + s.reals());
     return;
   }
+  if (g_capture) capture(n, nz, irn, icn, a, cntl[0]);
+  g_factorizations.fetch_add(1, std::memory_order_relaxed);
   auto r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
   // A vanished pivot is delayed. A zero diagonal met first (a constraint row before its
   // variables) switches to the quasi-definite order, once; one lost to cancellation moves to the
@@ -184,6 +220,7 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
 void ma27cd(ipfint* N, double* a, ipfint* /*la*/, ipfint* iw, ipfint* /*liw*/, double* /*w*/,
             ipfint* /*maxfrt*/, double* rhs, ipfint* /*iw1*/, ipfint* /*nsteps*/, ipfint* /*icntl*/,
             double* /*cntl*/) {
+  g_solves.fetch_add(1, std::memory_order_relaxed);
   const ldl::Sizes s{*N, iw[3], iw[5], iw[6]};
   // No refinement here: Ipopt refines every solve against the full primal-dual system
   // (PDFullSpaceSolver, min_refinement_steps 1), which recovers the same digits.
@@ -195,6 +232,14 @@ void ma27cd(ipfint* N, double* a, ipfint* /*la*/, ipfint* iw, ipfint* /*liw*/, d
 void register_sparse_ldl_with_ipopt() {
   static std::once_flag once;
   std::call_once(once, [] { LSL_setMA27(&ma27ad, &ma27bd, &ma27cd, &ma27id); });
+}
+
+Ma27Calls ma27_calls() {
+  return {g_factorizations.load(), g_solves.load()};
+}
+
+void capture_factorizations(std::vector<KktMatrix>* sink) {
+  g_capture = sink;
 }
 
 }  // namespace rmpc::solver

@@ -53,4 +53,23 @@ class SparseLdl {
 // selects it; idempotent. NlpSolver does this for the option value "rmpc_ldl".
 void register_sparse_ldl_with_ipopt();
 
+// What passes through the MA27 interface, process-wide, for benchmarks and diagnostics.
+struct Ma27Calls {
+  long long factorizations = 0;  // MA27BD calls that reached the numeric factorization
+  long long solves = 0;          // MA27CD calls
+};
+Ma27Calls ma27_calls();
+
+// A matrix Ipopt factors, as 0-based triplets (duplicates and both triangles, as Ipopt passes
+// them), and the pivot tolerance it asked for.
+struct KktMatrix {
+  int n = 0;
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  double pivtol = 0.0;
+};
+// While set, every matrix factored through the MA27 interface is appended to *sink (nullptr
+// stops). Not synchronised: set it only while one thread solves.
+void capture_factorizations(std::vector<KktMatrix>* sink);
+
 }  // namespace rmpc::solver
