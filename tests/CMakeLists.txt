@@ -26,7 +26,8 @@ target_compile_definitions(code_generator_test PRIVATE
 rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::nlp rmpc::config)
 rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver)
 rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder)
-rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver Eigen3::Eigen)
+find_package(LAPACK REQUIRED)  # the dense LDL^T the sparse one is tested against
+rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver Eigen3::Eigen LAPACK::LAPACK)
 foreach(t solver_package_test package_builder_test)
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -1,12 +1,14 @@
 // Algorithm 1 in the closed loop, on the paper's task with the checked-in package: nothing in
 // the way keeps the nominal trajectory; an object crossing the path switches to the RMPC, which
 // lifts the end effector above the object's height plus delta_z before it is under the arm and
-// rejoins the trajectory afterwards; an object walking into the base stops the arm.
+// rejoins the trajectory afterwards, with either linear solver; an object walking into the base
+// stops the arm.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "default_arm_n20.h"
 #include "default_arm_whole_n20.h"
@@ -25,12 +27,14 @@ rmpc::sim::Scenario paper() {
   return rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/paper.toml");
 }
 
-rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc) {
+rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc,
+                              const std::string& linear_solver = "rmpc_ldl") {
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
   // No wall-clock budget here: the run must not depend on how loaded the machine is (the
   // budget's fallback is tested on its own below).
   settings.solve_budget_ms = 1e4;
+  settings.linear_solver = linear_solver;
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                   RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
   return rmpc::sim::Simulator(sc).run(c);
@@ -91,6 +95,29 @@ TEST_CASE("an object crossing the path switches to the RMPC, which lifts the arm
   CHECK(t_rmpc < t_mid);
   CHECK(z_max > z_switch + 0.5);
   CHECK(r.samples.back().mode == Mode::kNominal);  // rejoined, not left in the safety mode
+}
+
+TEST_CASE("the closed loop behaves the same with MUMPS as with the sparse LDL^T") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
+  sc.max_time = t_mid + 8.0;  // the crossing and the rejoin: every RMPC solve of the scenario
+  const auto fast = run_rmpc(sc);
+  const auto mumps = run_rmpc(sc, "mumps");
+  REQUIRE(fast.summary.solves > 10);
+  CHECK(mumps.summary.solves == fast.summary.solves);
+  CHECK(mumps.summary.fallbacks == fast.summary.fallbacks);
+  CHECK(mumps.summary.collisions == fast.summary.collisions);
+  CHECK(mumps.summary.time_rmpc == Approx(fast.summary.time_rmpc).margin(1e-9));
+  // Both solve to the closed loop's tol 1e-6, where the |u| terms leave the optimum flat in
+  // places: the plans agree to a fraction of a milliradian, not to the last digit.
+  CHECK(mumps.summary.min_clearance == Approx(fast.summary.min_clearance).margin(1e-3));
+  REQUIRE(mumps.samples.size() == fast.samples.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < fast.samples.size(); ++i) {
+    CHECK(mumps.samples[i].mode == fast.samples[i].mode);
+    worst = std::max(worst, (mumps.samples[i].x - fast.samples[i].x).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-3);  // rad
 }
 
 TEST_CASE("over a low object the arm rises above it in time, and no link passes under it low") {

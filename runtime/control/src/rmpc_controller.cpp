@@ -79,7 +79,9 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
                                solver::SolverPackage package, const RmpcSettings& settings)
     : arm_(arm),
       trajectory_(std::move(trajectory)),
-      solver_(std::move(package), closed_loop_options(), closed_loop_warm_start()),
+      solver_(std::move(package),
+              closed_loop_options().set("linear_solver", settings.linear_solver),
+              closed_loop_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()) {
   const auto& pkg = solver_.package();

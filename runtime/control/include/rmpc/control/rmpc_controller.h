@@ -22,6 +22,7 @@
 // arm can retract into (one walking into the base) makes a protective stop.
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -47,6 +48,8 @@ struct RmpcSettings {
   double rejoin_tolerance = 0.03;  // back on the trajectory (rad, max over the joints)
   double stop_horizon = 1.0;       // an object this close in time to L1 stops the arm (s)
   double done_tolerance = 0.01;    // at the final state (rad)
+  // Ipopt's linear solver: the project's sparse LDL^T, or "mumps" (e.g. to compare).
+  std::string linear_solver = "rmpc_ldl";
 };
 
 class RmpcController final : public Controller {
