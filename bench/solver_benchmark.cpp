@@ -46,9 +46,9 @@ double percentile(std::vector<double> v, double q) {
 
 struct Batch {
   std::vector<SolveSummary> runs;
-  std::vector<double> ms() const {
+  std::vector<double> ms(double SolveSummary::*field = &SolveSummary::wall_ms) const {
     std::vector<double> v;
-    for (const auto& r : runs) v.push_back(r.wall_ms);
+    for (const auto& r : runs) v.push_back(r.*field);
     return v;
   }
   int successes() const {
@@ -80,14 +80,17 @@ void print_batch(const char* label, const Batch& b) {
   const auto ms = b.ms();
   const double total = b.sum(&SolveSummary::wall_ms);
   const double iters = b.mean_iters() * static_cast<double>(b.runs.size());
-  fmt::print("{:<28} {:>4}/{:<4} {:>9.2f} {:>9.2f} {:>9.2f} {:>8.2f} {:>9.3f}\n", label,
+  fmt::print("{:<28} {:>4}/{:<4} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.2f} {:>8.2f} {:>9.3f}\n", label,
              b.successes(), b.runs.size(), percentile(ms, 0.5), percentile(ms, 0.9),
-             *std::max_element(ms.begin(), ms.end()), b.mean_iters(), total / iters);
+             *std::max_element(ms.begin(), ms.end()), percentile(b.ms(&SolveSummary::cpu_ms), 0.5),
+             b.mean_iters(), total / iters);
 }
 
+// Wall-clock times, and the median of the CPU time the solving thread got (what a quiet machine
+// would see as wall-clock time).
 void print_header() {
-  fmt::print("{:<28} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "", "success", "median ms", "p90 ms",
-             "max ms", "iters", "ms/iter");
+  fmt::print("{:<28} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}\n", "", "success", "median ms",
+             "p90 ms", "max ms", "cpu ms", "iters", "ms/iter");
 }
 
 // Nanoseconds per call of one generated function, at the point w, p (and sigma, lambda).
@@ -293,9 +296,15 @@ int main(int argc, char** argv) {
   }
 
   // 3. Horizons: the cost should grow linearly with N.
-  fmt::print("\nCold solves per horizon: median ms (ms/iter), MUMPS against the sparse LDL^T\n");
-  fmt::print("{:>5} {:>6} {:>8} {:>20} {:>20} {:>10} {:>16}\n", "N", "n", "nnz(L)", "MUMPS",
-             "sparse LDL^T", "same iters", "LDL^T f+s us");
+  // The other horizons on the first 50 instances: enough for the trend, at a quarter of the time.
+  const int per_horizon = std::min(count, 50);
+  fmt::print(
+      "\nCold solves per horizon (N = 20: all {} instances, others the first {}), MUMPS against "
+      "the sparse LDL^T:\nmedian wall and CPU ms, wall ms per iteration, and the sparse LDL^T "
+      "alone (factorization + solve)\n",
+      count, per_horizon);
+  fmt::print("{:>5} {:>6} {:>8} {:>26} {:>26} {:>10} {:>9}\n", "N", "n", "nnz(L)",
+             "MUMPS: wall    cpu   /iter", "LDL^T: wall    cpu   /iter", "same iters", "f+s us");
   {
     std::vector<Horizon> horizons;
     horizons.push_back({10, RMPC_SOLVER_PACKAGE(default_arm_n10_)});
@@ -310,13 +319,15 @@ int main(int argc, char** argv) {
         m = std::make_unique<NlpSolver>(h.package, IpoptOptions::reference());
         t = std::make_unique<NlpSolver>(h.package, IpoptOptions::tuned());
       }
-      const Batch mb = n20 ? ref : solve_all(*m, count);
-      const TunedRun tr = n20 ? tun : run_tuned(*t, count, captured);
+      const Batch mb = n20 ? ref : solve_all(*m, per_horizon);
+      const TunedRun tr = n20 ? tun : run_tuned(*t, per_horizon, captured);
       fmt::print(
-          "{:>5} {:>6} {:>8} {:>9.2f} ({:>7.3f}) {:>9.2f} ({:>7.3f}) {:>6}/{:<3} {:>16.1f}\n", h.n,
-          tr.kernel.n, tr.kernel.nnz_l, percentile(mb.ms(), 0.5), ms_per_iter(mb),
-          percentile(tr.batch.ms(), 0.5), ms_per_iter(tr.batch),
-          agreement(mb, tr.batch).same_iterations, mb.runs.size(),
+          "{:>5} {:>6} {:>8} {:>12.2f} {:>7.2f} {:>6.3f} {:>12.2f} {:>7.2f} {:>6.3f} {:>6}/{:<3} "
+          "{:>9.1f}\n",
+          h.n, tr.kernel.n, tr.kernel.nnz_l, percentile(mb.ms(), 0.5),
+          percentile(mb.ms(&SolveSummary::cpu_ms), 0.5), ms_per_iter(mb),
+          percentile(tr.batch.ms(), 0.5), percentile(tr.batch.ms(&SolveSummary::cpu_ms), 0.5),
+          ms_per_iter(tr.batch), agreement(mb, tr.batch).same_iterations, mb.runs.size(),
           tr.kernel.factor_us + tr.kernel.solve_us);
     }
   }

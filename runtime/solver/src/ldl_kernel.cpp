@@ -79,19 +79,6 @@ bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* p
   return status == AMD_OK || status == AMD_OK_BUT_JUMBLED;
 }
 
-void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
-                    double* diag, int* flags) {
-  const int off = one_based ? 1 : 0;
-  std::fill(diag, diag + n, 0.0);
-  for (int k = 0; k < nz; ++k)
-    if (irn[k] == jcn[k]) diag[irn[k] - off] += a[k];
-  for (int i = 0; i < n; ++i) flags[i] = diag[i] == 0.0 ? 1 : 0;
-}
-
-void delay(int n, int* perm, int k) {
-  std::rotate(perm + k, perm + k + 1, perm + n);
-}
-
 namespace {
 
 // Entry (r, c) of A lands in column max, row min of C = P A P'.
@@ -295,6 +282,26 @@ void solve(const Sizes& s, const Symbolic& y, const Numeric& m, double* b, bool 
     }
   substitute(n, y, m, r);
   for (int k = 0; k < n; ++k) b[y.perm[k]] = x[k] + r[k];
+}
+
+bool reorder(const Result& r, int n, int nz, const int* irn, const int* jcn, bool one_based,
+             const double* a, int* perm, int& delays, int& quasi_definite) {
+  if (r.zero_diagonal_pivot && quasi_definite == 0 && delays == 0) {
+    // Flag the nodes whose diagonal sums to zero, and order them last.
+    const int off = one_based ? 1 : 0;
+    std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
+    for (int k = 0; k < nz; ++k)
+      if (irn[k] == jcn[k]) diag[static_cast<std::size_t>(irn[k] - off)] += a[k];
+    std::vector<int> flags(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = diag[i] == 0.0 ? 1 : 0;
+    if (!order(n, nz, irn, jcn, one_based, perm, flags.data())) return false;
+    quasi_definite = 1;
+    return true;
+  }
+  if (delays >= kMaxDelays) return false;
+  std::rotate(perm + r.singular_at, perm + r.singular_at + 1, perm + n);
+  ++delays;
+  return true;
 }
 
 }  // namespace rmpc::solver::ldl

@@ -53,16 +53,6 @@ Numeric layout(const Sizes& s, double* reals);
 bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
            const int* zero_diagonal = nullptr);
 
-// Flags (1/0) the nodes whose diagonal sums to zero in the values a.
-void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
-                    double* diag_work, int* flags);
-
-// Moves pivot k of perm to the end: how a pivot lost to cancellation is delayed. Its node is then
-// eliminated last, against the Schur complement of all others, which vanishes only if the matrix
-// is singular. At most kMaxDelays per analysis; a matrix still failing is reported singular.
-void delay(int n, int* perm, int k);
-inline constexpr int kMaxDelays = 4;
-
 // Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
 void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
            int* work, int& nnz_c, int& nnz_l);
@@ -77,6 +67,17 @@ struct Result {
   int singular_at = -1;  // first pivot found singular, -1 if none
   bool zero_diagonal_pivot = false;  // ... and that pivot's own diagonal entry was zero
 };
+
+inline constexpr int kMaxDelays = 4;
+
+// After a factorization of the values a failed (r.singular_at >= 0), changes perm for the next
+// attempt. A zero diagonal met first, before any delay (a constraint row before its variables),
+// switches to the quasi-definite order, once. A pivot lost to cancellation is delayed: moved to
+// the end of the order, where its node meets the Schur complement of all others, which vanishes
+// only if the matrix is singular; at most kMaxDelays. delays and quasi_definite count what was
+// done to this analysis. Returns false when nothing is left to try: the matrix is singular.
+bool reorder(const Result& r, int n, int nz, const int* irn, const int* jcn, bool one_based,
+             const double* a, int* perm, int& delays, int& quasi_definite);
 
 // Numeric factorization of the matrix with triplet values a. A pivot is singular when it is not
 // finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|, eps * g_k), g_k the sum of the

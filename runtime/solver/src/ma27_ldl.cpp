@@ -1,7 +1,8 @@
 // The sparse LDL^T behind Ipopt's MA27 interface. Ipopt calls these with HSL's MA27 argument
-// lists (every argument by pointer, Fortran 1-based indices). They keep no state of their own:
-// the ordering lives in IKEEP, the symbolic analysis and the factors in the IW and A arrays
-// Ipopt allocates from the sizes MA27AD returns, so several Ipopt solvers may run at once.
+// lists (every argument by pointer, Fortran 1-based indices). The ordering of a solve lives in
+// IKEEP, its symbolic analysis and factors in the IW and A arrays Ipopt allocates from the sizes
+// MA27AD returns; the only shared state is the cache of analyses per pattern (immutable entries
+// behind a mutex) and call counters, so several Ipopt solvers may run at once.
 // The names are our own: libipopt exports ma27*_ stubs that a same-named routine could meet.
 #include <HSLLoader.h>
 
@@ -181,23 +182,10 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
   if (g_capture) capture(n, nz, irn, icn, a, cntl[0]);
   g_factorizations.fetch_add(1, std::memory_order_relaxed);
   auto r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
-  // A vanished pivot is delayed. A zero diagonal met first (a constraint row before its
-  // variables) switches to the quasi-definite order, once; one lost to cancellation moves to the
-  // end of the order. Both are kept in IKEEP (3N entries: perm, id, delays, quasi-definite)
-  // for the rest of this analysis, and the factorization starts again.
-  while (r.singular_at >= 0) {
-    if (r.zero_diagonal_pivot && ikeep[n + 2] == 0 && ikeep[n + 1] == 0) {
-      std::vector<double> diag(static_cast<std::size_t>(n));
-      std::vector<int> flags(static_cast<std::size_t>(n));
-      ldl::zero_diagonals(n, nz, irn, icn, true, a, diag.data(), flags.data());
-      if (!ldl::order(n, nz, irn, icn, true, ikeep, flags.data())) break;
-      ikeep[n + 2] = 1;
-    } else if (ikeep[n + 1] < ldl::kMaxDelays) {
-      ldl::delay(n, ikeep, r.singular_at);
-      ++ikeep[n + 1];
-    } else {
-      break;
-    }
+  // A vanished pivot is delayed (ldl::reorder), in IKEEP (3N entries: perm, id, delays,
+  // quasi-definite) for the rest of this analysis, and the factorization starts again.
+  while (r.singular_at >= 0 &&
+         ldl::reorder(r, n, nz, irn, icn, true, a, ikeep, ikeep[n + 1], ikeep[n + 2])) {
     ikeep[n] = g_next_id.fetch_add(1);
     if (!ensure_symbolic(n, nz, irn, icn, iw, *liw, ikeep, info, s)) return;
     if (*la < nz + s.reals()) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -99,6 +100,12 @@ IpoptOptions IpoptOptions::warm_start() {
 }
 
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 bool uses_sparse_ldl(const IpoptOptions& options) {
   for (const auto& [name, value] : options.entries())
@@ -228,6 +235,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
   SolveSummary m = optimize(*fallback, start);
   m.iterations += s.iterations;
   m.wall_ms += s.wall_ms;
+  m.cpu_ms += s.cpu_ms;
   m.callback_ms += s.callback_ms;
   m.adapter_ms += s.adapter_ms;
   m.callback_calls += s.callback_calls;
@@ -238,6 +246,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
 SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solution* start) {
   tnlp->set_start(start);
   tnlp->reset_timers();
+  const double c0 = thread_cpu_ms();
   const auto t0 = std::chrono::steady_clock::now();
   // Once an application has built its algorithm for this problem, ReOptimizeTNLP reuses it
   // instead of building it again: the same iterations, without rereading every option.
@@ -246,6 +255,7 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
       again ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
   if (!again) optimized.push_back(&app);
   const auto t1 = std::chrono::steady_clock::now();
+  const double c1 = thread_cpu_ms();
   tnlp->set_start(nullptr);
 
   SolveSummary s;
@@ -255,6 +265,7 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
   if (auto stats = app.Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
   s.objective = tnlp->solution().objective;
   s.wall_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  s.cpu_ms = c1 - c0;
   s.callback_ms = 1e3 * tnlp->callback_seconds();
   s.adapter_ms = 1e3 * tnlp->adapter_seconds();
   s.callback_calls = tnlp->callback_calls();
@@ -273,6 +284,7 @@ SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& star
   cold.warm_started = cold.fell_back = true;
   cold.iterations += warm.iterations;
   cold.wall_ms += warm.wall_ms;
+  cold.cpu_ms += warm.cpu_ms;
   cold.callback_ms += warm.callback_ms;
   cold.adapter_ms += warm.adapter_ms;
   cold.callback_calls += warm.callback_calls;

@@ -42,23 +42,9 @@ SparseLdl::Factorization SparseLdl::factor(const std::vector<double>& values, do
                        values.data(), pivtol);
   };
   auto r = run();
-  // Vanished pivots are delayed as in the MA27 shim (ma27_ldl.cpp).
-  while (r.singular_at >= 0) {
-    if (r.zero_diagonal_pivot && !quasi_definite_order_ && delays_ == 0) {
-      std::vector<double> diag(static_cast<std::size_t>(n_));
-      std::vector<int> flags(static_cast<std::size_t>(n_));
-      ldl::zero_diagonals(n_, static_cast<int>(rows_.size()), rows_.data(), cols_.data(), false,
-                          values.data(), diag.data(), flags.data());
-      if (!ldl::order(n_, static_cast<int>(rows_.size()), rows_.data(), cols_.data(), false,
-                      perm_.data(), flags.data()))
-        break;
-      quasi_definite_order_ = true;
-    } else if (delays_ < ldl::kMaxDelays) {
-      ldl::delay(n_, perm_.data(), r.singular_at);
-      ++delays_;
-    } else {
-      break;
-    }
+  while (r.singular_at >= 0 &&
+         ldl::reorder(r, n_, static_cast<int>(rows_.size()), rows_.data(), cols_.data(), false,
+                      values.data(), perm_.data(), delays_, quasi_definite_)) {
     analyse();
     r = run();
   }

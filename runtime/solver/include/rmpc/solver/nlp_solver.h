@@ -25,6 +25,7 @@ struct SolveSummary {
   int iterations = 0;
   double objective = 0.0;
   double wall_ms = 0.0;      // the whole OptimizeTNLP call
+  double cpu_ms = 0.0;       // the calling thread's CPU time in it (robust to a loaded machine)
   double callback_ms = 0.0;  // inside the generated functions
   double adapter_ms = 0.0;   // in the TNLP methods around them (copies, bookkeeping)
   int callback_calls = 0;

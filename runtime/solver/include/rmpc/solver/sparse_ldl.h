@@ -36,14 +36,14 @@ class SparseLdl {
   int n() const { return n_; }
   int nnz_l() const;                              // strictly lower entries of L: the fill
   int delayed_pivots() const { return delays_; }  // pivots lost to cancellation, delayed
-  bool quasi_definite_order() const { return quasi_definite_order_; }
+  bool quasi_definite_order() const { return quasi_definite_ != 0; }
 
  private:
   void analyse();
 
   int n_;
   int delays_ = 0;
-  bool quasi_definite_order_ = false;
+  int quasi_definite_ = 0;
   std::vector<int> rows_, cols_, perm_, ints_;
   mutable std::vector<double> reals_;
   int nnz_c_ = 0, nnz_l_ = 0;
