@@ -210,8 +210,8 @@ void ma27cd(ipfint* N, double* a, ipfint* /*la*/, ipfint* iw, ipfint* /*liw*/, d
             double* /*cntl*/) {
   g_solves.fetch_add(1, std::memory_order_relaxed);
   const ldl::Sizes s{*N, iw[3], iw[5], iw[6]};
-  // No refinement here: Ipopt refines every solve against the full primal-dual system
-  // (PDFullSpaceSolver, min_refinement_steps 1), which recovers the same digits.
+  // No refinement here: Ipopt refines against the full primal-dual system (PDFullSpaceSolver)
+  // whenever the residual asks for it, which recovers the same digits.
   ldl::solve(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + s.nz), rhs, false);
 }
 

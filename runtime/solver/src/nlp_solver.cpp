@@ -80,7 +80,10 @@ IpoptOptions IpoptOptions::tuned() {
   IpoptOptions o = reference();
   // The project's sparse LDL^T instead of MUMPS (MUMPS stays the fallback), and AMD ordering
   // for MUMPS where it runs: the same pivots on these stage-structured systems, less time.
-  o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0);
+  // Ipopt refines a step against the full primal-dual system only when its residual asks for it
+  // (residual_ratio_max), not once more every time: one linear solve per factorization instead
+  // of two, and the same iteration counts against MUMPS on the 200 reference instances.
+  o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0).set("min_refinement_steps", 0);
   return o;
 }
 
