@@ -17,8 +17,8 @@ struct Sizes {
   std::int64_t reals() const;  // excluding the nz input values
 };
 
-// Integer storage: permutation, the permuted matrix's pattern, the triplet map, L's pattern and
-// the elimination tree, and scratch; all views into one caller-owned array.
+// Integer storage: permutation, the permuted matrix's pattern, the triplet map, L's pattern by
+// columns and by rows, and scratch; all views into one caller-owned array.
 struct Symbolic {
   int* perm;     // perm[k]: original index of pivot k
   int* pinv;     // pinv[i]: pivot position of original index i
@@ -26,12 +26,11 @@ struct Symbolic {
   int* ci;       // nnz_c used, nz reserved
   int* map;      // nz: triplet -> its entry of C
   int* lp;       // n + 1: columns of L
-  int* li;       // nnz_l
-  int* parent;   // n: elimination tree
-  int* lnz;      // n
-  int* flag;     // n
-  int* pattern;  // n
-  int* scratch;  // max(nz, n)
+  int* li;       // nnz_l: row indices, ascending in each column
+  int* rp;       // n + 1: rows of L
+  int* rj;       // nnz_l: column indices, ascending in each row
+  int* rpos;     // nnz_l: where L(k, rj[q]) sits in li and the values
+  int* scratch;  // 4n + max(nz, n): work for the analysis only
 };
 Symbolic layout(const Sizes& s, int* ints);
 
@@ -54,15 +53,12 @@ Numeric layout(const Sizes& s, double* reals);
 bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
            const int* zero_diagonal = nullptr);
 
-// Flags (1/0) the nodes whose diagonal sums to zero in the values a.
-void zero_diagonals(int n, int nz, const int* irn, const int* jcn, bool one_based, const double* a,
-                    double* diag_work, int* flags);
-
 // Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
 void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
            int* work, int& nnz_c, int& nnz_l);
 
-// Fills the pattern of C, the triplet map and L's structure (sizes.nnz_c, nnz_l set by count).
+// Fills the pattern of C, the triplet map and L's structure, by columns and by rows, so that the
+// numeric factorization follows precomputed lists (sizes.nnz_c, nnz_l set by count).
 void analyse(const Sizes& sizes, const int* irn, const int* jcn, bool one_based, const int* perm,
              const Symbolic& sym);
 
@@ -72,12 +68,24 @@ struct Result {
   bool zero_diagonal_pivot = false;  // ... and that pivot's own diagonal entry was zero
 };
 
+inline constexpr int kMaxDelays = 4;
+
+// After a factorization of the values a failed (r.singular_at >= 0), changes perm for the next
+// attempt. A zero diagonal met first, before any delay (a constraint row before its variables),
+// switches to the quasi-definite order, once. A pivot lost to cancellation is delayed: moved to
+// the end of the order, where its node meets the Schur complement of all others, which vanishes
+// only if the matrix is singular; at most kMaxDelays. delays and quasi_definite count what was
+// done to this analysis. Returns false when nothing is left to try: the matrix is singular.
+bool reorder(const Result& r, int n, int nz, const int* irn, const int* jcn, bool one_based,
+             const double* a, int* perm, int& delays, int& quasi_definite);
+
 // Numeric factorization of the matrix with triplet values a. A pivot is singular when it is not
-// finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|).
+// finite or |d_k| <= max(DBL_MIN, pivtol * eps * max|C(k, :)|, eps * g_k), g_k the sum of the
+// magnitudes that made d_k: below that, cancellation has left no correct digit.
 Result factor(const Sizes& sizes, const Symbolic& sym, const Numeric& num, const double* a,
               double pivtol);
 
-// Overwrites b with the solution of A x = b (one step of iterative refinement included).
-void solve(const Sizes& sizes, const Symbolic& sym, const Numeric& num, double* b);
+// Overwrites b with the solution of A x = b, with one step of iterative refinement if refine.
+void solve(const Sizes& sizes, const Symbolic& sym, const Numeric& num, double* b, bool refine);
 
 }  // namespace rmpc::solver::ldl

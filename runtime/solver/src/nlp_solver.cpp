@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -79,7 +80,10 @@ IpoptOptions IpoptOptions::tuned() {
   IpoptOptions o = reference();
   // The project's sparse LDL^T instead of MUMPS (MUMPS stays the fallback), and AMD ordering
   // for MUMPS where it runs: the same pivots on these stage-structured systems, less time.
-  o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0);
+  // Ipopt refines a step against the full primal-dual system only when its residual asks for it
+  // (residual_ratio_max), not once more every time: one linear solve per factorization instead
+  // of two, and the same iteration counts against MUMPS on the 200 reference instances.
+  o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0).set("min_refinement_steps", 0);
   return o;
 }
 
@@ -99,6 +103,12 @@ IpoptOptions IpoptOptions::warm_start() {
 }
 
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 bool uses_sparse_ldl(const IpoptOptions& options) {
   for (const auto& [name, value] : options.entries())
@@ -175,6 +185,8 @@ struct NlpSolver::Impl {
   // MUMPS, made when the sparse LDL^T first fails in a way Ipopt cannot recover from.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
+  // Applications that have run OptimizeTNLP on tnlp since their options last changed.
+  std::vector<const Ipopt::IpoptApplication*> optimized;
 
   SolveSummary run(const std::vector<double>& p, const Solution* start);
   SolveSummary optimize(Ipopt::IpoptApplication& app, const Solution* start);
@@ -197,6 +209,7 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   apply(*impl_->warm, options);
   apply(*impl_->warm, impl_->warm_options);
   impl_->mumps_cold = impl_->mumps_warm = nullptr;  // remade with the new options if needed
+  impl_->optimized.clear();                         // rebuild the algorithms with the new options
 }
 
 SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
@@ -225,6 +238,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
   SolveSummary m = optimize(*fallback, start);
   m.iterations += s.iterations;
   m.wall_ms += s.wall_ms;
+  m.cpu_ms += s.cpu_ms;
   m.callback_ms += s.callback_ms;
   m.adapter_ms += s.adapter_ms;
   m.callback_calls += s.callback_calls;
@@ -235,9 +249,16 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
 SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solution* start) {
   tnlp->set_start(start);
   tnlp->reset_timers();
+  const double c0 = thread_cpu_ms();
   const auto t0 = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus status = app.OptimizeTNLP(tnlp);
+  // Once an application has built its algorithm for this problem, ReOptimizeTNLP reuses it
+  // instead of building it again: the same iterations, without rereading every option.
+  const bool again = std::find(optimized.begin(), optimized.end(), &app) != optimized.end();
+  const Ipopt::ApplicationReturnStatus status =
+      again ? app.ReOptimizeTNLP(tnlp) : app.OptimizeTNLP(tnlp);
+  if (!again) optimized.push_back(&app);
   const auto t1 = std::chrono::steady_clock::now();
+  const double c1 = thread_cpu_ms();
   tnlp->set_start(nullptr);
 
   SolveSummary s;
@@ -247,6 +268,7 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
   if (auto stats = app.Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
   s.objective = tnlp->solution().objective;
   s.wall_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  s.cpu_ms = c1 - c0;
   s.callback_ms = 1e3 * tnlp->callback_seconds();
   s.adapter_ms = 1e3 * tnlp->adapter_seconds();
   s.callback_calls = tnlp->callback_calls();
@@ -265,6 +287,7 @@ SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& star
   cold.warm_started = cold.fell_back = true;
   cold.iterations += warm.iterations;
   cold.wall_ms += warm.wall_ms;
+  cold.cpu_ms += warm.cpu_ms;
   cold.callback_ms += warm.callback_ms;
   cold.adapter_ms += warm.adapter_ms;
   cold.callback_calls += warm.callback_calls;

@@ -1,11 +1,14 @@
 // SparseLdl: a sparse symmetric indefinite LDL^T factorization for Ipopt's augmented systems.
 // The fill-reducing ordering (SuiteSparse's AMD) and the symbolic analysis are done once per
-// sparsity pattern; each numeric factorization reuses them and allocates nothing. No pivoting:
-// the AMD order of Ipopt's systems needs none. Should a zero diagonal (a constraint row) come up
-// as a pivot, the analysis is redone once with CAMD, those rows last: the quasi-definite order
-// in which, once Ipopt's inertia correction has made the Hessian block positive definite, every
-// pivot is nonzero. A pivot that is still not finite or vanishes against its row (scaled by the
-// pivot tolerance) is reported as singular, as MA27 reports a rank-deficient matrix. The negative
+// sparsity pattern; each numeric factorization follows the precomputed pattern and allocates
+// nothing. No pivoting: the AMD order of Ipopt's systems needs none, except that a pivot can
+// vanish. A zero diagonal (a constraint row) met before its variables switches the analysis,
+// once, to CAMD's order with those rows last: the quasi-definite order in which, once Ipopt's
+// inertia correction has made the Hessian block positive definite, every pivot is nonzero. A
+// pivot lost to cancellation (late in a solve the barrier terms span sixteen orders of magnitude)
+// is delayed to the end of the order, at most 4 times per analysis. A pivot that is then still
+// not finite, or vanishes against its row (scaled by the pivot tolerance) or against the terms
+// that made it, is reported as singular, as MA27 reports a rank-deficient matrix. The negative
 // entries of D give the inertia (Sylvester's law of inertia). The same kernel runs behind Ipopt's
 // MA27 interface (register_sparse_ldl_with_ipopt).
 #pragma once
@@ -26,19 +29,22 @@ class SparseLdl {
   };
   // values[k] belongs to triplet k. pivtol plays the role of MA27's CNTL(1).
   Factorization factor(const std::vector<double>& values, double pivtol = 1e-8);
-  // Solves A x = b in place with the last successful factorization.
-  void solve(std::vector<double>& b) const;
+  // Solves A x = b in place with the last successful factorization; refine adds one step of
+  // iterative refinement (Ipopt, which refines on its own, solves without).
+  void solve(std::vector<double>& b, bool refine = true) const;
 
   int n() const { return n_; }
-  int nnz_l() const;  // strictly lower entries of L: the fill
-  bool quasi_definite_order() const { return quasi_definite_order_; }
+  int nnz_l() const;                              // strictly lower entries of L: the fill
+  int delayed_pivots() const { return delays_; }  // pivots lost to cancellation, delayed
+  bool quasi_definite_order() const { return quasi_definite_ != 0; }
 
  private:
-  void analyse(const int* zero_diagonal);
+  void analyse();
 
   int n_;
-  bool quasi_definite_order_ = false;
-  std::vector<int> rows_, cols_, ints_;
+  int delays_ = 0;
+  int quasi_definite_ = 0;
+  std::vector<int> rows_, cols_, perm_, ints_;
   mutable std::vector<double> reals_;
   int nnz_c_ = 0, nnz_l_ = 0;
 };
@@ -46,5 +52,24 @@ class SparseLdl {
 // Registers the sparse LDL^T as Ipopt's MA27 (LSL_setMA27), so that `linear_solver ma27`
 // selects it; idempotent. NlpSolver does this for the option value "rmpc_ldl".
 void register_sparse_ldl_with_ipopt();
+
+// What passes through the MA27 interface, process-wide, for benchmarks and diagnostics.
+struct Ma27Calls {
+  long long factorizations = 0;  // MA27BD calls that reached the numeric factorization
+  long long solves = 0;          // MA27CD calls
+};
+Ma27Calls ma27_calls();
+
+// A matrix Ipopt factors, as 0-based triplets (duplicates and both triangles, as Ipopt passes
+// them), and the pivot tolerance it asked for.
+struct KktMatrix {
+  int n = 0;
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  double pivtol = 0.0;
+};
+// While set, every matrix factored through the MA27 interface is appended to *sink (nullptr
+// stops). Not synchronised: set it only while one thread solves.
+void capture_factorizations(std::vector<KktMatrix>* sink);
 
 }  // namespace rmpc::solver
