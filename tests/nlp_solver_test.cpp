@@ -159,3 +159,25 @@ TEST_CASE("an iteration limit is a failure with Ipopt's status, not an exception
   CHECK_FALSE(s.success);
   CHECK(std::string(s.status_name) == "Maximum_Iterations_Exceeded");
 }
+
+TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
+  const auto p = rmpc::solver::reference_instance(0);
+  REQUIRE(solver.solve(p).success);
+  const rmpc::solver::Solution start = NlpSolver::shifted(solver.solution(), solver.package());
+  solver.set_time_limit(1e-6);  // over at the first iteration's end
+  // Reused applications too (ReOptimizeTNLP), and the warm one without a cold one after it.
+  for (int i = 0; i < 3; ++i) {
+    const auto cold = solver.solve(p);
+    CHECK_FALSE(cold.success);
+    CHECK(std::string(cold.status_name) == "User_Requested_Stop");
+    CHECK(cold.iterations <= 1);
+    const auto warm = solver.solve(p, start);
+    CHECK_FALSE(warm.success);
+    CHECK_FALSE(warm.fell_back);
+    CHECK(std::string(warm.status_name) == "User_Requested_Stop");
+  }
+  solver.set_time_limit(0.0);  // none again
+  CHECK(solver.solve(p).success);
+  CHECK_THROWS_WITH(solver.set_time_limit(-1.0), Catch::Contains("time limit"));
+}

@@ -62,7 +62,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
     throw std::invalid_argument(
         "RmpcController: the solve budget and clear samples must be positive");
   // The budget also bounds Ipopt itself, so an overrun ends in time.
-  solver_.set_options(solver::IpoptOptions().set("max_cpu_time", 1e-3 * settings_.solve_budget_ms));
+  solver_.set_time_limit(settings_.solve_budget_ms);
   const ArmEnvelope envelope = arm_envelope(arm_);
   lift_limit_ = envelope.lift_limit;
   retract_radius_ = envelope.retract_radius;

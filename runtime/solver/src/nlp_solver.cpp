@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -185,6 +186,16 @@ struct NlpSolver::Impl {
   // MUMPS, made when the sparse LDL^T first fails in a way Ipopt cannot recover from.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
+  double time_limit_ms = 0.0;
+  // Sets the time limit's deadline for the tnlp, from now: one per public solve() call.
+  void start_clock() {
+    using namespace std::chrono;
+    tnlp->set_deadline(
+        time_limit_ms > 0.0
+            ? std::optional(steady_clock::now() + duration_cast<steady_clock::duration>(
+                                                      duration<double, std::milli>(time_limit_ms)))
+            : std::nullopt);
+  }
   // Applications that have run OptimizeTNLP on tnlp since their options last changed.
   std::vector<const Ipopt::IpoptApplication*> optimized;
 
@@ -212,6 +223,11 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   impl_->optimized.clear();                         // rebuild the algorithms with the new options
 }
 
+void NlpSolver::set_time_limit(double ms) {
+  if (!(ms >= 0.0)) throw std::invalid_argument("NlpSolver: the time limit must be >= 0 ms");
+  impl_->time_limit_ms = ms;
+}
+
 SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
   if (static_cast<int>(p.size()) != package.n_p())
     throw std::invalid_argument("NlpSolver: package '" + package.name() + "' takes " +
@@ -224,6 +240,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
                                 "'");
   Ipopt::IpoptApplication& app = start ? *warm : *cold;
   tnlp->set_parameters(p.data());
+
   SolveSummary s = optimize(app, start);
   if (s.success || !uses_sparse_ldl(options) ||
       !linear_solver_failure(static_cast<Ipopt::ApplicationReturnStatus>(s.status)))
@@ -276,13 +293,15 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
 }
 
 SolveSummary NlpSolver::solve(const std::vector<double>& p) {
+  impl_->start_clock();
   return impl_->run(p, nullptr);
 }
 
 SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& start) {
+  impl_->start_clock();
   SolveSummary warm = impl_->run(p, &start);
   warm.warm_started = true;
-  if (warm.success) return warm;
+  if (warm.success || warm.status == Ipopt::User_Requested_Stop) return warm;  // or out of time
   SolveSummary cold = impl_->run(p, nullptr);
   cold.warm_started = cold.fell_back = true;
   cold.iterations += warm.iterations;

@@ -55,6 +55,14 @@ PackageTnlp::PackageTnlp(const SolverPackage& package)
   solution_.lambda.resize(static_cast<std::size_t>(pkg_.n_g()));
 }
 
+bool PackageTnlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,
+                                        Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                                        Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                                        const Ipopt::IpoptData*,
+                                        Ipopt::IpoptCalculatedQuantities*) {
+  return !deadline_ || std::chrono::steady_clock::now() <= *deadline_;
+}
+
 void PackageTnlp::reset_timers() {
   callback_s_ = adapter_s_ = 0.0;
   calls_ = 0;

@@ -4,6 +4,7 @@
 #include <IpTNLP.hpp>
 
 #include <chrono>
+#include <optional>
 #include <vector>
 
 #include "rmpc/solver/nlp_solver.h"
@@ -18,6 +19,11 @@ class PackageTnlp : public Ipopt::TNLP {
   void set_parameters(const double* p) { p_ = p; }
   void set_start(const Solution* start) { start_ = start; }
   void reset_timers();
+  // Ipopt stops at the first iteration that ends after `deadline` (User_Requested_Stop); none
+  // when unset.
+  void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
+    deadline_ = deadline;
+  }
 
   const Solution& solution() const { return solution_; }
   double callback_seconds() const { return callback_s_; }
@@ -48,6 +54,12 @@ class PackageTnlp : public Ipopt::TNLP {
                          const Ipopt::Number* g, const Ipopt::Number* lambda,
                          Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
+                             Ipopt::Number d_norm, Ipopt::Number regularization_size,
+                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
  private:
   // Runs one generated function, timing it as callback time.
@@ -56,6 +68,7 @@ class PackageTnlp : public Ipopt::TNLP {
   const SolverPackage& pkg_;
   const double* p_ = nullptr;
   const Solution* start_ = nullptr;
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
   std::vector<double> work_;
   std::vector<int> jac_row_, jac_col_, hess_row_, hess_col_;  // triplets of the CCS patterns
   Solution solution_;

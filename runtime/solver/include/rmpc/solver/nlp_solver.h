@@ -54,6 +54,11 @@ class NlpSolver {
   const SolverPackage& package() const;
   // Further options for every solve, e.g. between solves; same errors as the constructor.
   void set_options(const IpoptOptions& options);
+  // A wall-clock budget for each solve() call, warm start and any cold solve after it together
+  // (0: none). Checked at the end of every Ipopt iteration, so a solve ends within one
+  // iteration of it, as failed (status User_Requested_Stop). Ipopt's own max_cpu_time does not
+  // serve: it counts from the application's first solve once ReOptimizeTNLP reuses it.
+  void set_time_limit(double ms);
 
   // p has n_p() values (throws std::invalid_argument otherwise).
   SolveSummary solve(const std::vector<double>& p);
