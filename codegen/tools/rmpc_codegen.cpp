@@ -1,6 +1,6 @@
 // rmpc-codegen: generates the C solver package of an arm's RMPC problem.
 //   rmpc-codegen --config FILE [--horizon N] --out DIR [--prefix NAME] [--real double|float]
-//                [--loop] [--formulation paper-rmpc|whole-arm-rmpc]
+//                [--loop] [--formulation paper-rmpc|whole-arm-rmpc] [--integrator euler|rk4]
 // Exit codes: 0 written, 1 bad configuration or write failure, 2 bad command line.
 #include <fmt/format.h>
 
@@ -44,6 +44,8 @@ options:
                      (per-stage disks about the base, raised floors for P3 and P4, an
                      interval for the base rotation); the default name gets "_whole"
                      (default_arm_whole_n20); not with --loop
+  --integrator M     the dynamics constraints: euler (default, the paper's eqs. 4-10) or rk4
+                     (classical Runge-Kutta of x' = u; exact like Euler under the hold of u)
   --help             this text
 
 exit codes: 0 written, 1 bad configuration or output, 2 bad command line
@@ -57,6 +59,7 @@ struct Args {
   std::string real_name = "double";
   bool loop = false;
   rmpc::nlp::Formulation formulation = rmpc::nlp::Formulation::kPaperRmpc;
+  rmpc::model::Integrator integrator = rmpc::model::Integrator::kEuler;
 };
 
 struct UsageError : std::runtime_error {
@@ -100,6 +103,14 @@ Args parse(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         throw UsageError(fmt::format("--formulation: {}", e.what()));
       }
+    } else if (flag == "--integrator") {
+      const std::string v = value();
+      if (v == "euler")
+        a.integrator = rmpc::model::Integrator::kEuler;
+      else if (v == "rk4")
+        a.integrator = rmpc::model::Integrator::kRk4;
+      else
+        throw UsageError(fmt::format("--integrator '{}' must be euler or rk4", v));
     } else {
       throw UsageError(fmt::format("unknown argument '{}'", flag));
     }
@@ -147,19 +158,22 @@ int main(int argc, char** argv) {
     cg.prefix = name + "_";
     cg.real = args.real;
     const bool paper = args.formulation == rmpc::nlp::Formulation::kPaperRmpc;
-    // The reference problem's note stays as it was, so generated/ does not change.
-    cg.note = {fmt::format("Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}{}{}",
-                           args.config.filename().string(), n, name, args.real_name,
-                           args.loop ? " --loop" : "",
-                           paper ? "" : fmt::format(" --formulation {}", problem)),
-               fmt::format("Problem {} for arm '{}' (config FNV-1a {:016x}).", problem, arm.name,
-                           file_hash(args.config))};
-    const auto options = rmpc::nlp::paper_rmpc_options(arm, n);
+    const bool rk4 = args.integrator == rmpc::model::Integrator::kRk4;
+    // The defaults are left out of the note, so generated/ does not change.
+    cg.note = {
+        fmt::format(
+            "Made by: rmpc-codegen --config {} --horizon {} --name {} --real {}{}{}{}",
+            args.config.filename().string(), n, name, args.real_name, args.loop ? " --loop" : "",
+            paper ? "" : fmt::format(" --formulation {}", problem), rk4 ? " --integrator rk4" : ""),
+        fmt::format("Problem {} for arm '{}' (config FNV-1a {:016x}).", problem, arm.name,
+                    file_hash(args.config))};
+    auto options = rmpc::nlp::paper_rmpc_options(arm, n);
+    options.integrator = args.integrator;
     const auto package =
-        args.loop
-            ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
-                                             rmpc::nlp::paper_rmpc_stage(options), name, cg)
-            : rmpc::nlp::solver_package(rmpc::nlp::make_nlp(args.formulation, arm, n), name, cg);
+        args.loop ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
+                                                   rmpc::nlp::paper_rmpc_stage(options), name, cg)
+                  : rmpc::nlp::solver_package(
+                        rmpc::nlp::make_nlp(args.formulation, arm, n, args.integrator), name, cg);
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
     return 0;

@@ -19,8 +19,10 @@ Formulation parse_formulation(std::string_view name) {
                               "' (paper-rmpc or whole-arm-rmpc)");
 }
 
-Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon) {
-  const PaperRmpcOptions options = paper_rmpc_options(arm, horizon);
+Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon,
+             model::Integrator integrator) {
+  PaperRmpcOptions options = paper_rmpc_options(arm, horizon);
+  options.integrator = integrator;
   return f == Formulation::kPaperRmpc ? paper_rmpc(options) : whole_arm_rmpc(options);
 }
 

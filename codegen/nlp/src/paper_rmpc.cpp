@@ -10,6 +10,13 @@ namespace rmpc::nlp {
 
 using codegen::Expr;
 
+model::Joints<Expr> dynamics(const PaperRmpcOptions& o, const model::Joints<Expr>& x,
+                             const model::Joints<Expr>& u) {
+  if (o.integrator == model::Integrator::kEuler) return model::euler_step<Expr>(x, u, o.dt);
+  const auto rates = [](const model::Joints<Expr>&, const model::Joints<Expr>& v) { return v; };
+  return model::rk4_discretisation(rates, x, u, o.dt);
+}
+
 PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon) {
   PaperRmpcOptions o;
   o.links = arm.links;
@@ -78,7 +85,7 @@ StageTemplate paper_rmpc_stage(const PaperRmpcOptions& o) {
   const auto& c = o.weights;
   t.f = c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
         o.progress_weight * codegen::sqr(xn[3] - theta_ref);
-  const model::Joints<Expr> next = model::euler_step<Expr>(model::Joints<Expr>(x), u, o.dt);
+  const model::Joints<Expr> next = dynamics(o, model::Joints<Expr>(x), u);
   for (int i = 0; i < 4; ++i) t.g.push_back(xn[i] - next[i]);
   for (int i = 0; i < 3; ++i) {
     t.g.push_back(u[i] - s[i]);

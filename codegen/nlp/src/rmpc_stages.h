@@ -46,7 +46,7 @@ class RmpcStages {
     nlp_.f += c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
               o_.progress_weight * codegen::sqr(xn[3] - theta_ref);
 
-    const model::Joints<Expr> stepped = model::euler_step<Expr>(x_, u, o_.dt);
+    const model::Joints<Expr> stepped = dynamics(o_, x_, u);
     for (int i = 0; i < 4; ++i) constrain(xn[i] - stepped[i], 0.0, 0.0);
     for (int i = 0; i < 3; ++i) {
       constrain(u[i] - s[i], -kInf, 0.0);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "rmpc/config/arm_config.h"
+#include "rmpc/model/discretisation.h"
 #include "rmpc/nlp/nlp.h"
 
 namespace rmpc::nlp {
@@ -17,8 +18,9 @@ std::string_view formulation_name(Formulation f);  // "paper-rmpc", "whole-arm-r
 // Throws std::invalid_argument naming the accepted names.
 Formulation parse_formulation(std::string_view name);
 
-// The problem for an arm file and horizon.
-Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon);
+// The problem for an arm file and horizon, its dynamics by the given integrator.
+Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon,
+             model::Integrator integrator = model::Integrator::kEuler);
 
 // The default file name and C prefix of a package: package_name(arm, horizon) for paper-rmpc
 // (e.g. default_arm_n20), with "_whole" before the horizon for whole-arm-rmpc

@@ -11,6 +11,7 @@
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/model/arm_kinematics.h"
+#include "rmpc/model/discretisation.h"
 #include "rmpc/model/feasible_set.h"
 #include "rmpc/nlp/nlp.h"
 
@@ -24,10 +25,18 @@ struct PaperRmpcOptions {
   std::array<double, 4> weights{1.0, 3.0, 5.0, 100.0};  // c1..c4
   double slack_max = 3.0;                               // 0 <= eps_k <= slack_max
   double progress_weight = 10.0;                        // w_theta
+  // The dynamics constraints x_{k+1} = F(x_k, u_k): Euler (the paper's, and the reference
+  // problem's) or RK4 of x' = u. Under the hold both are exact; RK4 only rounds differently.
+  model::Integrator integrator = model::Integrator::kEuler;
 };
 
 inline constexpr int kPaperStageW = 12;
 inline constexpr int kPaperStageG = 13;
+
+// x_{k+1} of the stage dynamics, by the options' integrator.
+model::Joints<codegen::Expr> dynamics(const PaperRmpcOptions& options,
+                                      const model::Joints<codegen::Expr>& x,
+                                      const model::Joints<codegen::Expr>& u);
 
 // The options of an arm file, for the given horizon.
 PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon);
