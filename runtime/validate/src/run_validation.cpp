@@ -1,0 +1,154 @@
+#include "rmpc/validate/run_validation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/sim/arm_clearance.h"
+#include "validation_text.h"
+
+namespace rmpc::validate {
+
+void check_run_matches(const sim::Scenario& sc, const sim::RunResult& run) {
+  const std::string fp = config::arm_fingerprint(sc.arm);
+  if (run.arm_fingerprint != fp)
+    throw std::invalid_argument(fmt::format(
+        "the run was made with arm '{}' (fingerprint {}), the scenario '{}' has arm '{}' "
+        "(fingerprint {}): validate it with the scenario it was run from",
+        run.arm, run.arm_fingerprint, sc.name, sc.arm.name, fp));
+  if (run.dt != sc.arm.dt)
+    throw std::invalid_argument(
+        fmt::format("the run's sample time {} s is not the arm's {} s", run.dt, sc.arm.dt));
+  if (run.link_radius != sc.link_radius)
+    throw std::invalid_argument(fmt::format("the run's link radius {} m is not the scenario's {} m",
+                                            run.link_radius, sc.link_radius));
+  if (run.object_count != sc.objects.size())
+    throw std::invalid_argument(fmt::format("the run has {} objects, the scenario '{}' has {}",
+                                            run.object_count, sc.name, sc.objects.size()));
+  if (run.samples.empty()) throw std::invalid_argument("the run has no samples");
+}
+
+ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
+                              const ValidationOptions& o) {
+  check_run_matches(sc, run);
+  const ActuatorFunctions f(o.actuator, o.parameters);
+  CvodeIntegrator cvode(f, o.cvode);
+  const sim::ArmClearance arm(sc.arm.links, sc.link_radius);
+  const double dt = run.dt;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto clearance_at = [&](double t, const Joints& q) {
+    double c = kInf;
+    for (const sim::Cylinder& obj : sc.objects)
+      if (obj.present(t)) c = std::min(c, arm.clearance(q, obj, t));
+    return c;
+  };
+
+  ValidationReport r;
+  r.actuator = o.actuator;
+  r.parameters = o.parameters;
+  r.cvode = o.cvode;
+  r.dt = dt;
+  r.samples = static_cast<int>(run.samples.size());
+  r.dense_points = o.dense_points;
+  r.sampled_clearance = r.substep_clearance = r.continuous_clearance = kInf;
+  ViolationTracker violations(XrConstraints::of(sc.arm));
+  const std::size_t stride =
+      std::max<std::size_t>(1, run.samples.size() / static_cast<std::size_t>(
+                                                         std::max(1, o.jacobian_points)));
+  std::vector<State> jac_x;
+  std::vector<Joints> jac_u;
+
+  auto add_dense = [&](double t, const State& x) {
+    const Joints q = model::joints_of<double>(x);
+    DenseSample d{t, x, model::end_effector(sc.arm.links, q), clearance_at(t, q)};
+    if (d.clearance < r.continuous_clearance) {
+      r.continuous_clearance = d.clearance;
+      r.continuous_clearance_t = t;
+    }
+    violations.dense(t, q, d.p4);
+    r.dense.push_back(std::move(d));
+  };
+
+  r.dense.reserve(run.samples.size() * static_cast<std::size_t>(o.dense_points) + 1);
+  State x = f.at_rest(run.samples.front().x);
+  for (std::size_t k = 0; k < run.samples.size(); ++k) {
+    const sim::Sample& s = run.samples[k];
+    const Joints q = model::joints_of<double>(x);
+    for (int j = 0; j < 4; ++j)
+      r.joint_error[static_cast<std::size_t>(j)] =
+          std::max(r.joint_error[static_cast<std::size_t>(j)], std::abs(q[j] - s.x[j]));
+    const double e = (model::end_effector(sc.arm.links, q) - s.p4).norm();
+    if (e > r.p4_error) {
+      r.p4_error = e;
+      r.p4_error_t = s.t;
+    }
+    r.sampled_clearance = std::min(r.sampled_clearance, clearance_at(s.t, s.x));
+    r.substep_clearance = std::min(r.substep_clearance, s.clearance);
+    violations.sample(s.t, s.x, s.p4);
+    if (k == 0) add_dense(s.t, x);
+    if (k % stride == 0) {
+      jac_x.push_back(x);
+      jac_u.push_back(s.u);
+    }
+    x = cvode.sample(x, s.u, dt, o.dense_points,
+                     [&](double h, const State& xh) { add_dense(s.t + h, xh); });
+  }
+  r.constraints = violations.result();
+  r.jacobian = jacobian_check(f, cvode, jac_x, jac_u, dt);
+  r.cvode_steps = cvode.steps();
+  return r;
+}
+
+void print_validation(std::FILE* out, const ValidationReport& r) {
+  fmt::print(out, "Continuous validation: {}\n", describe(r.actuator, r.parameters, r.cvode));
+  fmt::print(out, "{} samples of {} s, {} dense points per sample, {} CVODE steps\n\n", r.samples,
+             r.dt, r.dense_points, r.cvode_steps);
+  fmt::print(out, "Euler prediction against CVODE at the samples\n");
+  static const char* joints[4] = {"alpha", "beta", "gamma", "theta"};
+  for (int j = 0; j < 4; ++j)
+    fmt::print(out, "  {:<28} {:>10.3e} rad\n", fmt::format("max |error| {}", joints[j]),
+               r.joint_error[static_cast<std::size_t>(j)]);
+  fmt::print(out, "  {:<28} {:>10.3e} m    at t = {:.2f} s\n\n", "max |error| P4", r.p4_error,
+             r.p4_error_t);
+  fmt::print(out, "Minimum whole-arm clearance\n");
+  fmt::print(out, "  {:<28} {:>10.4f} m\n", "at the samples (Euler)", r.sampled_clearance);
+  fmt::print(out, "  {:<28} {:>10.4f} m\n", "simulator's sub-steps", r.substep_clearance);
+  fmt::print(out, "  {:<28} {:>10.4f} m    at t = {:.2f} s\n\n", "continuous (CVODE)",
+             r.continuous_clearance, r.continuous_clearance_t);
+  fmt::print(out, "Constraints of X_r: depth of violation (rad or m; 0: satisfied)\n");
+  fmt::print(out, "  {:<16} {:>13} {:>16} {:>12} {:>9} {:>17}\n", "constraint", "sampled depth",
+             "continuous depth", "time out (s)", "episodes", "missed intervals");
+  for (const ConstraintViolation& v : r.constraints)
+    fmt::print(out, "  {:<16} {:>13.3e} {:>16.3e} {:>12.3f} {:>9} {:>17}\n", v.name,
+               v.sampled_depth, v.continuous_depth, v.duration, v.episodes, v.missed_intervals);
+  fmt::print(out,
+             "\nJacobian of the discrete model against CVODES sensitivities over one sample "
+             "({} points)\n",
+             r.jacobian.points);
+  fmt::print(out, "  {:<28} {:>10.3e}\n", "Euler: max relative error", r.jacobian.euler);
+  fmt::print(out, "  {:<28} {:>10.3e}\n", "RK4: max relative error", r.jacobian.rk4);
+}
+
+void write_dense_csv(const std::filesystem::path& path, const ValidationReport& r) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write the dense trajectory '" + path.string() + "'");
+  const int n = model::actuator_states(r.actuator);
+  static const char* groups[3] = {"q", "r", "a"};
+  fmt::print(out, "t");
+  for (int i = 0; i < n; ++i) fmt::print(out, ",{}{}", groups[i / 4], i % 4);
+  fmt::print(out, ",p4x,p4y,p4z,clearance\n");
+  for (const DenseSample& d : r.dense) {
+    fmt::print(out, "{}", d.t);
+    for (int i = 0; i < n; ++i) fmt::print(out, ",{}", d.x[i]);
+    fmt::print(out, ",{},{},{},{}\n", d.p4[0], d.p4[1], d.p4[2], d.clearance);
+  }
+  const bool failed = std::ferror(out) != 0;
+  if (std::fclose(out) != 0 || failed)
+    throw std::runtime_error("cannot write the dense trajectory '" + path.string() + "'");
+}
+
+}  // namespace rmpc::validate
