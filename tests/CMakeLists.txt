@@ -105,3 +105,26 @@ set_tests_properties(rmpc_cli_batch_needs_random PROPERTIES
 set_tests_properties(rmpc_cli_batch PROPERTIES
   PASS_REGULAR_EXPRESSION "batch of 2 scenarios from 'random'.*collisions \\(arm moving\\) +0 in 0"
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache" TIMEOUT 600)
+
+# The Euler model against the continuous truth (CVODE, CVODES), and RK4 in the reference problem.
+rmpc_add_test(continuous_validation_test LIBS rmpc::validate rmpc::sim rmpc::config)
+rmpc_add_test(paper_rmpc_integrator_test LIBS rmpc::nlp rmpc::config)
+foreach(t continuous_validation_test paper_rmpc_integrator_test)
+  target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+# rmpc validate's command line refuses what it cannot use, naming it.
+add_test(NAME validate_cli_unknown_flag COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --bogus)
+add_test(NAME validate_cli_missing_run
+         COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --run /nonexistent/run.csv)
+add_test(NAME validate_cli_bad_actuator
+         COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --actuator spring)
+add_test(NAME validate_cli_two_sources
+         COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --controller ssm)
+set_tests_properties(validate_cli_unknown_flag PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown argument '--bogus' for validate")
+set_tests_properties(validate_cli_missing_run PROPERTIES
+  PASS_REGULAR_EXPRESSION "/nonexistent/run.csv")
+set_tests_properties(validate_cli_bad_actuator PROPERTIES
+  PASS_REGULAR_EXPRESSION "--actuator 'spring' must be zoh, lag or second-order")
+set_tests_properties(validate_cli_two_sources PROPERTIES
+  PASS_REGULAR_EXPRESSION "exactly one of --run FILE, --controller")

@@ -15,14 +15,15 @@
 namespace rmpc::cli {
 extern const CliCommand kSimulateCommand;
 extern const CliCommand kCompareCommand;
+extern const CliCommand kValidateCommand;
 }  // namespace rmpc::cli
 
 namespace {
 
 using rmpc::cli::CliCommand;
 
-const std::array<const CliCommand*, 2> kCommands = {&rmpc::cli::kSimulateCommand,
-                                                    &rmpc::cli::kCompareCommand};
+const std::array<const CliCommand*, 3> kCommands = {
+    &rmpc::cli::kSimulateCommand, &rmpc::cli::kCompareCommand, &rmpc::cli::kValidateCommand};
 
 std::string usage() {
   std::string text = "usage:\n";

@@ -66,8 +66,7 @@ SweepRow sweep_one(const config::ArmConfig& arm, const control::NominalTrajector
 }  // namespace
 
 std::vector<SweepRow> accuracy_sweep(const config::ArmConfig& arm,
-                                     const control::PickAndPlaceTask& task,
-                                     const SweepOptions& o) {
+                                     const control::PickAndPlaceTask& task, const SweepOptions& o) {
   if (o.sample_times.empty()) throw std::invalid_argument("accuracy_sweep: no sample times");
   for (std::size_t i = 0; i < o.sample_times.size(); ++i)
     if (!(o.sample_times[i] > 0.0) || (i > 0 && !(o.sample_times[i] < o.sample_times[i - 1])))
@@ -94,18 +93,18 @@ std::vector<SweepRow> accuracy_sweep(const config::ArmConfig& arm,
 }
 
 void print_sweep(std::FILE* out, const std::vector<SweepRow>& rows, const SweepOptions& o) {
-  fmt::print(out, "Accuracy sweep: the nominal task's commands, held; CVODE {} rtol {:g} atol {:g}\n",
-             o.cvode.method == CvodeOptions::Method::kBdf ? "BDF" : "Adams", o.cvode.rtol,
-             o.cvode.atol);
-  for (model::ActuatorModel m : o.models)
-    fmt::print(out, "  {}\n", describe(m, o.parameters));
+  fmt::print(
+      out, "Accuracy sweep: the nominal task's commands, held; CVODE {} rtol {:g} atol {:g}\n",
+      o.cvode.method == CvodeOptions::Method::kBdf ? "BDF" : "Adams", o.cvode.rtol, o.cvode.atol);
+  for (model::ActuatorModel m : o.models) fmt::print(out, "  {}\n", describe(m, o.parameters));
   fmt::print(out,
              "Errors: max |P4 - P4_cvode| over the samples (m). Order: between this dt and the "
              "one above. Violation: deepest residual of X_r (rad or m) on the CVODE trajectory "
              "between samples; the plan at the samples in brackets. Jacobian: max relative "
              "error of the discrete model's against CVODES.\n\n");
-  fmt::print(out, "| actuator | dt (s) | plan (x += dt u) | Euler | order | RK4 | order | "
-                  "inter-sample violation | Jacobian Euler | Jacobian RK4 |\n");
+  fmt::print(out,
+             "| actuator | dt (s) | plan (x += dt u) | Euler | order | RK4 | order | "
+             "inter-sample violation | Jacobian Euler | Jacobian RK4 |\n");
   fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
   auto ord = [](double p) { return std::isnan(p) ? std::string("-") : fmt::format("{:.2f}", p); };
   for (const SweepRow& r : rows) {
@@ -115,9 +114,8 @@ void print_sweep(std::FILE* out, const std::vector<SweepRow>& rows, const SweepO
             : fmt::format("{:.2e} {} [{:.1e}]", r.violation,
                           XrConstraints::name(r.violation_constraint), r.sampled_violation);
     fmt::print(out, "| {} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {} | {} | {:.1e} | {:.1e} |\n",
-               model::actuator_name(r.model), r.dt, r.plan_error, r.euler_error,
-               ord(r.euler_order), r.rk4_error, ord(r.rk4_order), violation, r.jacobian.euler,
-               r.jacobian.rk4);
+               model::actuator_name(r.model), r.dt, r.plan_error, r.euler_error, ord(r.euler_order),
+               r.rk4_error, ord(r.rk4_order), violation, r.jacobian.euler, r.jacobian.rk4);
   }
 }
 

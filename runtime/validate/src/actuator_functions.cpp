@@ -18,8 +18,10 @@ struct ActuatorFunctions::Generated {
 
 namespace {
 
-#define RMPC_ACT_FUNCTION(name) \
-  ActuatorFunctions::Generated { &rmpc_act_##name, &rmpc_act_##name##_work_size, &rmpc_act_##name##_sparsity_out }
+#define RMPC_ACT_FUNCTION(name)                                                     \
+  ActuatorFunctions::Generated {                                                    \
+    &rmpc_act_##name, &rmpc_act_##name##_work_size, &rmpc_act_##name##_sparsity_out \
+  }
 
 // Scatters output j of f (compressed columns, as the generated C writes it) into a dense matrix.
 void scatter(const int* sp, const double* nz, Eigen::MatrixXd& dense) {
@@ -31,7 +33,9 @@ void scatter(const int* sp, const double* nz, Eigen::MatrixXd& dense) {
     for (int k = colind[c]; k < colind[c + 1]; ++k) dense(row[k], c) = nz[k];
 }
 
-int nnz(const int* sp) { return sp[2 + sp[1]]; }
+int nnz(const int* sp) {
+  return sp[2 + sp[1]];
+}
 
 }  // namespace
 
@@ -40,7 +44,8 @@ ActuatorFunctions::ActuatorFunctions(model::ActuatorModel model,
     : model_(model), params_(params), n_(model::actuator_states(model)) {
   auto positive = [](const char* name, double v) {
     if (!(std::isfinite(v) && v > 0.0))
-      throw std::invalid_argument(fmt::format("actuator parameter {} = {} must be positive", name, v));
+      throw std::invalid_argument(
+          fmt::format("actuator parameter {} = {} must be positive", name, v));
   };
   if (model == model::ActuatorModel::kFirstOrderLag) positive("tau", params.tau);
   if (model == model::ActuatorModel::kSecondOrder) {

@@ -1,10 +1,10 @@
 #include "rmpc/validate/cvode_integrator.h"
 
 #include <cvodes/cvodes.h>
+#include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <fmt/format.h>
 
 #include <cstdlib>
 #include <stdexcept>
@@ -121,8 +121,8 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
                               const DensePoint& dense) {
   Memory& m = *m_;
   if (x.size() != m.n)
-    throw std::invalid_argument(fmt::format("CvodeIntegrator: state of size {}, the model has {}",
-                                            x.size(), m.n));
+    throw std::invalid_argument(
+        fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), m.n));
   m.u = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n) = x;
   m.check(CVodeReInit(m.cvode, 0.0, m.y), "ReInit");
@@ -181,6 +181,8 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, Eigen:
   return Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n);
 }
 
-long CvodeIntegrator::steps() const { return m_->steps; }
+long CvodeIntegrator::steps() const {
+  return m_->steps;
+}
 
 }  // namespace rmpc::validate

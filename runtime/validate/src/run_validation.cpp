@@ -56,9 +56,8 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   r.dense_points = o.dense_points;
   r.sampled_clearance = r.substep_clearance = r.continuous_clearance = kInf;
   ViolationTracker violations(XrConstraints::of(sc.arm));
-  const std::size_t stride =
-      std::max<std::size_t>(1, run.samples.size() / static_cast<std::size_t>(
-                                                         std::max(1, o.jacobian_points)));
+  const std::size_t stride = std::max<std::size_t>(
+      1, run.samples.size() / static_cast<std::size_t>(std::max(1, o.jacobian_points)));
   std::vector<State> jac_x;
   std::vector<Joints> jac_u;
 

@@ -42,8 +42,8 @@ struct SweepRow {
   double rk4_error = 0.0;    // of its RK4 discretisation (m)
   double euler_order = 0.0;  // NaN for the first dt or an exact error
   double rk4_order = 0.0;
-  double violation = 0.0;        // deepest residual of X_r on the truth between samples
-  int violation_constraint = -1;  // XrConstraints index, -1 when none
+  double violation = 0.0;          // deepest residual of X_r on the truth between samples
+  int violation_constraint = -1;   // XrConstraints index, -1 when none
   double sampled_violation = 0.0;  // deepest on the plan at the samples
   JacobianCheck jacobian;
 };

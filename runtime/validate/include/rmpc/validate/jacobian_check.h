@@ -2,7 +2,8 @@
 // d x_{k+1} / d (x_k, u_k)) against the Jacobian of the continuous flow over the same sample,
 // computed by CVODES forward sensitivities. The relative error ||S - J||_F / ||S||_F is what the
 // discretisation costs in the Jacobian the optimiser sees: at CVODE's tolerance where the
-// discretisation is exact (the zero-order hold), O(dt) for Euler and O(dt^4) for RK4 otherwise.
+// discretisation is exact (the zero-order hold), otherwise the local error of one sample,
+// O(dt^2) for Euler and O(dt^5) for RK4.
 #pragma once
 
 #include <vector>
