@@ -27,6 +27,10 @@ std::array<double, XrConstraints::kCount> XrConstraints::residuals(
   r[8] = std::hypot(p4[0], p4[1]) - reach_radius;
   r[9] = floor - p4[2];
   r[10] = p4[2] - ceiling;
+  // Rounding is not a violation (as in the simulator's bound checks): a joint held on its bound,
+  // as gamma = 0 is, integrates to within a few ulps of it on either side.
+  for (double& v : r)
+    if (v > 0.0 && v <= kTolerance) v = 0.0;
   return r;
 }
 

@@ -23,6 +23,7 @@ namespace rmpc::validate {
 
 struct XrConstraints {
   static constexpr int kCount = 11;
+  static constexpr double kTolerance = 1e-9;  // residuals up to this count as satisfied
   std::array<model::Interval, 4> joints;
   double reach_radius = 0.0;  // R_eff (m)
   double floor = 0.0;         // z_min (m)
