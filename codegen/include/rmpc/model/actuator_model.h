@@ -11,7 +11,7 @@
 //                                     zeta whose acceleration is limited to |r'| <= accel_max.
 // The limit is the smooth saturation sat(a) = accel_max tanh(a / accel_max), not a clamp: a clamp
 // makes the right-hand side non-smooth, which breaks the convergence orders the study measures
-// and the exact Jacobian CVODE uses; below about accel_max / 2 the two differ by under 4%.
+// and the exact Jacobian CVODE uses; below 0.3 accel_max the two differ by under 3%.
 #pragma once
 
 #include <Eigen/Core>
