@@ -35,7 +35,8 @@ int validate(const Arguments& args) {
   std::string controller;
   bool sweep = false;
   validate::ValidationOptions o;
-  validate::SweepOptions so;
+  validate::SweepOptions so;  // its own tolerances and density unless given
+  bool tolerances_given = false, density_given = false, actuator_given = false;
   FlagReader r("validate", args);
   while (r.next()) {
     const std::string_view f = r.flag();
@@ -49,9 +50,10 @@ int validate(const Arguments& args) {
       sweep = true;
     else if (f == "--dense-csv")
       dense_csv = r.value();
-    else if (f == "--actuator")
+    else if (f == "--actuator") {
       o.actuator = actuator_named(r.value());
-    else if (f == "--tau")
+      actuator_given = true;
+    } else if (f == "--tau")
       o.parameters.tau = positive(r);
     else if (f == "--omega")
       o.parameters.omega = positive(r);
@@ -72,6 +74,7 @@ int validate(const Arguments& args) {
       const long n = r.integer();
       if (n < 1 || n > 10000) throw UsageError("--dense-points must be in 1..10000");
       o.dense_points = static_cast<int>(n);
+      density_given = true;
     } else
       r.unknown();
   }
@@ -87,6 +90,12 @@ int validate(const Arguments& args) {
   if (sweep) {
     so.parameters = o.parameters;
     so.cvode.method = o.cvode.method;
+    if (tolerances_given) {
+      so.cvode.rtol = o.cvode.rtol;
+      so.cvode.atol = o.cvode.atol;
+    }
+    if (density_given) so.dense_points = o.dense_points;
+    if (actuator_given) so.models = {o.actuator};
     const auto rows = validate::accuracy_sweep(sc.arm, sc.task, so);
     fmt::print("scenario {}, arm {}\n", sc.name, sc.arm.name);
     validate::print_sweep(stdout, rows, so);
@@ -115,10 +124,12 @@ extern const CliCommand kValidateCommand{
     "      inter-sample violation of X_r, the CVODES check of the discrete Jacobian\n"
     "  rmpc validate --scenario FILE --sweep\n"
     "      Euler and RK4 against CVODE for dt 0.2, 0.1, 0.05, 0.02 s and each actuator model, on\n"
-    "      the scenario's nominal task: errors, observed orders, inter-sample violations\n"
+    "      the scenario's nominal task (every actuator model, or the one given): errors,\n"
+    "      observed orders, inter-sample violations\n"
     "    validate options: --actuator zoh|lag|second-order (zoh), --tau S (0.1),\n"
     "      --omega RAD/S (10), --zeta Z (0.8), --accel-max RAD/S2 (8), --method bdf|adams (bdf),\n"
-    "      --rtol (1e-10), --atol (1e-12), --dense-points N per sample (20)\n",
+    "      --rtol (1e-10; sweep 1e-12), --atol (1e-12; sweep 1e-14), --dense-points N per\n"
+    "      sample (20; sweep 10)\n",
     validate};
 
 }  // namespace rmpc::cli
