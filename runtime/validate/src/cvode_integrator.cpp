@@ -123,6 +123,8 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
   if (x.size() != m.n)
     throw std::invalid_argument(
         fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), m.n));
+  if (points > 0 && !dense)
+    throw std::invalid_argument("CvodeIntegrator: dense points without a function to take them");
   m.u = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n) = x;
   m.check(CVodeReInit(m.cvode, 0.0, m.y), "ReInit");
@@ -145,12 +147,16 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
       dense(tj, xj);
     }
   }
+  if (j <= points) dense(t, Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n));
   return Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n);
 }
 
 State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, Eigen::MatrixXd& s) {
   Memory& m = *m_;
   const int ns = m.n + 4;
+  if (x.size() != m.n)
+    throw std::invalid_argument(
+        fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), m.n));
   m.u = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n) = x;
   m.check(CVodeReInit(m.cvode, 0.0, m.y), "ReInit");
