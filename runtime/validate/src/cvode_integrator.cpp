@@ -36,6 +36,12 @@ struct CvodeIntegrator::Memory {
     throw std::runtime_error(text);
   }
 
+  void check_state(const State& x) const {
+    if (x.size() != n)
+      throw std::invalid_argument(
+          fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), n));
+  }
+
   ~Memory() {
     if (ys) N_VDestroyVectorArray(ys, n + 4);
     if (cvode) CVodeFree(&cvode);
@@ -120,9 +126,7 @@ CvodeIntegrator::~CvodeIntegrator() = default;
 State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int points,
                               const DensePoint& dense) {
   Memory& m = *m_;
-  if (x.size() != m.n)
-    throw std::invalid_argument(
-        fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), m.n));
+  m.check_state(x);
   if (points > 0 && !dense)
     throw std::invalid_argument("CvodeIntegrator: dense points without a function to take them");
   m.u = u;
@@ -147,6 +151,7 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
       dense(tj, xj);
     }
   }
+  // The last point, should rounding have kept it from the loop.
   if (j <= points) dense(t, Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n));
   return Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n);
 }
@@ -154,9 +159,7 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
 State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, Eigen::MatrixXd& s) {
   Memory& m = *m_;
   const int ns = m.n + 4;
-  if (x.size() != m.n)
-    throw std::invalid_argument(
-        fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), m.n));
+  m.check_state(x);
   m.u = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n) = x;
   m.check(CVodeReInit(m.cvode, 0.0, m.y), "ReInit");
