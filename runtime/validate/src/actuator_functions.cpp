@@ -41,7 +41,7 @@ int nnz(const int* sp) {
 
 ActuatorFunctions::ActuatorFunctions(model::ActuatorModel model,
                                      const model::ActuatorParameters<double>& params)
-    : model_(model), params_(params), n_(model::actuator_states(model)) {
+    : params_(params), n_(model::actuator_states(model)) {
   auto positive = [](const char* name, double v) {
     if (!(std::isfinite(v) && v > 0.0))
       throw std::invalid_argument(

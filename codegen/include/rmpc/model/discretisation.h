@@ -5,15 +5,9 @@
 // agree exactly: the hold makes Euler exact.
 #pragma once
 
-#include <string_view>
-
 namespace rmpc::model {
 
 enum class Integrator { kEuler, kRk4 };
-
-constexpr std::string_view integrator_name(Integrator i) {
-  return i == Integrator::kEuler ? "euler" : "rk4";
-}
 
 // dt is a number, or a symbol when the sample time is an input of the generated code.
 // x + dt f(x, u).

@@ -21,8 +21,6 @@ class ActuatorFunctions {
   // omega, zeta, accel_max) or not finite.
   ActuatorFunctions(model::ActuatorModel model, const model::ActuatorParameters<double>& params);
 
-  model::ActuatorModel model() const { return model_; }
-  const model::ActuatorParameters<double>& parameters() const { return params_; }
   int states() const { return n_; }
   // The state at rest at joints q (rates and accelerations zero).
   State at_rest(const Joints& q) const;
@@ -36,7 +34,6 @@ class ActuatorFunctions {
 
  private:
   struct Generated;  // the C entry points of one function
-  model::ActuatorModel model_;
   model::ActuatorParameters<double> params_;
   int n_ = 0;
   const Generated* rhs_ = nullptr;
