@@ -113,7 +113,8 @@ foreach(t continuous_validation_test paper_rmpc_integrator_test)
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 # rmpc validate's command line refuses what it cannot use, naming it.
-add_test(NAME validate_cli_unknown_flag COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --bogus)
+add_test(NAME validate_cli_unknown_flag
+         COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --bogus)
 add_test(NAME validate_cli_missing_run
          COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --run /nonexistent/run.csv)
 add_test(NAME validate_cli_bad_actuator
