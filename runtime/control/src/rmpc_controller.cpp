@@ -137,15 +137,16 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
       const bool ready = can_fly ? in_now - moved <= edge && low_now + moved >= z_over
                                  : std::max(in_now, out_now) - moved <= edge;
-      // Until it can be ready, the arm must not turn into the object's sector; from outside it,
-      // theta stays on its side (the arm's plane within `grow` of the axis bounds the sector).
+      // Until it can be ready, the arm must not turn into the object's sector (where the arm's
+      // plane passes within `grow` of its axis): from outside it theta stays on its side, and
+      // from inside it (the sector grows with the prediction's age) theta turns no deeper.
       const double phi = std::atan2(p.y(), p.x());
       const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
       const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
-      if (!ready && ahead_angle - half > 0.0)
-        theta_hi_[k] = std::min(theta_hi_[k], theta_now + ahead_angle - half);
-      else if (!ready && ahead_angle + half < 0.0)
-        theta_lo_[k] = std::max(theta_lo_[k], theta_now + ahead_angle + half);
+      if (!ready && ahead_angle >= 0.0)
+        theta_hi_[k] = std::min(theta_hi_[k], theta_now + std::max(0.0, ahead_angle - half));
+      else if (!ready)
+        theta_lo_[k] = std::max(theta_lo_[k], theta_now + std::min(0.0, ahead_angle + half));
 
       // Where the plan puts the arm's plane over it (either side of the base, within reach),
       // the disks and floors hold; no more retraction is asked for than the arm can make.
