@@ -16,14 +16,16 @@ namespace rmpc::cli {
 extern const CliCommand kSimulateCommand;
 extern const CliCommand kCompareCommand;
 extern const CliCommand kValidateCommand;
+extern const CliCommand kReportCommand;
 }  // namespace rmpc::cli
 
 namespace {
 
 using rmpc::cli::CliCommand;
 
-const std::array<const CliCommand*, 3> kCommands = {
-    &rmpc::cli::kSimulateCommand, &rmpc::cli::kCompareCommand, &rmpc::cli::kValidateCommand};
+const std::array<const CliCommand*, 4> kCommands = {
+    &rmpc::cli::kSimulateCommand, &rmpc::cli::kCompareCommand, &rmpc::cli::kValidateCommand,
+    &rmpc::cli::kReportCommand};
 
 std::string usage() {
   std::string text = "usage:\n";

@@ -10,7 +10,7 @@
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/sensor_model.h"
-#include "summary_statistics.h"
+#include "rmpc/sim/summary_statistics.h"
 
 namespace rmpc::sim {
 namespace {

@@ -1,4 +1,4 @@
-#include "summary_statistics.h"
+#include "rmpc/sim/summary_statistics.h"
 
 #include "rmpc/sim/sorted_statistics.h"
 

@@ -1,0 +1,509 @@
+// rmpc report: draws the runs embedded by `rmpc report` (the JSON in #rmpc-data, made by
+// runtime/report/src/report_json.cpp). Charts are uPlot, the 3D replay and the side and top
+// views (the paper's Fig. 3) are three.js. Every number drawn comes from the JSON; the only
+// quantity computed here is the objects' predicted positions in the replay (see predictObjects).
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+const uPlot = window.uPlot;
+const data = JSON.parse(document.getElementById('rmpc-data').textContent);
+const arm = data.arm;
+const dt = arm.dt;
+const runColors = ['#1f66c2', '#e07b00', '#2a9d3a', '#9b37b5'];
+const objectColors = ['#d62728', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
+const modeCodes = { nominal: 0, slowed: 1, rmpc: 2, rejoin: 3, stopped: 4 };
+const modeNames = ['nominal', 'slowed', 'rmpc', 'rejoin', 'stopped'];
+const jointNames = ['alpha', 'beta', 'gamma', 'theta'];
+const tMax = Math.max(...data.runs.map((r) => r.t[r.t.length - 1] + dt));
+const charts = [];
+const replayListeners = [];
+
+function el(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v;
+    else if (k === 'text') e.textContent = v;
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
+
+function section(title, note) {
+  const s = el('section', {}, el('h2', { text: title }));
+  if (note) s.append(el('p', { class: 'note', text: note }));
+  document.body.append(s);
+  return s;
+}
+
+function fmt(v, digits, unit) {
+  if (v === null || v === undefined || Number.isNaN(v)) return '—';
+  return `${v.toFixed(digits)}${unit ? ' ' + unit : ''}`;
+}
+
+// ---- Charts -------------------------------------------------------------------------------
+
+const chartWidth = () => Math.min(1240, document.body.clientWidth - 32);
+
+// One chart of several series on the common time axis; `tables` are [t, y...] per run, joined.
+function chart(parent, title, yLabel, tables, series, opts = {}) {
+  const joined = tables.length === 1 ? tables[0] : uPlot.join(tables);
+  const u = new uPlot(
+    {
+      title,
+      width: opts.width || chartWidth(),
+      height: opts.height || 220,
+      cursor: { sync: { key: 'rmpc' } },
+      scales: { x: { time: false, range: [0, tMax] }, y: opts.yScale || {} },
+      axes: [{ label: 't (s)' }, { label: yLabel, size: 60, ...(opts.yAxis || {}) }],
+      series: [{ label: 't', value: (u, v) => fmt(v, 2, 's') }, ...series],
+      hooks: opts.hooks || {},
+      legend: { live: true },
+    },
+    joined,
+    parent,
+  );
+  // A click on a chart moves the replay there.
+  u.over.addEventListener('click', () => {
+    const t = u.posToVal(u.cursor.left, 'x');
+    if (Number.isFinite(t)) replay.setTime(t);
+  });
+  charts.push(u);
+  return u;
+}
+
+const constant = (t, v) => t.map(() => v);
+const line = (label, stroke, extra = {}) => ({ label, stroke, width: 1.5, points: { show: false }, ...extra });
+const dashed = (label, stroke, extra = {}) => line(label, stroke, { dash: [6, 4], width: 1.2, ...extra });
+
+// Shades the samples of a run whose mode is in `colors` (behind the series).
+function shadeModes(run, colors) {
+  return (u) => {
+    const ctx = u.ctx;
+    const top = u.bbox.top, height = u.bbox.height;
+    ctx.save();
+    for (let k = 0; k < run.t.length; ) {
+      const color = colors[run.mode[k]];
+      let end = k + 1;
+      while (end < run.t.length && run.mode[end] === run.mode[k]) end++;
+      if (color) {
+        const x0 = u.valToPos(run.t[k], 'x', true), x1 = u.valToPos(run.t[end - 1] + dt, 'x', true);
+        ctx.fillStyle = color;
+        ctx.fillRect(x0, top, Math.max(1, x1 - x0), height);
+      }
+      k = end;
+    }
+    ctx.restore();
+  };
+}
+const modeShades = { rmpc: 'rgba(31,102,194,0.13)', rejoin: 'rgba(31,102,194,0.06)', stopped: 'rgba(214,39,40,0.18)', slowed: 'rgba(224,123,0,0.10)' };
+
+function fig4(parent, run, ri) {
+  const series = [line(`${run.controller}: P4 height z4`, runColors[ri], { width: 2, value: (u, v) => fmt(v, 3, 'm') })];
+  const table = [run.t, run.p4[2]];
+  series.push(dashed('tightened floor z_min + w_z', '#444', { paths: uPlot.paths.stepped({ align: 1 }) }));
+  table.push(run.floor);
+  series.push(dashed('z_min', '#999', { dash: [2, 3] }));
+  table.push(constant(run.t, arm.z_min));
+  run.objects.forEach((o, i) => {
+    series.push(line(`object ${o.id} height (present)`, objectColors[i % objectColors.length], { width: 1, dash: [3, 2] }));
+    table.push(o.h.map((h, k) => (o.present[k] ? h : null)));
+  });
+  chart(parent, `Fig. 4 — ${run.controller}: end-effector height; shaded: RMPC (blue), rejoin (light blue), stopped (red), slowed (orange)`,
+    'z (m)', [table], series, { height: 260, hooks: { drawAxes: [shadeModes(run, modeShades)], draw: [replayCursor] } });
+}
+
+function perRun(parent, title, yLabel, pick, extraSeries = [], extraColumns = [], opts = {}) {
+  const tables = data.runs.map((r) => [r.t, pick(r)]);
+  const series = data.runs.map((r, i) => line(r.controller, runColors[i], opts.seriesOpts ? opts.seriesOpts(i) : {}));
+  if (extraColumns.length) {
+    const tLong = data.runs.reduce((a, r) => (r.t.length > a.length ? r.t : a), []);
+    tables.push([tLong, ...extraColumns.map((v) => constant(tLong, v))]);
+    series.push(...extraSeries);
+  }
+  return chart(parent, title, yLabel, tables, series, opts);
+}
+
+// ---- Summary ------------------------------------------------------------------------------
+
+function summaryTable(parent) {
+  const rows = [
+    ['task done', (s) => (s.task_done ? 'yes' : 'no (max_time reached)')],
+    ['completion time', (s) => (s.task_done ? fmt(s.completion_time, 2, 's') : '—')],
+    ['simulated time', (s) => fmt(s.simulated_time, 2, 's')],
+    ['samples', (s) => String(s.samples)],
+    ['min whole-arm clearance', (s) => (s.min_clearance === null ? 'no object' : fmt(s.min_clearance, 3, 'm'))],
+    ['collisions (contact episodes)', (s) => String(s.collisions)],
+    ['time stopped', (s) => fmt(s.time_stopped, 2, 's')],
+    ['time in RMPC mode', (s) => fmt(s.time_rmpc, 2, 's')],
+    ['solves', (s) => String(s.solves)],
+    ['solve time median', (s) => fmt(s.solve_ms_median, 2, 'ms')],
+    ['solve time p99', (s) => fmt(s.solve_ms_p99, 2, 'ms')],
+    ['solve time max', (s) => fmt(s.solve_ms_max, 2, 'ms')],
+    ['fallbacks', (s) => String(s.fallbacks)],
+    ['joint-bound violations', (s) => String(s.joint_bound_violations)],
+    ['rate-bound violations', (s) => String(s.rate_bound_violations)],
+    ['RMS jerk of P4', (s) => fmt(s.rms_jerk, 3, 'm/s³')],
+    ['P4 vertical reversals', (s) => String(s.vertical_reversals)],
+  ];
+  const table = el('table', { class: 'summary', id: 'summary' });
+  table.append(el('tr', {}, el('th'), ...data.runs.map((r) => el('th', { text: r.controller }))));
+  for (const [name, get] of rows)
+    table.append(el('tr', {}, el('td', { text: name }), ...data.runs.map((r) => el('td', { class: 'value', text: get(r.summary) }))));
+  if (data.runs.length === 2 && data.runs.every((r) => r.summary.task_done)) {
+    const ratio = data.runs[0].summary.completion_time / data.runs[1].summary.completion_time;
+    table.append(el('tr', {}, el('td', { text: `completion time ${data.runs[0].controller} / ${data.runs[1].controller}` }),
+      el('td', { class: 'value', text: ratio.toFixed(3) }), el('td', { class: 'value', text: 'paper: 0.603' })));
+  }
+  parent.append(table);
+}
+
+// ---- three.js scenes ----------------------------------------------------------------------
+
+// The arm (capsules P1-P2-P3-P4 of the link radius), the objects (cylinders to scale), the
+// detection circle, the reach circle, a 1 m floor grid; plus the plan and predictions.
+function buildScene() {
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xffffff);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x888888, 2.2));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+  sun.position.set(5, -8, 12);
+  scene.add(sun);
+
+  const extent = Math.ceil(data.detection_radius + 1);
+  const grid = new THREE.GridHelper(2 * extent, 2 * extent, 0xbbbbbb, 0xe4e4e4);
+  grid.rotation.x = Math.PI / 2;  // the model's floor is z = 0
+  scene.add(grid);
+  const circle = (r, color, dashedLine) => {
+    const pts = [];
+    for (let i = 0; i <= 128; i++) pts.push(new THREE.Vector3(r * Math.cos((i / 128) * 2 * Math.PI), r * Math.sin((i / 128) * 2 * Math.PI), 0.01));
+    const g = new THREE.BufferGeometry().setFromPoints(pts);
+    const m = dashedLine ? new THREE.LineDashedMaterial({ color, dashSize: 0.3, gapSize: 0.2 }) : new THREE.LineBasicMaterial({ color });
+    const l = new THREE.Line(g, m);
+    if (dashedLine) l.computeLineDistances();
+    scene.add(l);
+  };
+  circle(data.detection_radius, 0x333333, true);
+  circle(arm.r_arm, 0x1f66c2, false);
+  const base = new THREE.Mesh(new THREE.CylinderGeometry(0.35, 0.45, 0.2, 24), new THREE.MeshStandardMaterial({ color: 0x555555 }));
+  base.rotation.x = Math.PI / 2;
+  base.position.z = 0.1;
+  scene.add(base);
+
+  const linkMaterial = new THREE.MeshStandardMaterial({ color: 0x2b4c7e, metalness: 0.2, roughness: 0.5 });
+  const links = [0, 1, 2].map(() => {
+    const m = new THREE.Mesh(new THREE.CylinderGeometry(data.link_radius, data.link_radius, 1, 16), linkMaterial);
+    scene.add(m);
+    return m;
+  });
+  const joints = [0, 1, 2, 3].map((i) => {
+    const m = new THREE.Mesh(new THREE.SphereGeometry(data.link_radius * (i === 3 ? 1.6 : 1.15), 16, 12),
+      new THREE.MeshStandardMaterial({ color: i === 3 ? 0xf0a000 : 0x2b4c7e }));
+    scene.add(m);
+    return m;
+  });
+  const objects = data.runs[0].objects.map((o, i) => {
+    const m = new THREE.Mesh(new THREE.CylinderGeometry(o.radius, o.radius, 1, 32),
+      new THREE.MeshStandardMaterial({ color: objectColors[i % objectColors.length], transparent: true, opacity: 0.85 }));
+    m.rotation.x = Math.PI / 2;
+    scene.add(m);
+    return m;
+  });
+  // The predictions: a translucent cylinder at the end of the horizon and the axis' path.
+  const ghosts = data.runs[0].objects.map((o, i) => {
+    const color = objectColors[i % objectColors.length];
+    const m = new THREE.Mesh(new THREE.CylinderGeometry(o.radius, o.radius, 1, 24),
+      new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false }));
+    m.rotation.x = Math.PI / 2;
+    const path = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]), new THREE.LineBasicMaterial({ color }));
+    scene.add(m, path);
+    return { m, path };
+  });
+  const planGeometry = new THREE.BufferGeometry();
+  planGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * (arm.horizon + 1)), 3));
+  const plan = new THREE.Line(planGeometry, new THREE.LineBasicMaterial({ color: 0x00a050 }));
+  plan.frustumCulled = false;
+  scene.add(plan);
+
+  const up = new THREE.Vector3(0, 1, 0);
+  function setSegment(mesh, a, b) {
+    const d = new THREE.Vector3().subVectors(b, a);
+    mesh.position.copy(a).addScaledVector(d, 0.5);
+    mesh.scale.set(1, Math.max(d.length(), 1e-6), 1);
+    mesh.quaternion.setFromUnitVectors(up, d.clone().normalize());
+  }
+  const point = (run, name, k) => new THREE.Vector3(run[name][0][k], run[name][1][k], run[name][2][k]);
+
+  // Shows run `run` at sample k; `extras` adds the plan and the predictions where there are any.
+  function show(run, k, extras) {
+    const p = [new THREE.Vector3(0, 0, 0), point(run, 'p2', k), point(run, 'p3', k), point(run, 'p4', k)];
+    for (let i = 0; i < 3; i++) setSegment(links[i], p[i], p[i + 1]);
+    p.forEach((q, i) => joints[i].position.copy(q));
+    run.objects.forEach((o, i) => {
+      const m = objects[i];
+      m.visible = o.present[k] === 1;
+      m.scale.set(1, o.h[k], 1);
+      m.position.set(o.x[k], o.y[k], o.h[k] / 2);
+    });
+    const predictions = extras ? predictObjects(run, k) : [];
+    ghosts.forEach((g, i) => {
+      const pr = predictions[i];
+      g.m.visible = g.path.visible = !!pr;
+      if (!pr) return;
+      const h = run.objects[i].h[k];
+      g.m.scale.set(1, h, 1);
+      g.m.position.set(pr.x, pr.y, h / 2);
+      g.path.geometry.setFromPoints([new THREE.Vector3(run.objects[i].x[k], run.objects[i].y[k], h), new THREE.Vector3(pr.x, pr.y, h)]);
+    });
+    const j = extras ? planAt(run, k) : -1;
+    plan.visible = j >= 0;
+    if (j >= 0) {
+      const steps = run.plans.p4[j];
+      const attr = planGeometry.getAttribute('position');
+      attr.setXYZ(0, p[3].x, p[3].y, p[3].z);
+      steps.forEach((q, i) => attr.setXYZ(i + 1, q[0], q[1], q[2]));
+      attr.needsUpdate = true;
+      planGeometry.setDrawRange(0, steps.length + 1);
+    }
+    return p[3];
+  }
+  return { scene, show, joints };
+}
+
+// The plan of sample k, as an index into run.plans, or -1.
+function planAt(run, k) {
+  const s = run.plans.sample;
+  let lo = 0, hi = s.length - 1;
+  while (lo <= hi) {
+    const mid = (lo + hi) >> 1;
+    if (s[mid] === k) return mid;
+    if (s[mid] < k) lo = mid + 1; else hi = mid - 1;
+  }
+  return -1;
+}
+
+// Where each object is predicted at the end of the horizon (N dt ahead) while the RMPC is active,
+// from the truth: its position plus its velocity from the last two samples times N dt. (The
+// controller predicts from delayed, noisy measurements that the run's CSV does not hold.)
+function predictObjects(run, k) {
+  const mode = run.mode[k];
+  if (mode !== 'rmpc' && mode !== 'rejoin') return [];
+  const ahead = arm.horizon * dt;
+  return run.objects.map((o) => {
+    if (!o.present[k]) return null;
+    const j = k > 0 && o.present[k - 1] ? k - 1 : k;
+    const vx = k > j ? (o.x[k] - o.x[j]) / dt : 0, vy = k > j ? (o.y[k] - o.y[j]) / dt : 0;
+    return { x: o.x[k] + vx * ahead, y: o.y[k] + vy * ahead };
+  });
+}
+
+// ---- Fig. 3: side and top views -----------------------------------------------------------
+
+const viewSize = { w: 420, h: 300 };
+let viewRenderer = null;
+let viewScene = null;
+
+// Renders one orthographic view into a fresh 2D canvas (one WebGL context serves every view).
+function renderView(run, k, kind) {
+  if (!viewRenderer) {
+    viewRenderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    viewRenderer.setSize(viewSize.w, viewSize.h);
+    viewScene = buildScene();
+  }
+  viewScene.show(run, k, false);
+  const aspect = viewSize.w / viewSize.h;
+  let camera;
+  if (kind === 'top') {
+    const half = data.detection_radius + 0.6;
+    camera = new THREE.OrthographicCamera(-half * aspect, half * aspect, half, -half, 0.1, 100);
+    camera.position.set(0, 0, 50);
+    camera.up.set(0, 1, 0);
+    camera.lookAt(0, 0, 0);
+  } else {
+    // Across the arm's vertical plane (base rotation theta), so the links show at true length.
+    const theta = run.x[3][k];
+    const halfH = (arm.z_max + 0.6) / 2;
+    const halfW = halfH * aspect;
+    const dir = new THREE.Vector3(Math.cos(theta), Math.sin(theta), 0);
+    const centre = dir.clone().multiplyScalar(Math.max(halfW - 1.5, arm.r_arm / 2)).setZ(halfH - 0.3);
+    camera = new THREE.OrthographicCamera(-halfW, halfW, halfH, -halfH, 0.1, 200);
+    camera.position.copy(centre).add(new THREE.Vector3(Math.sin(theta), -Math.cos(theta), 0).multiplyScalar(60));
+    camera.up.set(0, 0, 1);
+    camera.lookAt(centre);
+  }
+  viewRenderer.render(viewScene.scene, camera);
+  const c = el('canvas', { width: viewSize.w, height: viewSize.h, class: `fig3-${kind}` });
+  c.getContext('2d').drawImage(viewRenderer.domElement, 0, 0);
+  return c;
+}
+
+function fig3(parent, run, ri) {
+  const row = el('div', { class: 'views' });
+  parent.append(el('h3', { text: `${run.controller}` }), row);
+  if (run.instants.length === 0) row.append(el('p', { class: 'note', text: 'No object was present during this run.' }));
+  for (const k of run.instants) {
+    const near = run.closest.find((c) => c.sample === k);
+    const what = near ? `closest approach of object ${run.objects[near.object].id}: clearance ${fmt(near.clearance, 3, 'm')}` : 'chosen instant';
+    const objs = run.objects.filter((o) => o.present[k]).map((o) => `${o.id}: h ${o.h[k].toFixed(2)} m`).join(', ');
+    const view = el('div', { class: 'view' }, renderView(run, k, 'side'), renderView(run, k, 'top'),
+      el('div', { class: 'caption', text: `t = ${run.t[k].toFixed(1)} s, ${run.mode[k]} — ${what}. Objects ${objs || 'none'}. ` +
+        `Side: across the arm's plane (theta = ${run.x[3][k].toFixed(2)} rad), top: the detection circle (dashed, ${data.detection_radius} m) and the reach R_arm (blue); grid 1 m.` }));
+    view.addEventListener('click', () => replay.show(ri, k));
+    row.append(view);
+  }
+}
+
+// ---- 3D replay ----------------------------------------------------------------------------
+
+const replay = (() => {
+  const s = section('3D replay',
+    'Drag to orbit, wheel to zoom. While the RMPC is active (blue shading in Fig. 4) the green line is its planned end-effector path ' +
+    `over the horizon (${arm.horizon} steps, from the run's plan file) and the faint cylinders are the objects ${arm.horizon * dt} s ahead, ` +
+    'predicted here from the true positions (velocity from consecutive samples), not the controller\'s own predictions from its measurements.');
+  const runSelect = el('select', { id: 'replay-run' }, ...data.runs.map((r, i) => el('option', { value: i, text: r.controller })));
+  const slider = el('input', { type: 'range', id: 'replay-slider', min: 0, max: 0, step: 1, value: 0 });
+  const play = el('button', { id: 'replay-play', text: 'play' });
+  const speed = el('select', { id: 'replay-speed' }, ...[0.25, 0.5, 1, 2, 5, 10].map((v) => el('option', { value: v, text: `${v}x` })));
+  speed.value = '2';
+  const label = el('span', { id: 'replay-time' });
+  s.append(el('div', { class: 'replay-controls' }, runSelect, play, speed, slider, label));
+  const canvas = el('canvas', { id: 'replay-canvas' });
+  s.append(canvas);
+  const width = Math.min(1240, chartWidth()), height = 560;
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setSize(width, height);
+  const camera = new THREE.PerspectiveCamera(45, width / height, 0.1, 200);
+  camera.up.set(0, 0, 1);
+  camera.position.set(9, -12, 9);
+  const controls = new OrbitControls(camera, canvas);
+  controls.target.set(0, 0, 1.5);
+  controls.update();
+  const world = buildScene();
+  let ri = 0, k = 0, playing = false, last = 0, clock = 0, p4 = null;
+
+  const draw = () => {
+    const run = data.runs[ri];
+    p4 = world.show(run, k, true);
+    renderer.render(world.scene, camera);
+    label.textContent = `t = ${run.t[k].toFixed(1)} s  ${run.mode[k]}${planAt(run, k) >= 0 ? ' (plan shown)' : ''}`;
+    replayListeners.forEach((f) => f(run.t[k]));
+  };
+  const setSample = (kk) => {
+    const run = data.runs[ri];
+    k = Math.max(0, Math.min(run.t.length - 1, Math.round(kk)));
+    slider.value = k;
+    clock = run.t[k];
+    draw();
+  };
+  const show = (r, kk) => {
+    ri = r;
+    runSelect.value = r;
+    slider.max = data.runs[r].t.length - 1;
+    setSample(kk);
+    canvas.scrollIntoView({ behavior: 'instant', block: 'center' });
+  };
+  runSelect.addEventListener('change', () => { ri = Number(runSelect.value); slider.max = data.runs[ri].t.length - 1; setSample(k); });
+  slider.addEventListener('input', () => { playing = false; play.textContent = 'play'; setSample(Number(slider.value)); });
+  play.addEventListener('click', () => {
+    playing = !playing;
+    play.textContent = playing ? 'pause' : 'play';
+    if (playing && k >= data.runs[ri].t.length - 1) setSample(0);
+    last = performance.now();
+  });
+  controls.addEventListener('change', () => renderer.render(world.scene, camera));
+  const tick = (now) => {
+    if (playing) {
+      clock += ((now - last) / 1000) * Number(speed.value);
+      const kk = Math.floor(clock / dt + 1e-9);
+      if (kk >= data.runs[ri].t.length - 1) { playing = false; play.textContent = 'play'; }
+      if (kk !== k) { k = Math.min(kk, data.runs[ri].t.length - 1); slider.value = k; draw(); }
+    }
+    last = now;
+    requestAnimationFrame(tick);
+  };
+  slider.max = data.runs[0].t.length - 1;
+  draw();
+  requestAnimationFrame(tick);
+  return {
+    show,
+    setTime: (t) => setSample(t / dt),
+    setSample,
+    // The end effector's position on the canvas (px), as drawn now.
+    endEffectorOnScreen: () => {
+      const v = world.joints[3].position.clone().project(camera);
+      return { x: (v.x + 1) / 2 * width, y: (1 - v.y) / 2 * height, world: p4.toArray() };
+    },
+  };
+})();
+
+// A vertical line on every chart at the replay's time.
+replayListeners.push((t) => {
+  for (const u of charts) {
+    u.replayT = t;
+    u.redraw(false, false);
+  }
+});
+function replayCursor(u) {
+  if (u.replayT === undefined) return;
+  const x = u.valToPos(u.replayT, 'x', true);
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.strokeStyle = 'rgba(0,0,0,0.45)';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(x, u.bbox.top);
+  ctx.lineTo(x, u.bbox.top + u.bbox.height);
+  ctx.stroke();
+  ctx.restore();
+}
+
+// ---- The page -----------------------------------------------------------------------------
+
+function page() {
+  const header = el('header', {}, el('h1', { text: data.title }),
+    el('p', { class: 'note', text: `Scenario ${data.scenario}, arm ${arm.name} (L = ${arm.links.join(', ')} m, R_arm ${arm.r_arm} m, ` +
+      `z_min ${arm.z_min} m, delta_z ${arm.delta_z} m, delta_v ${arm.delta_v} m/s, dt ${dt} s, N ${arm.horizon}); link radius ${data.link_radius} m. ` +
+      `Runs: ${data.runs.map((r) => `${r.controller} (${r.file})`).join(', ')}. Click a chart or a view to move the replay there.` }));
+  document.body.prepend(header);
+
+  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples; cycles done and wall time are not in the CSV.');
+  summaryTable(sum);
+  sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
+
+  const f4 = section('Fig. 4: end-effector height over time',
+    'The height z4 of P4; dashed: each object\'s height while present, the tightened floor z_min + w_z (the object\'s height plus delta_z where it is under the arm\'s links, from the truth, else z_min) and z_min.');
+  data.runs.forEach((r, i) => fig4(f4, r, i));
+
+  const f3 = section('Fig. 3: side and top views at the closest approaches',
+    'The arm\'s links (capsules of the link radius) and the cylinders to scale, at each object\'s closest approach to the whole arm (or at --at instants); orange: P4.');
+  data.runs.forEach((r, i) => fig3(f3, r, i));
+
+  const hooks = { draw: [replayCursor] };
+  const cl = section('Minimum whole-arm clearance', 'Over each sample\'s sub-step checks; gaps: no object present. Below 0: contact.');
+  perRun(cl, 'whole-arm clearance', 'clearance (m)', (r) => r.clearance, [line('contact', '#d62728', { dash: [4, 4] })], [0], {
+    hooks, yScale: { range: (u, min, max) => [Math.min(min, -0.05), Math.min(Math.max(max, 0.5), 4)] } });
+
+  const mt = section('Mode timeline', 'nominal, slowed (baseline), rmpc, rejoin, stopped.');
+  perRun(mt, 'mode', 'mode', (r) => r.mode.map((m) => modeCodes[m] + 0.06 * data.runs.indexOf(r)), [], [], {
+    hooks, height: 180, yScale: { range: [-0.3, 4.5] },
+    yAxis: { size: 70, splits: () => [0, 1, 2, 3, 4], values: (u, v) => v.map((x) => modeNames[x] ?? '') },
+    seriesOpts: () => ({ paths: uPlot.paths.stepped({ align: 1 }), width: 2 }) });
+
+  const jt = section('Joint angles and rates against their bounds', 'Dashed: the arm file\'s bounds.');
+  const jrow = el('div', { class: 'row' });
+  jt.append(jrow);
+  const half = Math.floor(chartWidth() / 2) - 8;
+  for (let j = 0; j < 4; j++) {
+    const [lo, hi] = arm.joint_bounds[j];
+    perRun(jrow, `${jointNames[j]} (rad)`, 'rad', (r) => r.x[j], [dashed('lower', '#888'), dashed('upper', '#888')], [lo, hi], { hooks, width: half, height: 190 });
+    const [rlo, rhi] = arm.rate_bounds[j];
+    perRun(jrow, `${jointNames[j]} rate (rad/s)`, 'rad/s', (r) => r.u[j], [dashed('lower', '#888'), dashed('upper', '#888')], [rlo, rhi], { hooks, width: half, height: 190 });
+  }
+
+  const st = section('Solve times', `Each optimisation of the RMPC (ms); dashed: the budget of ${data.solve_budget_ms} ms (RmpcSettings::solve_budget_ms), above which the plan is not used (a fallback).`);
+  perRun(st, 'solve time', 'ms', (r) => r.solve_ms, [dashed('budget', '#d62728')], [data.solve_budget_ms], {
+    hooks, seriesOpts: (i) => ({ paths: () => null, points: { show: true, size: 4, fill: runColors[i] } }) });
+}
+
+page();
+window.rmpcReport = { replay, charts: () => charts.length, ready: true };

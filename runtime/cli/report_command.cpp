@@ -1,0 +1,66 @@
+// rmpc report: the HTML report of one or more runs of a scenario (the CSV of simulate or
+// compare), with the paper's Figs. 3 and 4, the time series and a 3D replay.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli_command.h"
+#include "rmpc/control/rmpc_controller.h"
+#include "rmpc/report/html_report.h"
+#include "rmpc/report/report_assets.h"
+#include "rmpc/report/report_json.h"
+#include "rmpc/report/report_run.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::cli {
+namespace {
+
+int report(const Arguments& args) {
+  std::filesystem::path scenario, out;
+  std::vector<std::filesystem::path> runs;
+  report::ReportOptions options;
+  FlagReader r("report", args);
+  while (r.next()) {
+    if (r.flag() == "--scenario")
+      scenario = r.value();
+    else if (r.flag() == "--run")
+      runs.emplace_back(r.value());
+    else if (r.flag() == "--at")
+      options.instants.push_back(r.number());
+    else if (r.flag() == "--out")
+      out = r.value();
+    else
+      r.unknown();
+  }
+  if (scenario.empty()) throw UsageError("--scenario is required");
+  if (runs.empty()) throw UsageError("at least one --run is required");
+  if (out.empty()) throw UsageError("--out is required");
+
+  // Everything is read and checked before the report is written.
+  const report::ReportAssets assets =
+      report::ReportAssets::load(report::ReportAssets::default_dir());
+  const sim::Scenario sc = sim::load_scenario(scenario);
+  std::vector<report::ReportRun> loaded;
+  for (const std::filesystem::path& run : runs) loaded.push_back(report::load_report_run(run, sc));
+  options.title = fmt::format("rmpc report: {}", sc.name);
+  options.solve_budget_ms = control::RmpcSettings{}.solve_budget_ms;
+  const std::string json = report::report_json(sc, loaded, options);
+  report::write_file_atomically(out, report::html_report(assets, options.title, json));
+  fmt::print("report written to {}\n", out.string());
+  return 0;
+}
+
+}  // namespace
+
+extern const CliCommand kReportCommand{
+    "report",
+    "  rmpc report --scenario FILE --run RUN.csv [--run RUN.csv ...] [--at T ...] --out FILE\n"
+    "      writes a self-contained HTML report of the runs (made with this scenario): Figs. 3\n"
+    "      and 4 of the paper, clearance, modes, joints, solve times, summary, a 3D replay;\n"
+    "      --at sets the instants (s) of the side and top views (default: closest approaches)\n",
+    report};
+
+}  // namespace rmpc::cli

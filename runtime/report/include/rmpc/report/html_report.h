@@ -1,0 +1,20 @@
+// The self-contained HTML report: the data (report_json) and every script and style sheet
+// inlined, so that it opens from the file system with nothing fetched. three.js and its
+// OrbitControls are ES modules; they reach report.js through an import map of data: URLs.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "rmpc/report/report_assets.h"
+
+namespace rmpc::report {
+
+std::string html_report(const ReportAssets& assets, std::string_view title, std::string_view json);
+
+// Writes `content` to a temporary file beside `path`, then renames it over `path`, so a failed
+// write leaves no half-written report. Throws std::runtime_error naming the file.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace rmpc::report

@@ -1,0 +1,26 @@
+// report_json: the data a report embeds, as one JSON document that report.js draws: the
+// scenario's arm, objects and bounds, and per run its time series (joints, rates, the arm's
+// points P2..P4 from the model, modes, solve times, clearance, the objects' truth), its plans,
+// the tightened floor under the arm, each object's closest approach and the summary figures.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rmpc/report/report_run.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::report {
+
+struct ReportOptions {
+  std::string title;
+  // Instants (s) of the side and top views; empty: each object's closest approach to the arm.
+  std::vector<double> instants;
+  double solve_budget_ms = 0.0;  // drawn on the solve times
+};
+
+std::string report_json(const sim::Scenario& scenario, std::span<const ReportRun> runs,
+                        const ReportOptions& options);
+
+}  // namespace rmpc::report

@@ -1,0 +1,30 @@
+// ReportRun: one run as `rmpc report` reads it back: the time series written by rmpc simulate or
+// compare (sim::read_run_csv), the RMPC's plans from <run>.plan.csv where that file exists, and
+// the summary figures that the samples give, checked against the scenario the report is for.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "rmpc/sim/run_result.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::report {
+
+struct ReportRun {
+  std::filesystem::path file;
+  std::filesystem::path plan_file;  // empty when the run has no plan file
+  // With run.plans from the plan file, and run.summary filled with what the samples give:
+  // everything but cycles_done, wall_time and real_time_factor (not in the CSV); task_done is
+  // inferred from the run ending before the scenario's max_time, and collisions are episodes
+  // of whole-arm contact over the samples (the CSV's clearance is over all objects).
+  sim::RunResult run;
+};
+
+// Throws std::runtime_error naming the file (and line, for a bad row) when a file is missing,
+// truncated or malformed, when the run was made for another arm (its arm_fingerprint differs
+// from config::arm_fingerprint(scenario.arm)), or when its sample time, link radius or number
+// of objects differ from the scenario's.
+ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& scenario);
+
+}  // namespace rmpc::report

@@ -1,0 +1,98 @@
+#include "rmpc/report/html_report.h"
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <system_error>
+
+namespace rmpc::report {
+namespace {
+
+std::string base64(std::string_view in) {
+  static constexpr char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, in.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t j = 0; j < 3; ++j)
+      v = (v << 8) | (j < n ? static_cast<unsigned char>(in[i + j]) : 0u);
+    for (std::size_t j = 0; j < 4; ++j)
+      out.push_back(j <= n ? kDigits[(v >> (18 - 6 * j)) & 63] : '=');
+  }
+  return out;
+}
+
+// Inline text cannot contain its element's end tag; "<\/" is the same string in JavaScript and
+// JSON, and "<\/style" is not an end tag in CSS.
+std::string inline_text(std::string_view text, std::string_view tag) {
+  std::string out(text);
+  const std::string end = fmt::format("</{}", tag);
+  for (std::size_t at = out.find(end); at != std::string::npos; at = out.find(end, at + 2))
+    out.replace(at, 2, "<\\/");
+  return out;
+}
+
+std::string html_escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string html_report(const ReportAssets& a, std::string_view title, std::string_view json) {
+  std::string html;
+  html.reserve(json.size() + 2 * a.three_module.size() + a.uplot.size() + 65536);
+  fmt::format_to(std::back_inserter(html),
+                 "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                 "<title>{}</title>\n<style>\n{}\n{}\n</style>\n<script>\n{}\n</script>\n"
+                 "<script type=\"importmap\">\n{{\"imports\": {{\n"
+                 "  \"three\": \"data:text/javascript;base64,{}\",\n"
+                 "  \"three/addons/controls/OrbitControls.js\": "
+                 "\"data:text/javascript;base64,{}\"\n}}}}\n</script>\n</head>\n<body>\n"
+                 "<script id=\"rmpc-data\" type=\"application/json\">{}</script>\n"
+                 "<script type=\"module\">\n{}\n</script>\n</body>\n</html>\n",
+                 html_escape(title), inline_text(a.uplot_css, "style"),
+                 inline_text(a.report_css, "style"), inline_text(a.uplot, "script"),
+                 base64(a.three_module), base64(a.orbit_controls), inline_text(json, "script"),
+                 inline_text(a.report_js, "script"));
+  return html;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  const std::filesystem::path tmp =
+      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), ::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open for writing: {}", tmp.string(), std::strerror(errno)));
+  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  if (std::fclose(f) != 0 || !written) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(fmt::format("{}: cannot write the report", path.string()));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(
+        fmt::format("{}: cannot write the report: {}", path.string(), ec.message()));
+  }
+}
+
+}  // namespace rmpc::report

@@ -1,0 +1,246 @@
+#include "rmpc/report/report_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "json_writer.h"
+#include "rmpc/control/command.h"
+#include "rmpc/model/tightened_set.h"
+#include "rmpc/sim/arm_clearance.h"
+
+namespace rmpc::report {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+// Horizontal distance from a point to the segment a-b projected on the floor.
+double floor_distance(const Vector2d& p, const Vector3d& a3, const Vector3d& b3) {
+  const Vector2d a = a3.head<2>(), ab = b3.head<2>() - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+// The paper's tightened floor z_min + w_z at a sample, from the truth: an object's height plus
+// delta_z where its disc, grown by the link radius, touches the arm's links projected on the
+// floor (the arm is over it); z_min elsewhere.
+double tightened_floor(const sim::RunResult& r, std::size_t k, const sim::Scenario& sc,
+                       const model::ArmPoints<double>& p, const model::TightenedSet& xr) {
+  double floor = xr.floor;
+  for (std::size_t i = 0; i < r.object_count; ++i) {
+    const sim::ObjectState& o = r.object(k, i);
+    if (!o.present) continue;
+    const double reach = sc.objects[i].radius + r.link_radius;
+    const double d =
+        std::min({floor_distance(o.position, Vector3d::Zero(), p.p2),
+                  floor_distance(o.position, p.p2, p.p3), floor_distance(o.position, p.p3, p.p4)});
+    if (d <= reach) floor = std::max(floor, xr.floor_over(o.height));
+  }
+  return floor;
+}
+
+struct Approach {
+  std::size_t object = 0, sample = 0;
+  double clearance = std::numeric_limits<double>::infinity();
+};
+
+void write_bounds(JsonWriter& w, std::string_view name, const config::JointBounds& b) {
+  w.key(name);
+  w.begin_array();
+  for (const model::Interval& i : b.as_array()) {
+    w.begin_array();
+    w.number(i.lower);
+    w.number(i.upper);
+    w.end_array();
+  }
+  w.end_array();
+}
+
+void write_summary(JsonWriter& w, const sim::RunSummary& s) {
+  w.key("summary");
+  w.begin_object();
+  w.field("task_done", s.task_done);
+  w.field("completion_time", s.completion_time);
+  w.field("simulated_time", s.simulated_time);
+  w.field("samples", s.samples);
+  w.field("min_clearance", s.min_clearance);
+  w.field("collisions", s.collisions);
+  w.field("time_stopped", s.time_stopped);
+  w.field("time_rmpc", s.time_rmpc);
+  w.field("solves", s.solves);
+  w.field("solve_ms_median", s.solve_ms_median);
+  w.field("solve_ms_p99", s.solve_ms_p99);
+  w.field("solve_ms_max", s.solve_ms_max);
+  w.field("fallbacks", s.fallbacks);
+  w.field("joint_bound_violations", s.joint_bound_violations);
+  w.field("rate_bound_violations", s.rate_bound_violations);
+  w.field("rms_jerk", s.rms_jerk);
+  w.field("vertical_reversals", s.vertical_reversals);
+  w.end_object();
+}
+
+void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
+               const ReportOptions& options) {
+  const sim::RunResult& r = rr.run;
+  const std::size_t n = r.samples.size();
+  std::vector<model::ArmPoints<double>> points(n);
+  for (std::size_t k = 0; k < n; ++k) points[k] = model::arm_points(sc.arm.links, r.samples[k].x);
+  const model::TightenedSet xr =
+      model::tighten(sc.arm.feasible_set(), sc.arm.disturbance_set().in_arm_space(sc.arm.dt));
+
+  w.begin_object();
+  w.field("controller", r.controller);
+  w.field("file", rr.file.string());
+  w.field("plan_file", rr.plan_file.string());
+  w.key("t");
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.t; });
+  w.key("mode");
+  w.begin_array();
+  for (const sim::Sample& s : r.samples) w.string(control::mode_name(s.mode));
+  w.end_array();
+  w.key("fallback");
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.fallback ? 1.0 : 0.0; });
+  w.key("solve_ms");  // null where no optimisation ran
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.solved ? s.solve_ms : std::nan(""); });
+  w.key("iterations");
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.iterations; });
+  for (const auto& [name, of_u] : {std::pair{"x", false}, std::pair{"u", true}}) {
+    w.key(name);
+    w.begin_array();
+    for (Eigen::Index j = 0; j < 4; ++j)
+      w.array_of(r.samples, [&](const sim::Sample& s) { return (of_u ? s.u : s.x)[j]; });
+    w.end_array();
+  }
+  for (const auto& [name, member] : {std::pair{"p2", &model::ArmPoints<double>::p2},
+                                     std::pair{"p3", &model::ArmPoints<double>::p3},
+                                     std::pair{"p4", &model::ArmPoints<double>::p4}}) {
+    w.key(name);
+    w.begin_array();
+    for (Eigen::Index c = 0; c < 3; ++c)
+      w.array_of(points, [&](const model::ArmPoints<double>& p) { return (p.*member)[c]; });
+    w.end_array();
+  }
+  w.key("clearance");  // null where no object is present
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.clearance; });
+  w.key("floor");
+  w.begin_array();
+  for (std::size_t k = 0; k < n; ++k) w.number(tightened_floor(r, k, sc, points[k], xr));
+  w.end_array();
+
+  // Each object's closest approach: its clearance to the whole arm at every sample it is present.
+  const sim::ArmClearance arm(sc.arm.links, r.link_radius);
+  std::vector<Approach> closest(r.object_count);
+  w.key("objects");
+  w.begin_array();
+  for (std::size_t i = 0; i < r.object_count; ++i) {
+    closest[i].object = i;
+    w.begin_object();
+    w.field("id", sc.objects[i].id);
+    w.field("radius", sc.objects[i].radius);
+    const auto col = [&](auto get) {
+      w.begin_array();
+      for (std::size_t k = 0; k < n; ++k) w.number(get(r.object(k, i)));
+      w.end_array();
+    };
+    w.key("x");
+    col([](const sim::ObjectState& o) { return o.position.x(); });
+    w.key("y");
+    col([](const sim::ObjectState& o) { return o.position.y(); });
+    w.key("h");
+    col([](const sim::ObjectState& o) { return o.height; });
+    w.key("present");
+    col([](const sim::ObjectState& o) { return o.present ? 1.0 : 0.0; });
+    w.end_object();
+    for (std::size_t k = 0; k < n; ++k) {
+      const sim::ObjectState& o = r.object(k, i);
+      if (!o.present) continue;
+      const double c = arm.clearance(points[k], o.position, sc.objects[i].radius, o.height);
+      if (c < closest[i].clearance) closest[i] = Approach{i, k, c};
+    }
+  }
+  w.end_array();
+
+  w.key("closest");  // by time
+  std::erase_if(closest, [](const Approach& a) { return std::isinf(a.clearance); });
+  std::sort(closest.begin(), closest.end(),
+            [](const Approach& a, const Approach& b) { return a.sample < b.sample; });
+  w.begin_array();
+  for (const Approach& a : closest) {
+    w.begin_object();
+    w.field("object", static_cast<double>(a.object));
+    w.field("sample", static_cast<double>(a.sample));
+    w.field("t", r.samples[a.sample].t);
+    w.field("clearance", a.clearance);
+    w.end_object();
+  }
+  w.end_array();
+
+  w.key("instants");  // the samples of the side and top views
+  w.begin_array();
+  if (options.instants.empty())
+    for (const Approach& a : closest) w.number(static_cast<double>(a.sample));
+  for (double t : options.instants)
+    w.number(std::clamp(std::round(t / r.dt), 0.0, static_cast<double>(n - 1)));
+  w.end_array();
+
+  w.key("plans");  // sample index and the planned P4 path ([x, y, z] per step)
+  w.begin_object();
+  w.key("sample");
+  w.array_of(r.plans, [](const sim::PlanRecord& p) { return static_cast<double>(p.sample); });
+  w.key("p4");
+  w.begin_array();
+  for (const sim::PlanRecord& p : r.plans) {
+    w.begin_array();
+    for (const Vector3d& q : p.p4) {
+      w.begin_array();
+      for (Eigen::Index c = 0; c < 3; ++c) w.number(q[c]);
+      w.end_array();
+    }
+    w.end_array();
+  }
+  w.end_array();
+  w.end_object();
+  write_summary(w, r.summary);
+  w.end_object();
+}
+
+}  // namespace
+
+std::string report_json(const sim::Scenario& sc, std::span<const ReportRun> runs,
+                        const ReportOptions& options) {
+  const config::ArmConfig& a = sc.arm;
+  JsonWriter w;
+  w.begin_object();
+  w.field("title", options.title);
+  w.field("scenario", sc.name);
+  w.field("detection_radius", sc.detection_radius);
+  w.field("link_radius", sc.link_radius);
+  w.field("solve_budget_ms", options.solve_budget_ms);
+  w.key("arm");
+  w.begin_object();
+  w.field("name", a.name);
+  w.key("links");
+  w.begin_array();
+  for (double l : {a.links.l1, a.links.l2, a.links.l3}) w.number(l);
+  w.end_array();
+  write_bounds(w, "joint_bounds", a.joint_bounds);
+  write_bounds(w, "rate_bounds", a.rate_bounds);
+  w.field("r_arm", a.r_arm);
+  w.field("z_min", a.z_min);
+  w.field("z_max", a.z_max);
+  w.field("delta_v", a.delta_v);
+  w.field("delta_z", a.delta_z);
+  w.field("dt", a.dt);
+  w.field("horizon", a.horizon);
+  w.end_object();
+  w.key("runs");
+  w.begin_array();
+  for (const ReportRun& r : runs) write_run(w, r, sc, options);
+  w.end_array();
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace rmpc::report
