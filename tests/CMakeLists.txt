@@ -130,3 +130,20 @@ set_tests_properties(validate_cli_bad_actuator PROPERTIES
   PASS_REGULAR_EXPRESSION "--actuator 'spring' must be zoh, lag or second-order")
 set_tests_properties(validate_cli_two_sources PROPERTIES
   PASS_REGULAR_EXPRESSION "exactly one of --run FILE, --controller")
+
+# The report: runs read back and checked, the page, and `rmpc report`'s bad-input errors.
+rmpc_add_test(report_test LIBS rmpc::report rmpc::sim)
+target_include_directories(report_test PRIVATE support)  # replace_line.h
+target_compile_definitions(report_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               RMPC_BINARY="$<TARGET_FILE:rmpc>")
+add_dependencies(report_test rmpc)
+
+# The report in headless Chromium: node with playwright-core from report/node_modules and Debian's
+# /usr/bin/chromium (tools/install-deps.sh installs all three; the test fails without them).
+find_program(RMPC_NODE node REQUIRED DOC "Node.js for the report's browser test")
+add_test(NAME report_browser_test
+         COMMAND ${RMPC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.mjs $<TARGET_FILE:rmpc>
+                 ${PROJECT_SOURCE_DIR}/examples/scenarios/short.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_browser ${RMPC_REPORT_DIR})
+set_tests_properties(report_browser_test PROPERTIES TIMEOUT 120
+  ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")

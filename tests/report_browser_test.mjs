@@ -1,0 +1,99 @@
+// The report in a real browser: simulates a short scenario with both controllers (rmpc compare),
+// writes the report (rmpc report), opens it from file:// in headless Chromium and checks that
+// every chart, every side and top view and the 3D replay drew something, that nothing was logged
+// as an error, and that moving the slider moves the arm on screen. Screenshots go to the work
+// folder. Fails (never skips) without Chromium or the report's node_modules.
+//   node report_browser_test.mjs RMPC SCENARIO WORK_DIR REPORT_DIR
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const [rmpc, scenario, work, reportDir] = process.argv.slice(2);
+const failures = [];
+const check = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures.push(what);
+};
+
+if (!existsSync(join(reportDir, 'node_modules', 'playwright-core')))
+  throw new Error(`${reportDir}/node_modules/playwright-core missing: run bash tools/install-deps.sh`);
+const { openReport } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+
+mkdirSync(work, { recursive: true });
+const run = (...args) => execFileSync(rmpc, args, { stdio: ['ignore', 'pipe', 'inherit'] }).toString();
+run('compare', '--scenario', scenario, '--csv-dir', work);
+const html = join(work, 'report.html');
+console.log(run('report', '--scenario', scenario, '--run', join(work, 'rmpc.csv'), '--run', join(work, 'ssm.csv'), '--out', html).trim());
+
+const { page, errors, close } = await openReport(html);
+try {
+  // Pixels that are not the white (or transparent) background, per canvas.
+  const drawn = await page.evaluate(() => {
+    const count = (c) => {
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const ctx = t.getContext('2d');
+      ctx.fillStyle = '#fff';
+      ctx.fillRect(0, 0, t.width, t.height);
+      ctx.drawImage(c, 0, 0);
+      const d = ctx.getImageData(0, 0, t.width, t.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) n++;
+      return n;
+    };
+    const of = (sel) => [...document.querySelectorAll(sel)].map((c) => ({ title: c.closest('.uplot')?.querySelector('.u-title')?.textContent || sel, n: count(c), size: c.width * c.height }));
+    return { charts: of('.uplot canvas'), side: of('canvas.fig3-side'), top: of('canvas.fig3-top'), replay: of('#replay-canvas')[0], chartCount: window.rmpcReport.charts() };
+  });
+  // 2 Fig. 4, clearance, modes, 4 joints, 4 rates, solve times.
+  check(drawn.charts.length === 13 && drawn.chartCount === 13, `13 charts (found ${drawn.charts.length})`);
+  for (const c of drawn.charts) check(c.n > 0.01 * c.size, `chart "${c.title}" drew ${c.n} pixels`);
+  check(drawn.side.length >= 2 && drawn.side.length === drawn.top.length, `side and top views at each closest approach (${drawn.side.length})`);
+  for (const c of [...drawn.side, ...drawn.top]) check(c.n > 0.02 * c.size, `${c.title} drew ${c.n} pixels`);
+  check(drawn.replay && drawn.replay.n > 0.02 * drawn.replay.size, `3D replay drew ${drawn.replay?.n} pixels`);
+  const rows = await page.locator('#summary tr').count();
+  check(rows >= 18, `summary table with ${rows} rows`);
+
+  // The slider, moved with the mouse, moves the arm on screen.
+  const replay = page.locator('#replay-canvas');
+  await replay.scrollIntoViewIfNeeded();
+  const before = await page.evaluate(() => window.rmpcReport.replay.endEffectorOnScreen());
+  const shotBefore = await replay.screenshot({ path: join(work, 'replay-t0.png') });
+  const slider = page.locator('#replay-slider');
+  const box = await slider.boundingBox();
+  await page.mouse.click(box.x + box.width * 0.45, box.y + box.height / 2);
+  const label = await page.locator('#replay-time').textContent();
+  const after = await page.evaluate(() => window.rmpcReport.replay.endEffectorOnScreen());
+  const shotAfter = await replay.screenshot({ path: join(work, 'replay-slider.png') });
+  const moved = Math.hypot(after.x - before.x, after.y - before.y);
+  check(moved > 5, `slider to "${label}": the end effector moved ${moved.toFixed(1)} px on screen`);
+  check(!shotBefore.equals(shotAfter), 'the replay canvas changed');
+
+  // Play advances the time; pause stops it.
+  await page.locator('#replay-play').click();
+  await page.waitForTimeout(600);
+  await page.locator('#replay-play').click();
+  const played = await page.locator('#replay-time').textContent();
+  check(played !== label, `play advanced the replay (${label} -> ${played})`);
+
+  // Orbiting the camera (a drag on the canvas) changes the view.
+  const rb = await replay.boundingBox();
+  await page.mouse.move(rb.x + rb.width / 2, rb.y + rb.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(rb.x + rb.width / 2 + 120, rb.y + rb.height / 2 + 30, { steps: 5 });
+  await page.mouse.up();
+  const orbit = await page.evaluate(() => window.rmpcReport.replay.endEffectorOnScreen());
+  const shotOrbit = await replay.screenshot({ path: join(work, 'replay-orbit.png') });
+  check(!shotOrbit.equals(shotAfter) && Math.hypot(orbit.x - after.x, orbit.y - after.y) > 2, 'dragging orbits the camera');
+
+  await page.screenshot({ path: join(work, 'report-page.png'), fullPage: true });
+  check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join('; ') : ''}`);
+} finally {
+  await close();
+}
+if (failures.length) {
+  console.error(`${failures.length} check(s) failed`);
+  process.exit(1);
+}
+console.log(`screenshots in ${work}`);

@@ -1,0 +1,239 @@
+// rmpc::report and `rmpc report`: runs read back and checked against their scenario, the JSON
+// and the page they make, and bad input refused with the file named and no report left.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include "replace_line.h"
+#include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/report/html_report.h"
+#include "rmpc/report/report_json.h"
+#include "rmpc/report/report_run.h"
+#include "rmpc/sim/run_csv.h"
+
+using Catch::Matchers::Contains;
+using rmpc::report::load_report_run;
+using rmpc::report::ReportRun;
+using rmpc::sim::RunResult;
+
+namespace {
+
+const std::filesystem::path kSource(RMPC_SOURCE_DIR);
+const std::filesystem::path kScenarioFile = kSource / "examples" / "scenarios" / "short.toml";
+
+std::filesystem::path work_dir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / "rmpc_report_test" / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+// A run of the short scenario's arm: 30 samples with object 0 present and an RMPC plan at
+// sample 10.
+RunResult synthetic_run(const rmpc::sim::Scenario& sc) {
+  RunResult r;
+  r.controller = "rmpc";
+  r.scenario = sc.name;
+  r.arm = sc.arm.name;
+  r.arm_fingerprint = rmpc::config::arm_fingerprint(sc.arm);
+  r.dt = sc.arm.dt;
+  r.link_radius = sc.link_radius;
+  r.object_count = sc.objects.size();
+  for (int k = 0; k < 30; ++k) {
+    rmpc::sim::Sample& s = r.samples.emplace_back();
+    s.t = k * r.dt;
+    s.x = sc.x0;
+    s.x[3] += 0.01 * k;
+    s.u = rmpc::model::Joints<double>(0, 0, 0, 0.1);
+    s.mode = k >= 10 && k < 15 ? rmpc::control::Mode::kRmpc : rmpc::control::Mode::kNominal;
+    s.solved = s.mode == rmpc::control::Mode::kRmpc;
+    s.solve_ms = s.solved ? 5.0 + k : 0.0;
+    s.iterations = s.solved ? 3 : 0;
+    s.p4 = rmpc::model::end_effector(sc.arm.links, s.x);
+    s.clearance = 1.0 - 0.01 * k;
+    for (std::size_t i = 0; i < r.object_count; ++i)
+      r.objects.push_back({sc.objects[i].position(s.t), sc.objects[i].height, i == 0});
+  }
+  r.plans.push_back({10, {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3.5)}});
+  return r;
+}
+
+struct Fixture {
+  rmpc::sim::Scenario sc = rmpc::sim::load_scenario(kScenarioFile);
+  std::filesystem::path dir;
+  std::filesystem::path csv;
+  explicit Fixture(const std::string& name) : dir(work_dir(name)), csv(dir / "run.csv") {
+    const RunResult r = synthetic_run(sc);
+    rmpc::sim::write_run_csv(csv, r);
+    rmpc::sim::write_plan_csv(rmpc::sim::plan_csv_path(csv), r);
+  }
+  // load_report_run's error for the run with line `line` replaced.
+  std::string error_with_line(int line, const std::string& replacement) {
+    write(csv, rmpc::testing::replace_line(read(csv), line, replacement));
+    try {
+      load_report_run(csv, sc);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+};
+
+// Runs the rmpc binary; returns its exit code, with its stderr in `err`.
+int rmpc_cli(const std::string& args, const std::filesystem::path& dir, std::string& err) {
+  const std::filesystem::path log = dir / "stderr.txt";
+  const int status = std::system(
+      (std::string(RMPC_BINARY) + " " + args + " >/dev/null 2>" + log.string()).c_str());
+  err = read(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("a run reads back with its plans and the summary its samples give") {
+  Fixture f("good");
+  const ReportRun run = load_report_run(f.csv, f.sc);
+  REQUIRE(run.run.samples.size() == 30);
+  CHECK(run.plan_file == rmpc::sim::plan_csv_path(f.csv));
+  REQUIRE(run.run.plans.size() == 1);
+  CHECK(run.run.plans[0].sample == 10);
+  CHECK(run.run.plans[0].p4.size() == 2);
+  CHECK(run.run.summary.task_done);  // ended long before max_time
+  CHECK(run.run.summary.completion_time == Approx(3.0));
+  CHECK(run.run.summary.min_clearance == Approx(0.71));
+  CHECK(run.run.summary.solves == 5);
+  CHECK(run.run.summary.solve_ms_max == Approx(19.0));
+  CHECK(run.run.summary.time_rmpc == Approx(0.5));
+
+  const std::string json =
+      rmpc::report::report_json(f.sc, std::span(&run, 1), {"t</script>", {}, 80.0});
+  CHECK_THAT(json, Contains("\"controller\":\"rmpc\""));
+  CHECK_THAT(json, Contains("\"title\":\"t\\u003c/script>\""));  // cannot end the script
+  CHECK_THAT(json, Contains("\"solve_budget_ms\":80"));
+  CHECK_THAT(json, Contains("\"plans\":{\"sample\":[10],\"p4\":[[[1,2,3],[1,2,3.5]]]}"));
+  CHECK_THAT(json, Contains("\"closest\":[{\"object\":0,"));  // object 1 is never present
+
+  rmpc::report::ReportAssets assets;
+  assets.report_js = "let a = '</script>';";
+  const std::string html = rmpc::report::html_report(assets, "a <b>", json);
+  CHECK_THAT(html, Contains("<title>a &lt;b&gt;</title>"));
+  CHECK_THAT(html, Contains("let a = '<\\/script>';"));
+  CHECK_THAT(html, Contains(json));
+}
+
+TEST_CASE("a run without a plan file has no plans") {
+  Fixture f("no_plans");
+  std::filesystem::remove(rmpc::sim::plan_csv_path(f.csv));
+  const ReportRun run = load_report_run(f.csv, f.sc);
+  CHECK(run.plan_file.empty());
+  CHECK(run.run.plans.empty());
+}
+
+TEST_CASE("bad runs are refused with the file named") {
+  SECTION("missing") {
+    const rmpc::sim::Scenario sc = rmpc::sim::load_scenario(kScenarioFile);
+    CHECK_THROWS_WITH(load_report_run("/nonexistent/run.csv", sc),
+                      Contains("/nonexistent/run.csv: cannot open"));
+  }
+  SECTION("truncated in a row") {
+    Fixture f("truncated");
+    const std::string text = read(f.csv);
+    write(f.csv, text.substr(0, text.size() / 2));
+    CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
+                      Contains(f.csv.string() + ":") && Contains("truncated"));
+  }
+  SECTION("made for another arm") {
+    Fixture f("other_arm");
+    const std::string e =
+        f.error_with_line(1,
+                          "# rmpc run: controller=rmpc; scenario=short; arm=big-arm; "
+                          "arm_fingerprint=0123456789abcdef; dt=0.1; link_radius=0.1");
+    CHECK_THAT(e, Contains(f.csv.string()) && Contains("arm 'big-arm'") &&
+                      Contains("the scenario's arm is 'default-arm'"));
+  }
+  SECTION("a column missing") {
+    Fixture f("no_column");
+    const std::string header = rmpc::sim::run_csv_header(2);
+    const std::string e = f.error_with_line(2, header.substr(0, header.find(",clearance")) +
+                                                   header.substr(header.find(",clearance") + 10));
+    CHECK_THAT(e, Contains(f.csv.string() + ":2:"));
+  }
+  SECTION("another number of objects") {
+    Fixture f("objects");
+    std::string text = read(f.csv);
+    // Drop object 1's columns from every line but the first.
+    std::istringstream in(text);
+    std::string line, out;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (n > 1)
+        for (int c = 0; c < 4; ++c) line.erase(line.rfind(','));
+      out += line + "\n";
+    }
+    write(f.csv, out);
+    CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
+                      Contains(f.csv.string() + ": 1 objects, the scenario 'short' has 2"));
+  }
+  SECTION("a bad plan file") {
+    Fixture f("bad_plan");
+    const std::filesystem::path plan = rmpc::sim::plan_csv_path(f.csv);
+    write(plan, "t,step,p4x,p4y,p4z\n1.05,1,0,0,1\n");
+    CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
+                      Contains(plan.string() + ":2: t = 1.05 is not a sample of the run"));
+    write(plan, "t,step,p4x,p4y\n");
+    CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
+                      Contains(plan.string() + ":1: no column 'p4z'"));
+  }
+}
+
+TEST_CASE("a report that cannot be written leaves nothing behind") {
+  const std::filesystem::path dir = work_dir("atomic");
+  CHECK_THROWS_WITH(rmpc::report::write_file_atomically(dir / "missing" / "r.html", "x"),
+                    Contains((dir / "missing").string()));
+  const std::filesystem::path out = dir / "r.html";
+  rmpc::report::write_file_atomically(out, "first");
+  rmpc::report::write_file_atomically(out, "second");
+  CHECK(read(out) == "second");
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);  // no temporary left
+}
+
+TEST_CASE("rmpc report refuses bad input with exit code 1 and writes no report") {
+  Fixture f("cli");
+  const std::filesystem::path out = f.dir / "report.html";
+  const std::string base = "report --scenario " + kScenarioFile.string() + " --out " + out.string();
+  std::string err;
+  REQUIRE(rmpc_cli(base + " --run " + f.csv.string(), f.dir, err) == 0);
+  REQUIRE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
+
+  write(f.dir / "bad.csv", read(f.csv).substr(0, 400));
+  CHECK(rmpc_cli(base + " --run " + f.csv.string() + " --run " + (f.dir / "bad.csv").string(),
+                 f.dir, err) == 1);
+  CHECK_THAT(err, Contains((f.dir / "bad.csv").string()));
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  CHECK(rmpc_cli(base + " --run " + (f.dir / "none.csv").string(), f.dir, err) == 1);
+  CHECK_THAT(err, Contains((f.dir / "none.csv").string() + ": cannot open"));
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  CHECK(rmpc_cli("report --scenario " + kScenarioFile.string() + " --run " + f.csv.string(), f.dir,
+                 err) == 2);
+  CHECK_THAT(err, Contains("--out is required"));
+}
