@@ -29,8 +29,8 @@ function el(tag, attrs = {}, ...children) {
   return e;
 }
 
-function section(title, note) {
-  const s = el('section', {}, el('h2', { text: title }));
+function section(title, note, id) {
+  const s = el('section', id ? { id } : {}, el('h2', { text: title }));
   if (note) s.append(el('p', { class: 'note', text: note }));
   document.body.append(s);
   return s;
@@ -222,8 +222,21 @@ function buildScene() {
   const planGeometry = new THREE.BufferGeometry();
   planGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * (arm.horizon + 1)), 3));
   const plan = new THREE.Line(planGeometry, new THREE.LineBasicMaterial({ color: 0x00a050 }));
-  plan.frustumCulled = false;
-  scene.add(plan);
+  const planPoints = new THREE.Points(planGeometry, new THREE.PointsMaterial({ color: 0x00a050, size: 5, sizeAttenuation: false }));
+  plan.frustumCulled = planPoints.frustumCulled = false;
+  scene.add(plan, planPoints);
+
+  // A vertical 1 m grid behind the arm's plane, the scale of the side views.
+  const wall = new THREE.GridHelper(2 * extent, 2 * extent, 0xcccccc, 0xeeeeee);
+  wall.visible = false;
+  scene.add(wall);
+  function setWall(theta) {
+    wall.visible = theta !== null;
+    if (theta === null) return;
+    const dir = new THREE.Vector3(Math.cos(theta), Math.sin(theta), 0), normal = new THREE.Vector3(-Math.sin(theta), Math.cos(theta), 0);
+    wall.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(dir, normal, new THREE.Vector3(0, 0, 1)));
+    wall.position.copy(normal).multiplyScalar(extent).setZ(extent);
+  }
 
   const up = new THREE.Vector3(0, 1, 0);
   function setSegment(mesh, a, b) {
@@ -256,7 +269,7 @@ function buildScene() {
       g.path.geometry.setFromPoints([new THREE.Vector3(run.objects[i].x[k], run.objects[i].y[k], h), new THREE.Vector3(pr.x, pr.y, h)]);
     });
     const j = extras ? planAt(run, k) : -1;
-    plan.visible = j >= 0;
+    plan.visible = planPoints.visible = j >= 0;
     if (j >= 0) {
       const steps = run.plans.p4[j];
       const attr = planGeometry.getAttribute('position');
@@ -267,7 +280,7 @@ function buildScene() {
     }
     return p[3];
   }
-  return { scene, show, joints };
+  return { scene, show, joints, setWall };
 }
 
 // The plan of sample k, as an index into run.plans, or -1.
@@ -311,6 +324,7 @@ function renderView(run, k, kind) {
     viewScene = buildScene();
   }
   viewScene.show(run, k, false);
+  viewScene.setWall(kind === 'top' ? null : run.x[3][k]);
   const aspect = viewSize.w / viewSize.h;
   let camera;
   if (kind === 'top') {
@@ -339,7 +353,7 @@ function renderView(run, k, kind) {
 
 function fig3(parent, run, ri) {
   const row = el('div', { class: 'views' });
-  parent.append(el('h3', { text: `${run.controller}` }), row);
+  parent.append(el('div', { id: `fig3-${run.controller}` }, el('h3', { text: `${run.controller}` }), row));
   if (run.instants.length === 0) row.append(el('p', { class: 'note', text: 'No object was present during this run.' }));
   for (const k of run.instants) {
     const near = run.closest.find((c) => c.sample === k);
@@ -374,9 +388,9 @@ const replay = (() => {
   renderer.setSize(width, height);
   const camera = new THREE.PerspectiveCamera(45, width / height, 0.1, 200);
   camera.up.set(0, 0, 1);
-  camera.position.set(9, -12, 9);
+  camera.position.set(6.5, -8.5, 6.5);
   const controls = new OrbitControls(camera, canvas);
-  controls.target.set(0, 0, 1.5);
+  controls.target.set(1, 0, 1.5);
   controls.update();
   const world = buildScene();
   let ri = 0, k = 0, playing = false, last = 0, clock = 0, p4 = null;
@@ -471,11 +485,11 @@ function page() {
   sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
 
   const f4 = section('Fig. 4: end-effector height over time',
-    'The height z4 of P4; dashed: each object\'s height while present, the tightened floor z_min + w_z (the object\'s height plus delta_z where it is under the arm\'s links, from the truth, else z_min) and z_min.');
+    `The height z4 of P4; dashed: each object\'s height while present, and the tightened floor z_min + w_z: the object\'s height plus delta_z where it is under the arm (its disc, grown by the link radius and the RMPC\'s ${data.footprint_margin} m margin, touches the links projected on the floor; from the true positions, not the controller\'s predictions), else z_min.`, 'fig4');
   data.runs.forEach((r, i) => fig4(f4, r, i));
 
   const f3 = section('Fig. 3: side and top views at the closest approaches',
-    'The arm\'s links (capsules of the link radius) and the cylinders to scale, at each object\'s closest approach to the whole arm (or at --at instants); orange: P4.');
+    'The arm\'s links (capsules of the link radius) and the cylinders to scale, at each object\'s closest approach to the whole arm (or at --at instants); orange: P4.', 'fig3');
   data.runs.forEach((r, i) => fig3(f3, r, i));
 
   const hooks = { draw: [replayCursor] };

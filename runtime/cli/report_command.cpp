@@ -46,7 +46,9 @@ int report(const Arguments& args) {
   std::vector<report::ReportRun> loaded;
   for (const std::filesystem::path& run : runs) loaded.push_back(report::load_report_run(run, sc));
   options.title = fmt::format("rmpc report: {}", sc.name);
-  options.solve_budget_ms = control::RmpcSettings{}.solve_budget_ms;
+  const control::RmpcSettings rmpc_settings;  // the settings rmpc simulate runs with
+  options.solve_budget_ms = rmpc_settings.solve_budget_ms;
+  options.footprint_margin = rmpc_settings.margin;
   const std::string json = report::report_json(sc, loaded, options);
   report::write_file_atomically(out, report::html_report(assets, options.title, json));
   fmt::print("report written to {}\n", out.string());

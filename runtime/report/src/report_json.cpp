@@ -24,15 +24,16 @@ double floor_distance(const Vector2d& p, const Vector3d& a3, const Vector3d& b3)
 }
 
 // The paper's tightened floor z_min + w_z at a sample, from the truth: an object's height plus
-// delta_z where its disc, grown by the link radius, touches the arm's links projected on the
-// floor (the arm is over it); z_min elsewhere.
+// delta_z where its disc, grown by the link radius and the margin, touches the arm's links
+// projected on the floor (the arm is over it); z_min elsewhere.
 double tightened_floor(const sim::RunResult& r, std::size_t k, const sim::Scenario& sc,
-                       const model::ArmPoints<double>& p, const model::TightenedSet& xr) {
+                       const model::ArmPoints<double>& p, const model::TightenedSet& xr,
+                       double margin) {
   double floor = xr.floor;
   for (std::size_t i = 0; i < r.object_count; ++i) {
     const sim::ObjectState& o = r.object(k, i);
     if (!o.present) continue;
-    const double reach = sc.objects[i].radius + r.link_radius;
+    const double reach = sc.objects[i].radius + r.link_radius + margin;
     const double d =
         std::min({floor_distance(o.position, Vector3d::Zero(), p.p2),
                   floor_distance(o.position, p.p2, p.p3), floor_distance(o.position, p.p3, p.p4)});
@@ -126,7 +127,8 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
   w.array_of(r.samples, [](const sim::Sample& s) { return s.clearance; });
   w.key("floor");
   w.begin_array();
-  for (std::size_t k = 0; k < n; ++k) w.number(tightened_floor(r, k, sc, points[k], xr));
+  for (std::size_t k = 0; k < n; ++k)
+    w.number(tightened_floor(r, k, sc, points[k], xr, options.footprint_margin));
   w.end_array();
 
   // Each object's closest approach: its clearance to the whole arm at every sample it is present.
@@ -218,6 +220,7 @@ std::string report_json(const sim::Scenario& sc, std::span<const ReportRun> runs
   w.field("detection_radius", sc.detection_radius);
   w.field("link_radius", sc.link_radius);
   w.field("solve_budget_ms", options.solve_budget_ms);
+  w.field("footprint_margin", options.footprint_margin);
   w.key("arm");
   w.begin_object();
   w.field("name", a.name);

@@ -18,6 +18,10 @@ struct ReportOptions {
   // Instants (s) of the side and top views; empty: each object's closest approach to the arm.
   std::vector<double> instants;
   double solve_budget_ms = 0.0;  // drawn on the solve times
+  // An object counts as under the arm, for the tightened floor of Fig. 4, where its disc grown
+  // by the link radius and this margin (the RMPC's footprint margin) touches the arm's links
+  // projected on the floor.
+  double footprint_margin = 0.0;
 };
 
 std::string report_json(const sim::Scenario& scenario, std::span<const ReportRun> runs,
