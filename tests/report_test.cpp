@@ -169,6 +169,13 @@ TEST_CASE("bad runs are refused with the file named") {
     CHECK_THAT(e, Contains(f.csv.string()) && Contains("arm 'big-arm'") &&
                       Contains("the scenario's arm is 'default-arm'"));
   }
+  SECTION("made for another scenario") {
+    Fixture f("other_scenario");
+    const std::string e = f.error_with_line(
+        1, "# rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=" +
+               rmpc::config::arm_fingerprint(f.sc.arm) + "; dt=0.1; link_radius=0.1");
+    CHECK_THAT(e, Contains(f.csv.string() + ": a run of scenario 'paper', not of 'short'"));
+  }
   SECTION("a column missing") {
     Fixture f("no_column");
     const std::string header = rmpc::sim::run_csv_header(2);

@@ -109,7 +109,7 @@ function fig4(parent, run, ri) {
     series.push(line(`object ${o.id} height (present)`, objectColors[i % objectColors.length], { width: 1, dash: [3, 2] }));
     table.push(o.h.map((h, k) => (o.present[k] ? h : null)));
   });
-  chart(parent, `Fig. 4 — ${run.controller}: end-effector height; shaded: RMPC (blue), rejoin (light blue), stopped (red), slowed (orange)`,
+  chart(parent, `${run.controller}: height of P4`,
     'z (m)', [table], series, { height: 260, hooks: { drawAxes: [shadeModes(run, modeShades)], draw: [replayCursor] } });
 }
 
@@ -485,7 +485,7 @@ function page() {
   sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
 
   const f4 = section('Fig. 4: end-effector height over time',
-    `The height z4 of P4; dashed: each object\'s height while present, and the tightened floor z_min + w_z: the object\'s height plus delta_z where it is under the arm (its disc, grown by the link radius and the RMPC\'s ${data.footprint_margin} m margin, touches the links projected on the floor; from the true positions, not the controller\'s predictions), else z_min.`, 'fig4');
+    `The height z4 of P4; shaded: RMPC (blue), rejoin (light blue), stopped (red), slowed (orange); dashed: each object\'s height while present, and the tightened floor z_min + w_z: the object\'s height plus delta_z where it is under the arm (its disc, grown by the link radius and the RMPC\'s ${data.footprint_margin} m margin, touches the links projected on the floor; from the true positions, not the controller\'s predictions), else z_min.`, 'fig4');
   data.runs.forEach((r, i) => fig4(f4, r, i));
 
   const f3 = section('Fig. 3: side and top views at the closest approaches',

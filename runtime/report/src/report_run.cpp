@@ -118,6 +118,9 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
         "{}: a run of arm '{}' (arm_fingerprint {}), but the scenario's arm is '{}' ({}): "
         "simulate it again with this scenario",
         csv.string(), r.arm, r.arm_fingerprint, sc.arm.name, expected));
+  if (r.scenario != sc.name)
+    throw std::runtime_error(
+        fmt::format("{}: a run of scenario '{}', not of '{}'", csv.string(), r.scenario, sc.name));
   if (r.object_count != sc.objects.size())
     throw std::runtime_error(fmt::format("{}: {} objects, the scenario '{}' has {}", csv.string(),
                                          r.object_count, sc.name, sc.objects.size()));

@@ -23,8 +23,8 @@ struct ReportRun {
 
 // Throws std::runtime_error naming the file (and line, for a bad row) when a file is missing,
 // truncated or malformed, when the run was made for another arm (its arm_fingerprint differs
-// from config::arm_fingerprint(scenario.arm)), or when its sample time, link radius or number
-// of objects differ from the scenario's.
+// from config::arm_fingerprint(scenario.arm)) or another scenario (by name), or when its sample
+// time, link radius or number of objects differ from the scenario's.
 ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& scenario);
 
 }  // namespace rmpc::report
