@@ -118,6 +118,7 @@ TEST_CASE("a run reads back with its plans and the summary its samples give") {
   CHECK(run.run.plans[0].p4.size() == 2);
   CHECK(run.run.summary.task_done);  // ended long before max_time
   CHECK(run.run.summary.completion_time == Approx(3.0));
+  CHECK(run.run.summary.cycles_done == f.sc.task.cycles);
   CHECK(run.run.summary.min_clearance == Approx(0.71));
   CHECK(run.run.summary.solves == 5);
   CHECK(run.run.summary.solve_ms_max == Approx(19.0));

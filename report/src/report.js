@@ -130,6 +130,7 @@ function summaryTable(parent) {
   const rows = [
     ['task done', (s) => (s.task_done ? 'yes' : 'no (max_time reached)')],
     ['completion time', (s) => (s.task_done ? fmt(s.completion_time, 2, 's') : '—')],
+    ['cycles done', (s) => (s.cycles_done === null ? 'not all' : String(s.cycles_done))],
     ['simulated time', (s) => fmt(s.simulated_time, 2, 's')],
     ['samples', (s) => String(s.samples)],
     ['min whole-arm clearance', (s) => (s.min_clearance === null ? 'no object' : fmt(s.min_clearance, 3, 'm'))],
@@ -137,12 +138,10 @@ function summaryTable(parent) {
     ['time stopped', (s) => fmt(s.time_stopped, 2, 's')],
     ['time in RMPC mode', (s) => fmt(s.time_rmpc, 2, 's')],
     ['solves', (s) => String(s.solves)],
-    ['solve time median', (s) => fmt(s.solve_ms_median, 2, 'ms')],
-    ['solve time p99', (s) => fmt(s.solve_ms_p99, 2, 'ms')],
-    ['solve time max', (s) => fmt(s.solve_ms_max, 2, 'ms')],
+    ['solve time median', (s) => (s.solves ? fmt(s.solve_ms_median, 2, 'ms') : '—')],
+    ['solve time p99', (s) => (s.solves ? fmt(s.solve_ms_p99, 2, 'ms') : '—')],
+    ['solve time max', (s) => (s.solves ? fmt(s.solve_ms_max, 2, 'ms') : '—')],
     ['fallbacks', (s) => String(s.fallbacks)],
-    ['joint-bound violations', (s) => String(s.joint_bound_violations)],
-    ['rate-bound violations', (s) => String(s.rate_bound_violations)],
     ['RMS jerk of P4', (s) => fmt(s.rms_jerk, 3, 'm/s³')],
     ['P4 vertical reversals', (s) => String(s.vertical_reversals)],
   ];
@@ -480,7 +479,7 @@ function page() {
       `Runs: ${data.runs.map((r) => `${r.controller} (${r.file})`).join(', ')}. Click a chart or a view to move the replay there.` }));
   document.body.prepend(header);
 
-  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples; cycles done and wall time are not in the CSV.');
+  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples; cycles done is all of the task\'s when it is done; wall time is not in the CSV.');
   summaryTable(sum);
   sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
 

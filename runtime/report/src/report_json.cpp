@@ -64,6 +64,7 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.begin_object();
   w.field("task_done", s.task_done);
   w.field("completion_time", s.completion_time);
+  w.field("cycles_done", s.cycles_done >= 0 ? s.cycles_done : std::nan(""));
   w.field("simulated_time", s.simulated_time);
   w.field("samples", s.samples);
   w.field("min_clearance", s.min_clearance);
@@ -75,8 +76,6 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.field("solve_ms_p99", s.solve_ms_p99);
   w.field("solve_ms_max", s.solve_ms_max);
   w.field("fallbacks", s.fallbacks);
-  w.field("joint_bound_violations", s.joint_bound_violations);
-  w.field("rate_bound_violations", s.rate_bound_violations);
   w.field("rms_jerk", s.rms_jerk);
   w.field("vertical_reversals", s.vertical_reversals);
   w.end_object();

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -231,6 +233,43 @@ RunResult read_run_csv(const std::filesystem::path& path) {
   r.t_final = r.samples.back().t + r.dt;
   r.x_final = r.samples.back().x + r.dt * r.samples.back().u;
   return r;
+}
+
+void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
+  LineReader in(path);
+  if (!in.next()) in.fail_file("empty file, not the plans of rmpc simulate");
+  const std::vector<std::string> header = [&] {
+    std::vector<std::string> h;
+    for (std::string_view c : split(in.line(), ',')) h.emplace_back(c);
+    return h;
+  }();
+  const auto column = [&](std::string_view name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) in.fail(fmt::format("no column '{}'", name));
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t ct = column("t"), cx = column("p4x"), cy = column("p4y"), cz = column("p4z");
+  r.plans.clear();
+  while (in.next()) {
+    if (in.line().empty()) continue;
+    const std::vector<std::string_view> f = split(in.line(), ',');
+    if (f.size() != header.size())
+      in.fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(),
+                          header.size()));
+    const double t = in.number(f[ct], "t");
+    const double k = std::round(t / r.dt);
+    if (!(k >= 0.0 && k < static_cast<double>(r.samples.size())) ||
+        std::abs(r.samples[static_cast<std::size_t>(k)].t - t) > 1e-6 * r.dt)
+      in.fail(fmt::format("t = {} is not a sample of the run", f[ct]));
+    const auto sample = static_cast<std::size_t>(k);
+    if (r.plans.empty() || r.plans.back().sample != sample) {
+      if (!r.plans.empty() && r.plans.back().sample > sample)
+        in.fail(fmt::format("t = {} goes back in time", f[ct]));
+      r.plans.push_back(PlanRecord{sample, {}});
+    }
+    r.plans.back().p4.emplace_back(in.number(f[cx], "p4x"), in.number(f[cy], "p4y"),
+                                   in.number(f[cz], "p4z"));
+  }
 }
 
 }  // namespace rmpc::sim

@@ -15,9 +15,10 @@ struct ReportRun {
   std::filesystem::path file;
   std::filesystem::path plan_file;  // empty when the run has no plan file
   // With run.plans from the plan file, and run.summary filled with what the samples give:
-  // everything but cycles_done, wall_time and real_time_factor (not in the CSV); task_done is
-  // inferred from the run ending before the scenario's max_time, and collisions are episodes
-  // of whole-arm contact over the samples (the CSV's clearance is over all objects).
+  // task_done is inferred from the run ending before the scenario's max_time, cycles_done is
+  // the task's cycles when it is done and -1 (unknown) otherwise, collisions are episodes of
+  // whole-arm contact over the samples (the CSV's clearance is over all objects); the bound
+  // violations, wall_time and real_time_factor stay 0 (not in the CSV).
   sim::RunResult run;
 };
 

@@ -38,4 +38,10 @@ std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 // number, an unknown mode.
 RunResult read_run_csv(const std::filesystem::path& path);
 
+// Reads the plans of a run read back by read_run_csv into r.plans; columns are found by name
+// (t, p4x, p4y, p4z; others are ignored). Throws std::runtime_error naming the file and line on
+// a missing file or column, a value that is not a number, or a t that is not one of r's samples
+// or goes back in time.
+void read_plan_csv(const std::filesystem::path& path, RunResult& r);
+
 }  // namespace rmpc::sim
