@@ -89,6 +89,13 @@ class LineReader {
       fail(fmt::format("column {}: '{}' is not a number", column, text));
     return v;
   }
+  // The line's comma-separated values, which must be as many as the header's columns.
+  std::vector<std::string_view> values(std::size_t columns) const {
+    std::vector<std::string_view> f = split(line_, ',');
+    if (f.size() != columns)
+      fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(), columns));
+    return f;
+  }
   bool flag(std::string_view text, std::string_view column) const {
     if (text != "0" && text != "1")
       fail(fmt::format("column {}: '{}' is not 0 or 1", column, text));
@@ -203,10 +210,7 @@ RunResult read_run_csv(const std::filesystem::path& path) {
 
   while (in.next()) {
     if (in.line().empty()) continue;
-    const std::vector<std::string_view> f = split(in.line(), ',');
-    if (f.size() != header.size())
-      in.fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(),
-                          header.size()));
+    const std::vector<std::string_view> f = in.values(header.size());
     const auto num = [&](std::size_t c) { return in.number(f[c], header[c]); };
     Sample& s = r.samples.emplace_back();
     s.t = num(0);
@@ -252,10 +256,7 @@ void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
   r.plans.clear();
   while (in.next()) {
     if (in.line().empty()) continue;
-    const std::vector<std::string_view> f = split(in.line(), ',');
-    if (f.size() != header.size())
-      in.fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(),
-                          header.size()));
+    const std::vector<std::string_view> f = in.values(header.size());
     const double t = in.number(f[ct], "t");
     const double k = std::round(t / r.dt);
     if (!(k >= 0.0 && k < static_cast<double>(r.samples.size())) ||
