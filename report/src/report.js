@@ -311,7 +311,7 @@ function predictObjects(run, k) {
 
 // ---- Fig. 3: side and top views -----------------------------------------------------------
 
-const viewSize = { w: 420, h: 300 };
+const viewSizes = { side: { w: 292, h: 240 }, top: { w: 292, h: 292 } };
 let viewRenderer = null;
 let viewScene = null;
 
@@ -319,15 +319,16 @@ let viewScene = null;
 function renderView(run, k, kind) {
   if (!viewRenderer) {
     viewRenderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    viewRenderer.setSize(viewSize.w, viewSize.h);
     viewScene = buildScene();
   }
+  const size = viewSizes[kind];
+  viewRenderer.setSize(size.w, size.h);
   viewScene.show(run, k, false);
   viewScene.setWall(kind === 'top' ? null : run.x[3][k]);
-  const aspect = viewSize.w / viewSize.h;
+  const aspect = size.w / size.h;
   let camera;
   if (kind === 'top') {
-    const half = data.detection_radius + 0.6;
+    const half = data.detection_radius + 0.3;
     camera = new THREE.OrthographicCamera(-half * aspect, half * aspect, half, -half, 0.1, 100);
     camera.position.set(0, 0, 50);
     camera.up.set(0, 1, 0);
@@ -335,32 +336,39 @@ function renderView(run, k, kind) {
   } else {
     // Across the arm's vertical plane (base rotation theta), so the links show at true length.
     const theta = run.x[3][k];
-    const halfH = (arm.z_max + 0.6) / 2;
+    const halfH = (arm.z_max + 0.4) / 2;
     const halfW = halfH * aspect;
     const dir = new THREE.Vector3(Math.cos(theta), Math.sin(theta), 0);
-    const centre = dir.clone().multiplyScalar(Math.max(halfW - 1.5, arm.r_arm / 2)).setZ(halfH - 0.3);
+    const centre = dir.clone().multiplyScalar(Math.max(halfW - 1.2, arm.r_arm / 2)).setZ(halfH - 0.2);
     camera = new THREE.OrthographicCamera(-halfW, halfW, halfH, -halfH, 0.1, 200);
     camera.position.copy(centre).add(new THREE.Vector3(Math.sin(theta), -Math.cos(theta), 0).multiplyScalar(60));
     camera.up.set(0, 0, 1);
     camera.lookAt(centre);
   }
   viewRenderer.render(viewScene.scene, camera);
-  const c = el('canvas', { width: viewSize.w, height: viewSize.h, class: `fig3-${kind}` });
+  const c = el('canvas', { width: size.w, height: size.h, class: `fig3-${kind}` });
   c.getContext('2d').drawImage(viewRenderer.domElement, 0, 0);
   return c;
 }
 
+function objectLegend() {
+  const p = el('p', { class: 'note' });
+  data.runs[0].objects.forEach((o, i) => {
+    const h = o.h.find((v, k) => o.present[k]) ?? o.h[0];
+    p.append(el('span', { class: 'legend-swatch', style: `background:${objectColors[i % objectColors.length]}` }), `object ${o.id} (${h.toFixed(1)} m)`);
+  });
+  return p;
+}
+
 function fig3(parent, run, ri) {
   const row = el('div', { class: 'views' });
-  parent.append(el('div', { id: `fig3-${run.controller}` }, el('h3', { text: `${run.controller}` }), row));
+  parent.append(el('div', { id: `fig3-${run.controller}` }, el('h3', { text: `${run.controller}` }), objectLegend(), row));
   if (run.instants.length === 0) row.append(el('p', { class: 'note', text: 'No object was present during this run.' }));
   for (const k of run.instants) {
     const near = run.closest.find((c) => c.sample === k);
-    const what = near ? `closest approach of object ${run.objects[near.object].id}: clearance ${fmt(near.clearance, 3, 'm')}` : 'chosen instant';
-    const objs = run.objects.filter((o) => o.present[k]).map((o) => `${o.id}: h ${o.h[k].toFixed(2)} m`).join(', ');
+    const what = near ? `object ${run.objects[near.object].id} closest, clearance ${fmt(near.clearance, 3, 'm')}` : 'chosen instant';
     const view = el('div', { class: 'view' }, renderView(run, k, 'side'), renderView(run, k, 'top'),
-      el('div', { class: 'caption', text: `t = ${run.t[k].toFixed(1)} s, ${run.mode[k]} — ${what}. Objects ${objs || 'none'}. ` +
-        `Side: across the arm's plane (theta = ${run.x[3][k].toFixed(2)} rad), top: the detection circle (dashed, ${data.detection_radius} m) and the reach R_arm (blue); grid 1 m.` }));
+      el('div', { class: 'caption', text: `t = ${run.t[k].toFixed(1)} s, ${run.mode[k]}: ${what}; theta ${run.x[3][k].toFixed(2)} rad` }));
     view.addEventListener('click', () => replay.show(ri, k));
     row.append(view);
   }
@@ -488,7 +496,7 @@ function page() {
   data.runs.forEach((r, i) => fig4(f4, r, i));
 
   const f3 = section('Fig. 3: side and top views at the closest approaches',
-    'The arm\'s links (capsules of the link radius) and the cylinders to scale, at each object\'s closest approach to the whole arm (or at --at instants); orange: P4.', 'fig3');
+    `The arm\'s links (capsules of the link radius) and the cylinders to scale, at each object\'s closest approach to the whole arm (or at --at instants); orange: P4. Above: the side view, across the arm\'s vertical plane at its base rotation theta (so the links show at their true length; objects in front and behind are projected onto it). Below: the top view, with the detection circle (dashed, ${data.detection_radius} m) and the reach R_arm (blue). Grids: 1 m. A click on a view moves the replay there.`, 'fig3');
   data.runs.forEach((r, i) => fig3(f3, r, i));
 
   const hooks = { draw: [replayCursor] };
