@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "json_writer.h"
+#include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/command.h"
 #include "rmpc/model/tightened_set.h"
 #include "rmpc/sim/arm_clearance.h"
@@ -12,16 +13,7 @@
 namespace rmpc::report {
 namespace {
 
-using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-// Horizontal distance from a point to the segment a-b projected on the floor.
-double floor_distance(const Vector2d& p, const Vector3d& a3, const Vector3d& b3) {
-  const Vector2d a = a3.head<2>(), ab = b3.head<2>() - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
 
 // The paper's tightened floor z_min + w_z at a sample, from the truth: an object's height plus
 // delta_z where its disc, grown by the link radius and the margin, touches the arm's links
@@ -34,10 +26,8 @@ double tightened_floor(const sim::RunResult& r, std::size_t k, const sim::Scenar
     const sim::ObjectState& o = r.object(k, i);
     if (!o.present) continue;
     const double reach = sc.objects[i].radius + r.link_radius + margin;
-    const double d =
-        std::min({floor_distance(o.position, Vector3d::Zero(), p.p2),
-                  floor_distance(o.position, p.p2, p.p3), floor_distance(o.position, p.p3, p.p4)});
-    if (d <= reach) floor = std::max(floor, xr.floor_over(o.height));
+    if (control::footprint_distance(p, o.position).distance <= reach)
+      floor = std::max(floor, xr.floor_over(o.height));
   }
   return floor;
 }
