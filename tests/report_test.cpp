@@ -46,8 +46,8 @@ void write(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
 
-// A run of the short scenario's arm: 30 samples with object 0 present and an RMPC plan at
-// sample 10.
+// A run of the short scenario's arm: 30 samples with object 0 present, an RMPC plan at sample
+// 10, and two contacts: one while moving (samples 20, 21), one standing still (25, 26).
 RunResult synthetic_run(const rmpc::sim::Scenario& sc) {
   RunResult r;
   r.controller = "rmpc";
@@ -69,6 +69,11 @@ RunResult synthetic_run(const rmpc::sim::Scenario& sc) {
     s.iterations = s.solved ? 3 : 0;
     s.p4 = rmpc::model::end_effector(sc.arm.links, s.x);
     s.clearance = 1.0 - 0.01 * k;
+    if (k == 20 || k == 21) s.clearance = -0.05;  // a contact while moving
+    if (k == 25 || k == 26) {                     // an object walks into the standing arm
+      s.u.setZero();
+      s.clearance = -0.02;
+    }
     for (std::size_t i = 0; i < r.object_count; ++i)
       r.objects.push_back({sc.objects[i].position(s.t), sc.objects[i].height, i == 0});
   }
@@ -119,7 +124,9 @@ TEST_CASE("a run reads back with its plans and the summary its samples give") {
   CHECK(run.run.summary.task_done);  // ended long before max_time
   CHECK(run.run.summary.completion_time == Approx(3.0));
   CHECK(run.run.summary.cycles_done == f.sc.task.cycles);
-  CHECK(run.run.summary.min_clearance == Approx(0.71));
+  CHECK(run.run.summary.min_clearance == Approx(-0.05));
+  CHECK(run.run.summary.collisions == 1);
+  CHECK(run.run.summary.struck_while_stopped == 1);
   CHECK(run.run.summary.solves == 5);
   CHECK(run.run.summary.solve_ms_max == Approx(19.0));
   CHECK(run.run.summary.time_rmpc == Approx(0.5));

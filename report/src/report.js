@@ -134,7 +134,8 @@ function summaryTable(parent) {
     ['simulated time', (s) => fmt(s.simulated_time, 2, 's')],
     ['samples', (s) => String(s.samples)],
     ['min whole-arm clearance', (s) => (s.min_clearance === null ? 'no object' : fmt(s.min_clearance, 3, 'm'))],
-    ['collisions (contact episodes)', (s) => String(s.collisions)],
+    ['collisions (arm moving)', (s) => String(s.collisions)],
+    ['struck while stopped', (s) => String(s.struck_while_stopped)],
     ['time stopped', (s) => fmt(s.time_stopped, 2, 's')],
     ['time in RMPC mode', (s) => fmt(s.time_rmpc, 2, 's')],
     ['solves', (s) => String(s.solves)],
@@ -487,7 +488,7 @@ function page() {
       `Runs: ${data.runs.map((r) => `${r.controller} (${r.file})`).join(', ')}. Click a chart or a view to move the replay there.` }));
   document.body.prepend(header);
 
-  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples; cycles done is all of the task\'s when it is done; wall time is not in the CSV.');
+  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples, struck while stopped where the arm\'s command was zero as one began; cycles done is all of the task\'s when it is done; wall time is not in the CSV.');
   summaryTable(sum);
   sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
 

@@ -59,6 +59,7 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.field("samples", s.samples);
   w.field("min_clearance", s.min_clearance);
   w.field("collisions", s.collisions);
+  w.field("struck_while_stopped", s.struck_while_stopped);
   w.field("time_stopped", s.time_stopped);
   w.field("time_rmpc", s.time_rmpc);
   w.field("solves", s.solves);

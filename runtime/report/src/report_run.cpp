@@ -23,11 +23,12 @@ void fill_summary(sim::RunResult& r, const sim::Scenario& sc) {
   s.cycles_done = s.task_done ? sc.task.cycles : -1;  // -1: not in the CSV
   s.simulated_time = r.t_final;
   s.min_clearance = std::numeric_limits<double>::infinity();
-  s.collisions = 0;
+  s.collisions = s.struck_while_stopped = 0;
   bool in_contact = false;
   for (const sim::Sample& k : r.samples) {
     s.min_clearance = std::min(s.min_clearance, k.clearance);
-    if (k.clearance <= 0.0 && !in_contact) ++s.collisions;
+    // As the simulator tells them apart: did the arm stand still when the contact began?
+    if (k.clearance <= 0.0 && !in_contact) ++(k.u.isZero() ? s.struck_while_stopped : s.collisions);
     in_contact = k.clearance <= 0.0;
   }
   sim::fill_sample_statistics(r, model::end_effector(sc.arm.links, r.x_final), r.dt);
