@@ -1,14 +1,15 @@
 // JsonWriter: appends a JSON document to a string, adding the commas. Numbers are written in the
 // shortest form that reads back exactly; NaN and infinities as null.
-//   JsonWriter w;  w.begin_object();  w.key("t");  w.numbers(t);  w.end_object();
+//   JsonWriter w;  w.begin_object();  w.field("dt", 0.1);  w.key("t");
+//   w.array_of(samples, [](const Sample& s) { return s.t; });  w.end_object();
 #pragma once
 
 #include <fmt/format.h>
 
 #include <cmath>
-#include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace rmpc::report {
 
@@ -34,10 +35,6 @@ class JsonWriter {
     comma();
     out_ += b ? "true" : "false";
   }
-  void null() {
-    comma();
-    out_ += "null";
-  }
   void string(std::string_view s) {
     comma();
     out_.push_back('"');
@@ -56,9 +53,6 @@ class JsonWriter {
     begin_array();
     for (const auto& e : r) number(get(e));
     end_array();
-  }
-  void numbers(std::span<const double> v) {
-    array_of(v, [](double x) { return x; });
   }
   // key: value in one call
   template <class T>
