@@ -1,0 +1,69 @@
+#include "rmpc/report/report_run.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/summary_statistics.h"
+
+namespace rmpc::report {
+namespace {
+
+void fill_summary(sim::RunResult& r, const sim::Scenario& sc) {
+  sim::RunSummary& s = r.summary;
+  const auto max_samples = static_cast<std::size_t>(std::ceil(sc.max_time / r.dt - 1e-9));
+  s.task_done = r.samples.size() < max_samples;
+  s.completion_time = s.task_done ? r.t_final : std::numeric_limits<double>::quiet_NaN();
+  s.cycles_done = s.task_done ? sc.task.cycles : -1;  // -1: not in the CSV
+  s.simulated_time = r.t_final;
+  s.min_clearance = std::numeric_limits<double>::infinity();
+  s.collisions = s.struck_while_stopped = 0;
+  bool in_contact = false;
+  for (const sim::Sample& k : r.samples) {
+    s.min_clearance = std::min(s.min_clearance, k.clearance);
+    // As the simulator tells them apart: did the arm stand still when the contact began?
+    if (k.clearance <= 0.0 && !in_contact) ++(k.u.isZero() ? s.struck_while_stopped : s.collisions);
+    in_contact = k.clearance <= 0.0;
+  }
+  sim::fill_sample_statistics(r, model::end_effector(sc.arm.links, r.x_final), r.dt);
+}
+
+}  // namespace
+
+ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& sc) {
+  ReportRun out;
+  out.file = csv;
+  out.run = sim::read_run_csv(csv);
+  sim::RunResult& r = out.run;
+  const std::string expected = config::arm_fingerprint(sc.arm);
+  if (r.arm_fingerprint != expected)
+    throw std::runtime_error(fmt::format(
+        "{}: a run of arm '{}' (arm_fingerprint {}), but the scenario's arm is '{}' ({}): "
+        "simulate it again with this scenario",
+        csv.string(), r.arm, r.arm_fingerprint, sc.arm.name, expected));
+  if (r.scenario != sc.name)
+    throw std::runtime_error(
+        fmt::format("{}: a run of scenario '{}', not of '{}'", csv.string(), r.scenario, sc.name));
+  if (r.object_count != sc.objects.size())
+    throw std::runtime_error(fmt::format("{}: {} objects, the scenario '{}' has {}", csv.string(),
+                                         r.object_count, sc.name, sc.objects.size()));
+  if (std::abs(r.dt - sc.arm.dt) > 1e-12 || std::abs(r.link_radius - sc.link_radius) > 1e-12)
+    throw std::runtime_error(
+        fmt::format("{}: dt = {} and link_radius = {}, the scenario '{}' has {} and {}",
+                    csv.string(), r.dt, r.link_radius, sc.name, sc.arm.dt, sc.link_radius));
+  const std::filesystem::path plans = sim::plan_csv_path(csv);
+  if (std::filesystem::exists(plans)) {
+    out.plan_file = plans;
+    sim::read_plan_csv(plans, r);
+  }
+  fill_summary(r, sc);
+  return out;
+}
+
+}  // namespace rmpc::report
