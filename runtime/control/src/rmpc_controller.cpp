@@ -26,15 +26,7 @@ solver::IpoptOptions closed_loop_options() {
 // bounds a little and at a barrier parameter small enough to keep most of it, but not so small
 // that a changed constraint set (an object coming or going) stalls the interior point method.
 solver::IpoptOptions closed_loop_warm_start() {
-  solver::IpoptOptions o;
-  o.set("warm_start_init_point", "yes")
-      .set("warm_start_bound_push", 1e-4)
-      .set("warm_start_bound_frac", 1e-4)
-      .set("warm_start_slack_bound_push", 1e-4)
-      .set("warm_start_slack_bound_frac", 1e-4)
-      .set("warm_start_mult_bound_push", 1e-4)
-      .set("mu_init", 1e-3);
-  return o;
+  return solver::IpoptOptions::warm_start(1e-4, 1e-3);
 }
 
 // Phases in which the task only moves the arm from one place to another: the RMPC may carry

@@ -91,15 +91,15 @@ IpoptOptions IpoptOptions::tuned() {
 // Chosen on 200 receding-horizon sequences of 29 steps (5,800 warm solves): 1.16 iterations on
 // average, and one step needed more than a cold solve (27 against 15). Larger pushes or mu_init
 // (1e-6 .. 1e-4) doubled the average; smaller ones met steps of 100 and more iterations.
-IpoptOptions IpoptOptions::warm_start() {
+IpoptOptions IpoptOptions::warm_start(double push, double mu_init) {
   IpoptOptions o;
   o.set("warm_start_init_point", "yes")
-      .set("warm_start_bound_push", 1e-9)
-      .set("warm_start_bound_frac", 1e-9)
-      .set("warm_start_slack_bound_push", 1e-9)
-      .set("warm_start_slack_bound_frac", 1e-9)
-      .set("warm_start_mult_bound_push", 1e-9)
-      .set("mu_init", 1e-7);
+      .set("warm_start_bound_push", push)
+      .set("warm_start_bound_frac", push)
+      .set("warm_start_slack_bound_push", push)
+      .set("warm_start_slack_bound_frac", push)
+      .set("warm_start_mult_bound_push", push)
+      .set("mu_init", mu_init);
   return o;
 }
 

@@ -32,8 +32,10 @@ class IpoptOptions {
   // shows to be faster without changing the solutions (see the README).
   static IpoptOptions tuned();
   // What a warm start adds on top, for the receding horizon: start from the given primal-dual
-  // point, pushed only slightly off the bounds, with a small barrier parameter.
-  static IpoptOptions warm_start();
+  // point, pushed only `push` off the bounds, at the barrier parameter mu_init. The defaults
+  // suit a problem that barely changes between steps (the benchmark's); a closed loop whose
+  // constraints come and go wants larger ones (RmpcController: 1e-4 and 1e-3).
+  static IpoptOptions warm_start(double push = 1e-9, double mu_init = 1e-7);
 
  private:
   IpoptOptions& put(std::string name, Value v) {
