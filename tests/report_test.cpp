@@ -2,11 +2,14 @@
 // and the page they make, and bad input refused with the file named and no report left.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -216,6 +219,38 @@ TEST_CASE("bad runs are refused with the file named") {
     CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
                       Contains(plan.string() + ":1: no column 'p4z'"));
   }
+}
+
+TEST_CASE("the validator's dense trajectory joins its run, by column name, and lands in the JSON") {
+  Fixture f("dense");
+  ReportRun run = load_report_run(f.csv, f.sc);
+  const auto dense = f.dir / "dense.csv";
+  write(dense, "t,q0,p4z,p4x,clearance\n0,0,2.5,1,0.9\n0.05,0,2.6,1,inf\n2.9,0,2.7,1,0.3\n");
+  rmpc::report::load_dense_trajectory(dense, run);
+  CHECK(run.dense_file == dense);
+  CHECK(run.dense_t == std::vector<double>{0.0, 0.05, 2.9});
+  CHECK(run.dense_p4z == std::vector<double>{2.5, 2.6, 2.7});
+  CHECK(run.dense_clearance[0] == 0.9);
+  CHECK(std::isinf(run.dense_clearance[1]));
+  rmpc::report::ReportOptions options;
+  const std::string json = rmpc::report::report_json(f.sc, std::span(&run, 1), options);
+  CHECK_THAT(json, Contains("\"dense\":{\"file\":"));
+
+  write(dense, "t,p4z\n0,1\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
+                    Contains("dense.csv:1: no column 'clearance'"));
+  write(dense, "t,p4z,clearance\n0,1,x\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
+                    Contains("dense.csv:2: column clearance: 'x' is not a number"));
+  write(dense, "t,p4z,clearance\n0,1\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run), Contains("truncated?"));
+  write(dense, "t,p4z,clearance\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run), Contains("no points"));
+  write(dense, "t,p4z,clearance\n0,1,1\n40,1,1\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
+                    Contains("the dense file of another run?"));
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(f.dir / "none.csv", run),
+                    Contains("none.csv: cannot open"));
 }
 
 TEST_CASE("a report that cannot be written leaves nothing behind") {

@@ -505,6 +505,21 @@ function page() {
   perRun(cl, 'whole-arm clearance', 'clearance (m)', (r) => r.clearance, [line('contact', '#d62728', { dash: [4, 4] })], [0], {
     hooks, yScale: { range: (u, min, max) => [Math.min(min, -0.05), Math.min(Math.max(max, 0.5), 4)] } });
 
+  const withDense = data.runs.filter((r) => r.dense);
+  if (withDense.length) {
+    const dn = section('Continuous trajectory (rmpc validate)',
+      'The validator\'s replay of the run\'s inputs through CVODE (its dense output, given with --dense) beside the samples: the whole-arm clearance and the height of P4 between the samples.');
+    for (const r of withDense) {
+      const i = data.runs.indexOf(r);
+      const sampled = line(`${r.controller} at the samples`, runColors[i], { spanGaps: true });
+      const continuous = line('continuous (CVODE)', '#555', { spanGaps: true, width: 1 });
+      chart(dn, `${r.controller}: whole-arm clearance`, 'clearance (m)',
+        [[r.t, r.clearance], [r.dense.t, r.dense.clearance]], [sampled, continuous], { hooks });
+      chart(dn, `${r.controller}: height of P4`, 'z (m)',
+        [[r.t, r.p4[2]], [r.dense.t, r.dense.p4z]], [{ ...sampled }, { ...continuous }], { hooks });
+    }
+  }
+
   const mt = section('Mode timeline', 'nominal, slowed (baseline), rmpc, rejoin, stopped.');
   perRun(mt, 'mode', 'mode', (r) => r.mode.map((m) => modeCodes[m] + 0.06 * data.runs.indexOf(r)), [], [], {
     hooks, height: 180, yScale: { range: [-0.3, 4.5] },

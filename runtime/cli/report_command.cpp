@@ -21,14 +21,19 @@ namespace {
 int report(const Arguments& args) {
   std::filesystem::path scenario, out;
   std::vector<std::filesystem::path> runs;
+  std::vector<std::filesystem::path> dense;  // per run, empty where none
   report::ReportOptions options;
   FlagReader r("report", args);
   while (r.next()) {
     if (r.flag() == "--scenario")
       scenario = r.value();
-    else if (r.flag() == "--run")
+    else if (r.flag() == "--run") {
       runs.emplace_back(r.value());
-    else if (r.flag() == "--at")
+      dense.emplace_back();
+    } else if (r.flag() == "--dense") {
+      if (runs.empty()) throw UsageError("--dense follows the --run it belongs to");
+      dense.back() = r.value();
+    } else if (r.flag() == "--at")
       options.instants.push_back(r.number());
     else if (r.flag() == "--out")
       out = r.value();
@@ -44,7 +49,10 @@ int report(const Arguments& args) {
       report::ReportAssets::load(report::ReportAssets::default_dir());
   const sim::Scenario sc = sim::load_scenario(scenario);
   std::vector<report::ReportRun> loaded;
-  for (const std::filesystem::path& run : runs) loaded.push_back(report::load_report_run(run, sc));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    loaded.push_back(report::load_report_run(runs[i], sc));
+    if (!dense[i].empty()) report::load_dense_trajectory(dense[i], loaded.back());
+  }
   options.title = fmt::format("rmpc report: {}", sc.name);
   const control::RmpcSettings rmpc_settings;  // the settings rmpc simulate runs with
   options.solve_budget_ms = rmpc_settings.solve_budget_ms;
@@ -59,10 +67,12 @@ int report(const Arguments& args) {
 
 extern const CliCommand kReportCommand{
     "report",
-    "  rmpc report --scenario FILE --run RUN.csv [--run RUN.csv ...] [--at T ...] --out FILE\n"
+    "  rmpc report --scenario FILE --run RUN.csv [--dense DENSE.csv] [--run ...] [--at T ...]\n"
+    "              --out FILE\n"
     "      writes a self-contained HTML report of the runs (made with this scenario): Figs. 3\n"
     "      and 4 of the paper, clearance, modes, joints, solve times, summary, a 3D replay;\n"
-    "      --at sets the instants (s) of the side and top views (default: closest approaches)\n",
+    "      --at sets the instants (s) of the side and top views (default: closest approaches);\n"
+    "      --dense adds the run before it's continuous trajectory (rmpc validate --dense-csv)\n",
     report};
 
 }  // namespace rmpc::cli

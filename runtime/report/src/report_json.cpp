@@ -115,6 +115,18 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
   }
   w.key("clearance");  // null where no object is present
   w.array_of(r.samples, [](const sim::Sample& s) { return s.clearance; });
+  if (!rr.dense_file.empty()) {  // the validator's continuous trajectory
+    w.key("dense");
+    w.begin_object();
+    w.field("file", rr.dense_file.string());
+    w.key("t");
+    w.array_of(rr.dense_t, [](double v) { return v; });
+    w.key("p4z");
+    w.array_of(rr.dense_p4z, [](double v) { return v; });
+    w.key("clearance");
+    w.array_of(rr.dense_clearance, [](double v) { return v; });
+    w.end_object();
+  }
   w.key("floor");
   w.begin_array();
   for (std::size_t k = 0; k < n; ++k)

@@ -21,6 +21,10 @@ struct ReportRun {
   // over all objects), apart by whether the command was zero when one began; the bound violations,
   // wall_time and real_time_factor stay 0 (not in the CSV).
   sim::RunResult run;
+  // The validator's continuous trajectory of this run (rmpc validate --dense-csv), where given:
+  // its times, P4's height and the whole-arm clearance between the samples.
+  std::filesystem::path dense_file;
+  std::vector<double> dense_t, dense_p4z, dense_clearance;
 };
 
 // Throws std::runtime_error naming the file (and line, for a bad row) when a file is missing,
@@ -28,5 +32,10 @@ struct ReportRun {
 // from config::arm_fingerprint(scenario.arm)) or another scenario (by name), or when its sample
 // time, link radius or number of objects differ from the scenario's.
 ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& scenario);
+
+// Adds the dense trajectory in `csv` (columns t, p4z and clearance, found by name) to the run.
+// Throws std::runtime_error naming the file (and line) when it is missing, truncated or
+// malformed, lacks a column, or runs outside the run's time span.
+void load_dense_trajectory(const std::filesystem::path& csv, ReportRun& run);
 
 }  // namespace rmpc::report
