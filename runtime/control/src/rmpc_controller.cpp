@@ -115,10 +115,12 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double inner = p.norm() - grow;
       if (inner < retract_radius_ && i * dt <= settings_.stop_horizon) t.stop = true;
 
-      // Algorithm 1's test: does it touch the nominal plan's links?
-      const double d_arm =
+      // Algorithm 1's test: does it touch the nominal plan's links, or the arm where it is now
+      // (off the plan after the RMPC: over an object, a rejoin must not come down onto it)?
+      const double d_arm = std::min(
           footprint_distance(model::arm_points<double>(arm_.links, trajectory_.x(s_ + i * dt)), p)
-              .distance;
+              .distance,
+          footprint_distance(now, p).distance);
       if (d_arm < grow) t.any = true;
       if (inner >= r_eff) continue;  // beyond the arm's reach
 

@@ -40,7 +40,7 @@ struct RmpcSettings {
   double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;      // the disks shrink no faster than this from the arm (m/s)
   double solve_budget_ms = 80.0;   // a solve taking longer is not used (< dt)
-  int clear_samples = 5;           // samples without threat before rejoining
+  int clear_samples = 3;           // samples without threat before rejoining
   double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
   double rejoin_speed = 1.0;       // the phase clock's speed while converging to the plan
