@@ -13,6 +13,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RmpcCompileOptions)
+include(RmpcAllocator)
 include(RmpcSolverPackage)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)

@@ -12,4 +12,5 @@ endforeach()
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE rmpc::solver rmpc::default_arm_n20 default_arm_n10
                                                default_arm_n40 default_arm_n80 default_arm_n160 fmt::fmt
+                                               rmpc::allocator
                                                rmpc::compile_options)

@@ -2,5 +2,5 @@
 add_executable(rmpc rmpc.cpp cli_command.cpp run_scenario.cpp simulate_command.cpp
                     compare_command.cpp validate_command.cpp report_command.cpp)
 target_link_libraries(rmpc PRIVATE rmpc::sim rmpc::report rmpc::control rmpc::builder rmpc::solver
-                                   rmpc::validate fmt::fmt
+                                   rmpc::validate fmt::fmt rmpc::allocator
                                    rmpc::compile_options)

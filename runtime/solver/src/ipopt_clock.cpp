@@ -3,23 +3,23 @@
 // no option to turn it off, and both read getrusage: a system call of 1.1 to 1.4 us on this
 // virtual machine, 2.6 ms of a 6 ms solve of the reference problem. libipopt calls them through
 // its PLT, so these definitions in the program take their place (the linker keeps this file; see
-// CMakeLists.txt). They read getrusage at most once per kRefresh of wall-clock time (the
-// monotonic clock costs 30 ns through the vDSO) and otherwise return the last reading: Ipopt's
-// CPU time lags by at most kRefresh per thread, which max_cpu_time checks (once per iteration)
-// never notice, and only the timing statistics, which nothing prints, lose resolution.
+// CMakeLists.txt). They read getrusage once per kRefresh calls (about a third of an iteration)
+// and otherwise return the last reading. Counting calls, not time, because even the vDSO's
+// monotonic clock (30 ns) cost 4% of a cold solve at 200 reads per iteration. Ipopt's CPU time
+// then lags by less than an iteration, which its max_cpu_time check (once per iteration) and its
+// timing statistics, which nothing prints, can afford; the solver's own time limit is wall-clock
+// (NlpSolver::set_time_limit).
 #include <sys/resource.h>
 
 #include <IpUtils.hpp>
-#include <chrono>
 
 namespace Ipopt {
 namespace {
 
-constexpr std::chrono::microseconds kRefresh{100};
+constexpr unsigned kRefresh = 64;
 
 struct Reading {
-  std::chrono::steady_clock::time_point at{};
-  bool valid = false;
+  unsigned calls = 0;  // every kRefresh-th call, the first included, reads getrusage
   double user = 0.0, system = 0.0;
 };
 
@@ -29,11 +29,11 @@ double seconds(const timeval& t) {
 
 const Reading& current() {
   thread_local Reading r;
-  const auto now = std::chrono::steady_clock::now();
-  if (!r.valid || now - r.at >= kRefresh) {
+  if (r.calls++ % kRefresh == 0) {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
-    r = {now, true, seconds(u.ru_utime), seconds(u.ru_stime)};
+    r.user = seconds(u.ru_utime);
+    r.system = seconds(u.ru_stime);
   }
   return r;
 }

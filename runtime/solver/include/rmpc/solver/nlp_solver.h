@@ -38,7 +38,8 @@ struct SolveSummary {
 // freed memory goes back to the kernel each time, and the page faults of getting it again cost
 // more than the factorization on these small systems. This keeps freed heap in the process
 // (M_TRIM_THRESHOLD, M_MMAP_THRESHOLD, M_TOP_PAD). Process-wide, so it is the caller's choice;
-// the benchmark and the controller make it.
+// the benchmark and the controller make it. (Under tcmalloc, see cmake/RmpcAllocator.cmake, it
+// is a no-op: tcmalloc keeps freed memory in its caches anyway.)
 void retain_freed_heap();
 
 class NlpSolver {
