@@ -177,7 +177,9 @@ TEST_CASE("lift limit and retract radius from the joint bounds, by hand") {
 }
 
 TEST_CASE("no collision of a moving arm on seeded random traffic, for both controllers") {
-  const auto base = rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/random.toml");
+  // The harder traffic, which also walks through the pick and the place.
+  const auto base =
+      rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/random-through-stations.toml");
   for (std::uint64_t seed : {1, 2, 3, 5}) {  // 5 turned into an object's sector once
     INFO("seed " << seed);
     const auto sc = rmpc::sim::reseeded(base, seed);

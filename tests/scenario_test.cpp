@@ -52,6 +52,7 @@ height = [2.0, 4.0]
 speed = [0.5, 1.0]
 radius = [0.2, 0.4]
 miss_distance = [3.0, 4.0]
+station_clearance = 0.5
 
 [sensor]
 seed = 9
@@ -115,6 +116,13 @@ void check_error(const std::string& text, int line, const std::string& key,
     CHECK(what.rfind(key.empty() ? location : location + key + ": ", 0) == 0);
     CHECK(what.find(message_part) != std::string::npos);
   }
+}
+
+// The smallest horizontal distance from q to an object's path inside the detection circle.
+double path_distance(const Cylinder& c, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d a = c.p0, b = c.position(c.t_end);
+  const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (a + t * (b - a) - q).norm();
 }
 
 // The smallest distance from the base to the line an object walks.
@@ -189,6 +197,9 @@ TEST_CASE(
     CHECK(c.radius <= 0.4);
     CHECK(miss_distance(c) >= 3.0 - 1e-9);
     CHECK(miss_distance(c) <= 4.0 + 1e-9);
+    // Its edge keeps station_clearance (0.5 m) from the pick and the place.
+    CHECK(path_distance(c, a.task.pick.head<2>()) - c.radius >= 0.5 - 1e-9);
+    CHECK(path_distance(c, a.task.place.head<2>()) - c.radius >= 0.5 - 1e-9);
     CHECK(c.p0.dot(c.v) < 0.0);                                     // heading inwards
     CHECK(c.position(c.t_end).norm() == Approx(8.0).margin(1e-9));  // leaves on the far side
     sides[(c.p0.x() * c.v.y() - c.p0.y() * c.v.x()) > 0.0 ? 1 : 0] = true;
@@ -219,6 +230,10 @@ TEST_CASE("the example scenarios load") {
   CHECK(random.name == "random");
   CHECK(random.objects.size() == 8);
   CHECK(random.random.count == 8);
+  CHECK(random.random.station_clearance == 1.0);
+  const Scenario through = load_scenario(kScenarios / "random-through-stations.toml");
+  CHECK(through.random.station_clearance == 0.0);
+  CHECK(through.objects.size() == 8);
 
   const Scenario intrusion = load_scenario(kScenarios / "base-intrusion.toml");
   CHECK(intrusion.name == "base-intrusion");
@@ -277,10 +292,10 @@ TEST_CASE("a missing key or table is reported at the line of its table") {
   check_error(with_line(1, ""), 1, "name", "missing key");
   check_error(with_line(9, ""), 4, "task.dwell", "missing key");
   check_error(with_line(22, ""), 15, "random.miss_distance", "missing key");
-  check_error(with_line(41, ""), 39, "simulation.substeps", "missing key");
-  check_error(with_line(48, ""), 43, "objects[0].start", "missing key");
-  check_error(with_line(57, ""), 51, "objects[1].end", "missing key");
-  check_error(with_line(30, "[safety_margin]"), 30, "safety_margin", "unknown key");
+  check_error(with_line(42, ""), 40, "simulation.substeps", "missing key");
+  check_error(with_line(49, ""), 44, "objects[0].start", "missing key");
+  check_error(with_line(58, ""), 52, "objects[1].end", "missing key");
+  check_error(with_line(31, "[safety_margin]"), 31, "safety_margin", "unknown key");
   std::string no_ssm(kValid);
   no_ssm.erase(no_ssm.find("[ssm]"), no_ssm.find("[simulation]") - no_ssm.find("[ssm]"));
   check_error(no_ssm, 1, "ssm", "missing table");
@@ -293,20 +308,20 @@ TEST_CASE("an unknown key is named, at its own line") {
   check_error(with_line(9, "dwell = 0.5\nspeed = 2.0"), 10, "task.speed", "unknown key");
   check_error(with_line(2, "arm = \"../arms/default-arm.toml\"\nseed = 1"), 3, "seed",
               "unknown key");
-  check_error(with_line(49, "end = inf\ncolour = \"red\""), 50, "objects[0].colour", "unknown key");
+  check_error(with_line(50, "end = inf\ncolour = \"red\""), 51, "objects[0].colour", "unknown key");
 }
 
 TEST_CASE("a value of the wrong type is named") {
   check_error(with_line(10, "cycles = \"three\""), 10, "task.cycles", "expected an integer");
-  check_error(with_line(41, "substeps = 2.5"), 41, "simulation.substeps",
+  check_error(with_line(42, "substeps = 2.5"), 42, "simulation.substeps",
               "expected an integer, got the floating-point number 2.5");
   check_error(with_line(5, "home = [1.5, 0.0]"), 5, "task.home", "expected an array of 3");
   check_error(with_line(2, "arm = 3"), 2, "arm", "expected a string");
-  check_error(with_line(44, "position = [5.0, \"x\"]"), 44, "objects[0].position[1]",
+  check_error(with_line(45, "position = [5.0, \"x\"]"), 45, "objects[0].position[1]",
               "expected a number");
   check_error(with_line(13, "radius = [8.0]"), 13, "detection.radius", "expected a number");
   check_error(with_line(19, "height = 3.0"), 19, "random.height", "expected an array of 2");
-  check_error(with_line(49, "end = -inf"), 49, "objects[0].end", "not a finite number");
+  check_error(with_line(50, "end = -inf"), 50, "objects[0].end", "not a finite number");
 }
 
 TEST_CASE("bad ranges and values") {
@@ -315,26 +330,30 @@ TEST_CASE("bad ranges and values") {
   check_error(with_line(18, "start = [-1.0, 10.0]"), 18, "random.start", "negative");
   check_error(with_line(22, "miss_distance = [3.0, 9.0]"), 22, "random.miss_distance",
               "not below the detection radius");
+  check_error(with_line(23, "station_clearance = -0.5"), 23, "random.station_clearance",
+              "negative");
+  check_error(with_line(23, "station_clearance = 6.0"), 23, "random.station_clearance",
+              "no path in the miss_distance range keeps 6 m from the pick and the place");
   check_error(with_line(17, "count = -1"), 17, "random.count", "below 0");
   check_error(with_line(16, "seed = -3"), 16, "random.seed", "negative");
-  check_error(with_line(27, "delay_max = 0.01"), 27, "sensor.delay_max", "below delay_min");
-  check_error(with_line(26, "delay_min = -0.1"), 26, "sensor.delay_min", "negative");
-  check_error(with_line(28, "error_scale = 1.5"), 28, "sensor.error_scale", "outside [0, 1]");
-  check_error(with_line(31, "link_radius = 0"), 31, "safety.link_radius", "not positive");
-  check_error(with_line(35, "r3 = 3.0"), 35, "ssm.r3", "not below r2");
-  check_error(with_line(36, "slow_factor = 1.5"), 36, "ssm.slow_factor", "outside [0, 1]");
-  check_error(with_line(37, "repulsive_gain = -1"), 37, "ssm.repulsive_gain", "negative");
-  check_error(with_line(40, "max_time = 0.05"), 40, "simulation.max_time", "shorter than one");
-  check_error(with_line(41, "substeps = 0"), 41, "simulation.substeps", "below 1");
+  check_error(with_line(28, "delay_max = 0.01"), 28, "sensor.delay_max", "below delay_min");
+  check_error(with_line(27, "delay_min = -0.1"), 27, "sensor.delay_min", "negative");
+  check_error(with_line(29, "error_scale = 1.5"), 29, "sensor.error_scale", "outside [0, 1]");
+  check_error(with_line(32, "link_radius = 0"), 32, "safety.link_radius", "not positive");
+  check_error(with_line(36, "r3 = 3.0"), 36, "ssm.r3", "not below r2");
+  check_error(with_line(37, "slow_factor = 1.5"), 37, "ssm.slow_factor", "outside [0, 1]");
+  check_error(with_line(38, "repulsive_gain = -1"), 38, "ssm.repulsive_gain", "negative");
+  check_error(with_line(41, "max_time = 0.05"), 41, "simulation.max_time", "shorter than one");
+  check_error(with_line(42, "substeps = 0"), 42, "simulation.substeps", "below 1");
   check_error(with_line(13, "radius = 4.0"), 13, "detection.radius", "does not enclose");
   check_error(with_line(10, "cycles = 0"), 10, "task.cycles", "below 1");
   check_error(with_line(9, "dwell = -0.5"), 9, "task.dwell", "negative");
   check_error(with_line(8, "approach_height = 0"), 8, "task.approach_height", "not positive");
   check_error(with_line(8, "approach_height = 5.7"), 8, "task.approach_height", "ceiling");
-  check_error(with_line(46, "radius = -0.3"), 46, "objects[0].radius", "not positive");
-  check_error(with_line(55, "height = 0"), 55, "objects[1].height", "not positive");
-  check_error(with_line(57, "end = 2.0"), 57, "objects[1].end", "not after start");
-  check_error(with_line(56, "start = -1"), 56, "objects[1].start", "negative");
+  check_error(with_line(47, "radius = -0.3"), 47, "objects[0].radius", "not positive");
+  check_error(with_line(56, "height = 0"), 56, "objects[1].height", "not positive");
+  check_error(with_line(58, "end = 2.0"), 58, "objects[1].end", "not after start");
+  check_error(with_line(57, "start = -1"), 57, "objects[1].start", "negative");
 }
 
 TEST_CASE("task points out of the arm's reach") {

@@ -112,7 +112,8 @@ void read_task(const Reader& r, const Table& top, Scenario& s) {
 
 void read_random(const Reader& r, const Table& top, Scenario& s) {
   const Table tb = r.table(top, "random");
-  r.expect_keys(tb, {"seed", "count", "start", "height", "speed", "radius", "miss_distance"});
+  r.expect_keys(tb, {"seed", "count", "start", "height", "speed", "radius", "miss_distance",
+                     "station_clearance"});
   auto& g = s.random;
   g.seed = r.unsigned_integer(tb, "seed");
   g.count = r.integer_at_least(tb, "count", 0);
@@ -135,6 +136,9 @@ void read_random(const Reader& r, const Table& top, Scenario& s) {
   g.speed_min = speed.lower, g.speed_max = speed.upper;
   g.radius_min = radius.lower, g.radius_max = radius.upper;
   g.miss_min = miss.lower, g.miss_max = miss.upper;
+  g.station_clearance = r.number(tb, "station_clearance");
+  r.non_negative(tb, "station_clearance", g.station_clearance);
+  g.stations = {s.task.pick.head<2>(), s.task.place.head<2>()};
 }
 
 void read_sensor(const Reader& r, const Table& top, Scenario& s) {
@@ -229,7 +233,13 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   for (const Table& o : listed)
     s.objects.push_back(read_object(r, o, static_cast<int>(s.objects.size())));
   s.listed_objects = s.objects.size();
-  draw_objects(s.random, s.detection_radius, static_cast<int>(s.objects.size()), s.objects);
+  try {
+    draw_objects(s.random, s.detection_radius, static_cast<int>(s.objects.size()), s.objects);
+  } catch (const std::invalid_argument& e) {
+    const Table random = r.table(top, "random");
+    r.fail(Reader::line(random, "station_clearance"), join(random.path, "station_clearance"),
+           e.what());
+  }
   return s;
 }
 
@@ -240,7 +250,12 @@ Scenario reseeded(const Scenario& scenario, std::uint64_t seed) {
   s.random.seed = seed;
   s.sensor.seed = seed;
   s.objects.resize(s.listed_objects);
-  draw_objects(s.random, s.detection_radius, static_cast<int>(s.listed_objects), s.objects);
+  try {
+    draw_objects(s.random, s.detection_radius, static_cast<int>(s.listed_objects), s.objects);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(
+        fmt::format("scenario '{}': random.station_clearance: {}", s.name, e.what()));
+  }
   return s;
 }
 

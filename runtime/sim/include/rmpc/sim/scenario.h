@@ -37,6 +37,10 @@ struct RandomObjects {
   // base at a distance drawn in [miss_min, miss_max] (m), so it crosses the arm's reach when
   // miss_max < R_arm and never walks into the base region when miss_min is large enough.
   double miss_min = 2.5, miss_max = 4.5;
+  // Tables stand at the pick and the place: a drawn path keeps the object's edge this far (m,
+  // horizontally) from both; a drawing that does not is drawn again. 0 lets objects walk through.
+  double station_clearance = 0.0;
+  std::vector<Eigen::Vector2d> stations;  // the pick and the place (task.pick, task.place)
 };
 
 struct Scenario {
