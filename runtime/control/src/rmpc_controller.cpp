@@ -16,17 +16,21 @@ namespace {
 using Joints = model::Joints<double>;
 constexpr double kPi = 3.141592653589793;
 
-// The closed loop's solver options: the tuned linear solver, and a tolerance that is tight
-// against the constraints' scale (m, rad) but does not chase the last digits of the |u| terms.
+// The closed loop's solver options: the tuned linear solver, and a tolerance that does not chase
+// the last digits of the |u| terms. The constraints still hold to Ipopt's constr_viol_tol
+// (1e-4 m or rad), three orders below the margins about the objects.
 solver::IpoptOptions closed_loop_options() {
-  return solver::IpoptOptions::tuned().set("tol", 1e-6);
+  return solver::IpoptOptions::tuned().set("tol", 1e-4);
 }
 
 // The receding horizon's warm start: from the previous plan shifted by a stage, pushed off its
-// bounds a little and at a barrier parameter small enough to keep most of it, but not so small
-// that a changed constraint set (an object coming or going) stalls the interior point method.
+// bounds and at a barrier parameter large enough that a changed constraint set (an object coming
+// or going, a floor rising) does not stall the interior point method near the old active set.
+// Chosen on the paper's case and 12 seeds of random.toml against (1e-4, 1e-3) with tol 1e-6:
+// iterations per solve median 14 -> 11, p99 77 -> 40 and max 140 -> 69 on the paper's case
+// (random: 12 -> 10, 70 -> 48, 185 -> 64), with the same completion times and clearances.
 solver::IpoptOptions closed_loop_warm_start() {
-  return solver::IpoptOptions::warm_start(1e-4, 1e-3);
+  return solver::IpoptOptions::warm_start(1e-2, 1e-2);
 }
 
 // Phases in which the task only moves the arm from one place to another: the RMPC may carry
