@@ -40,9 +40,11 @@ rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc,
   return rmpc::sim::Simulator(sc).run(c);
 }
 
-// One object of the given height timed to cross the end effector's arc (radius 3.5 m) where the
-// first transfer passes theta = 0, walking across it at `speed`; returns when it is there.
-double crossing_at_transfer(rmpc::sim::Scenario& sc, double height, double speed) {
+// One object of the given height timed to cross the line theta = 0 at `radius` from the base
+// (3.5 m: the end effector's arc) when the first transfer passes it, walking across it at
+// `speed`; returns when it is there.
+double crossing_at_transfer(rmpc::sim::Scenario& sc, double height, double speed,
+                            double radius = 3.5) {
   const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
   double t_mid = 0.0;
   for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
@@ -52,7 +54,7 @@ double crossing_at_transfer(rmpc::sim::Scenario& sc, double height, double speed
     }
   rmpc::sim::Cylinder crossing;
   crossing.v = Eigen::Vector2d(0.0, -speed);
-  crossing.p0 = Eigen::Vector2d(3.5, 0.0) - crossing.v * t_mid;
+  crossing.p0 = Eigen::Vector2d(radius, 0.0) - crossing.v * t_mid;
   crossing.radius = 0.3;
   crossing.height = height;
   sc.objects = {crossing};
@@ -120,21 +122,24 @@ TEST_CASE("the closed loop behaves the same with MUMPS as with the sparse LDL^T"
   CHECK(worst < 1e-3);  // rad
 }
 
-TEST_CASE("over a low object the arm rises above it in time, and no link passes under it low") {
+TEST_CASE(
+    "a low object crossing the transfer: the arm is past or above it in time, never under it") {
   auto sc = paper();
-  const double t_mid = crossing_at_transfer(sc, 3.3, 0.3);  // when it is on the nominal path
+  // Under L2's footprint, on the nominal path at t_mid.
+  const double t_mid = crossing_at_transfer(sc, 3.3, 0.3, 3.0);
   const double top = sc.objects[0].height + sc.arm.delta_z;
   const auto r = run_rmpc(sc);
   REQUIRE(r.summary.task_done);
   CHECK(r.summary.collisions == 0);
   CHECK(r.summary.struck_while_stopped == 0);
-  double t_rise = -1.0;
+  double t_rmpc = -1.0, t_past = -1.0;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const auto& s = r.samples[k];
+    if (t_rmpc < 0 && s.mode == Mode::kRmpc) t_rmpc = s.t;
+    if (t_past < 0 && s.x[3] > 0.3) t_past = s.t;  // the arm's plane is past the crossing
     const auto pts = rmpc::model::arm_points<double>(sc.arm.links, s.x);
     const Eigen::Vector2d c = r.object(k, 0).position;
     const double d = rmpc::control::footprint_distance(pts, c).distance;
-    if (t_rise < 0 && s.p4.z() > top) t_rise = s.t;
     // Wherever the links' footprint is over the object, L3 is above its top: the part over it
     // can only be L3, L1 and L2 being inside its edge.
     if (d < sc.objects[0].radius + sc.link_radius) {
@@ -142,8 +147,9 @@ TEST_CASE("over a low object the arm rises above it in time, and no link passes 
       CHECK(pts.p4.z() > top);
     }
   }
-  REQUIRE(t_rise >= 0.0);
-  CHECK(t_rise < t_mid);  // up before the object reached the nominal path
+  REQUIRE(t_rmpc >= 0.0);
+  CHECK(t_rmpc < t_mid);  // the RMPC took over before the object reached the nominal path
+  CHECK(t_past >= 0.0);   // and carried the transfer on past it
   CHECK(r.samples.back().mode == Mode::kNominal);
 }
 

@@ -22,4 +22,17 @@ FootprintDistance footprint_distance(const model::ArmPoints<double>& arm,
   return best;
 }
 
+bool links_clear(const model::ArmPoints<double>& arm, const Eigen::Vector2d& q, double reach,
+                 double top) {
+  const Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d* ends[] = {&base, &arm.p2, &arm.p3, &arm.p4};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d &a = *ends[i], &b = *ends[i + 1];
+    if (segment_distance(q, a.head<2>(), b.head<2>()).distance < reach &&
+        std::min(a.z(), b.z()) < top)
+      return false;
+  }
+  return true;
+}
+
 }  // namespace rmpc::control

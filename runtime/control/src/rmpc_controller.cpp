@@ -33,10 +33,19 @@ solver::IpoptOptions closed_loop_warm_start() {
   return solver::IpoptOptions::warm_start(1e-2, 1e-2);
 }
 
-// Phases in which the task only moves the arm from one place to another: the RMPC may carry
-// them on (by tracking theta); descending, picking and placing wait for the way to clear.
+// Phases in which the task only moves the arm from one place to another: the RMPC carries them
+// on (by tracking theta); picking and placing wait for the way to clear.
 bool transit(Phase p) {
   return p == Phase::kApproach || p == Phase::kTransfer || p == Phase::kReturn;
+}
+
+// How far outside an object's edge the arm may reach and still count as inside it, tucked in
+// about the base (m).
+constexpr double kTuckedIn = 0.05;
+
+// An object's axis `ahead` seconds after its measurement.
+Eigen::Vector2d predicted(const ObjectMeasurement& o, double ahead) {
+  return o.position + o.velocity * ahead;
 }
 
 }  // namespace
@@ -88,6 +97,30 @@ Joints RmpcController::clamp(Joints u, const Joints& x) const {
   return u;
 }
 
+double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
+  return o.radius + settings_.link_radius + settings_.margin + arm_.delta_v * ahead;
+}
+
+bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
+  // The rejoin's own law (nominal_command) rolled out over the horizon from where the arm is:
+  // the path converging to the plan, not only the plan, must keep clear of every prediction.
+  Joints x = m.x;
+  for (int i = 1; i <= horizon_; ++i) {
+    const Joints u = clamp(settings_.rejoin_speed * trajectory_.u(s) +
+                               settings_.tracking_gain * (trajectory_.x(s) - x),
+                           x);
+    x += arm_.dt * u;
+    s = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
+    const model::ArmPoints<double> pts = model::arm_points<double>(arm_.links, x);
+    for (const ObjectMeasurement& o : m.objects) {
+      const double ahead = o.age + i * arm_.dt;
+      const double top = o.height + arm_.delta_z + settings_.link_radius + settings_.margin;
+      if (!links_clear(pts, predicted(o, ahead), grown(o, ahead), top)) return false;
+    }
+  }
+  return true;
+}
+
 RmpcController::Threat RmpcController::assess(const Measurement& m) {
   Threat t;
   const double r_eff = arm_.reach_tightened();
@@ -107,15 +140,20 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   d_min_ = std::numeric_limits<double>::infinity();
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
-    const bool can_fly = z_over <= lift_limit_ - settings_.lift_reserve;
+    // Fly over it where P3 can lift high enough (the paper's way: the arm keeps working over
+    // it), unless the whole arm is inside the object's edge already: an arm tucked in about the
+    // base turns under the object rather than climbing over it. Decided once per object, so that
+    // no plan switches between the two while the object is in the arm's plane.
+    const double edge_now =
+        std::max(retract_radius_, predicted(o, o.age + dt).norm() - grown(o, o.age + dt));
+    const bool tucked_in = std::max(in_now, out_now) <= edge_now + kTuckedIn;
+    const bool fly = z_over <= lift_limit_ - settings_.lift_reserve && !tucked_in;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
-      const Eigen::Vector2d p = o.position + o.velocity * ahead;
+      const Eigen::Vector2d p = predicted(o, ahead);
       d_min_ = std::min(d_min_, (p - p4_now).norm());
-      // The object's reach over this prediction: its radius, the arm's, a margin and delta_r
-      // for every sample of velocity error (W' of eq. 22); its inner edge seen from the base.
-      const double grow =
-          o.radius + settings_.link_radius + settings_.margin + arm_.delta_v * ahead;
+      // Its inner edge seen from the base.
+      const double grow = grown(o, ahead);
       const double inner = p.norm() - grow;
       if (inner < retract_radius_ && i * dt <= settings_.stop_horizon) t.stop = true;
 
@@ -133,8 +171,8 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const std::size_t k = static_cast<std::size_t>(i - 1);
       const double edge = std::max(inner, retract_radius_);
       const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
-      const bool ready = can_fly ? in_now - moved <= edge && low_now + moved >= z_over
-                                 : std::max(in_now, out_now) - moved <= edge;
+      const bool ready = fly ? in_now - moved <= edge && low_now + moved >= z_over
+                             : std::max(in_now, out_now) - moved <= edge;
       // Until it can be ready, the arm must not turn into the object's sector (where the arm's
       // plane passes within `grow` of its axis): from outside it theta stays on its side, and
       // from inside it (the sector grows with the prediction's age) theta turns no deeper.
@@ -154,7 +192,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const Eigen::Vector2d reach = arm_.r_arm * Eigen::Vector2d(std::cos(theta), std::sin(theta));
       if (segment_distance(p, -reach, reach).distance >= grow) continue;
       r_in_[k] = std::min(r_in_[k], std::max(edge, in_now - moved));
-      if (can_fly)
+      if (fly)
         z_req_[k] = std::max(z_req_[k], z_over);
       else
         r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - moved));
@@ -217,7 +255,12 @@ Command RmpcController::rmpc_command(const Measurement& m) {
       have_plan_ = false;
     }
   }
-  if (transit(trajectory_.phase(s_))) s_ = std::min(s_ + arm_.dt, trajectory_.duration());
+  // The phase clock: on through the transit phases; through descending and lifting as far as
+  // the arm has got along the plan (never past a pick or a place, which the nominal mode does).
+  if (transit(trajectory_.phase(s_)))
+    s_ = std::min(s_ + arm_.dt, trajectory_.duration());
+  else
+    s_ = std::max(s_, rejoin_point(m.x));
   return cmd;
 }
 
@@ -264,11 +307,27 @@ Command RmpcController::step(const Measurement& m) {
       // Stay put on the last plan until the way has been clear for a while.
       if (++clear_count_ < settings_.clear_samples && state_ == State::kRmpc)
         return rmpc_command(m);
-      s_ = rejoin_point(m.x);
+      // Rejoin once the way back to the plan is clear too; until then stay on the RMPC's plan,
+      // or stopped.
+      if (const double s = rejoin_point(m.x); rejoin_clear(m, s)) {
+        s_ = s;
+      } else if (state_ == State::kRmpc) {
+        return rmpc_command(m);
+      } else {
+        Command cmd;
+        cmd.mode = Mode::kStopped;
+        return cmd;
+      }
       state_ = State::kRejoin;
       have_plan_ = false;
       [[fallthrough]];
     case State::kRejoin: {
+      if (!rejoin_clear(m, s_)) {
+        state_ = State::kRmpc;
+        have_plan_ = false;
+        clear_count_ = 0;
+        return rmpc_command(m);
+      }
       if ((trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
         state_ = State::kNominal;
         return nominal_command(m.x, 1.0);

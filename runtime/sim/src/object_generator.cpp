@@ -54,9 +54,11 @@ void draw_objects(const RandomObjects& spec, double detection_radius, int first_
       const double heading = phi + std::numbers::pi + turn;
       const Eigen::Vector2d dir(std::cos(heading), std::sin(heading));
       const double chord = 2.0 * std::sqrt(detection_radius * detection_radius - miss * miss);
-      const bool clear = std::all_of(spec.stations.begin(), spec.stations.end(), [&](auto& s) {
-        return distance_to_segment(s, p0, p0 + chord * dir) - radius >= spec.station_clearance;
-      });
+      const bool clear =
+          spec.station_clearance <= 0.0 ||
+          std::all_of(spec.stations.begin(), spec.stations.end(), [&](auto& s) {
+            return distance_to_segment(s, p0, p0 + chord * dir) - radius >= spec.station_clearance;
+          });
       if (!clear) continue;
 
       Cylinder c;

@@ -21,4 +21,10 @@ FootprintDistance segment_distance(const Eigen::Vector2d& q, const Eigen::Vector
 // Horizontal distance from q to the projection of the links of an arm pose.
 FootprintDistance footprint_distance(const model::ArmPoints<double>& arm, const Eigen::Vector2d& q);
 
+// Is every link either farther than `reach` from q horizontally, or with both its ends above
+// `top`? An object of that reach and height standing at q is then clear of the arm (L1 rises from
+// the floor, so only distance clears it).
+bool links_clear(const model::ArmPoints<double>& arm, const Eigen::Vector2d& q, double reach,
+                 double top);
+
 }  // namespace rmpc::control

@@ -85,6 +85,9 @@ class RmpcController final : public Controller {
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
   double rejoin_point(const model::Joints<double>& x) const;
+  // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
+  bool rejoin_clear(const Measurement& m, double s) const;
+  double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
   config::ArmConfig arm_;
