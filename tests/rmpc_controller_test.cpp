@@ -153,6 +153,30 @@ TEST_CASE(
   CHECK(r.samples.back().mode == Mode::kNominal);
 }
 
+TEST_CASE("over a low cart the arm rises above it before it reaches the path, never under it") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 1.5, 0.3);  // when it is on the nominal path
+  const double top = sc.objects[0].height + sc.arm.delta_z;
+  const auto r = run_rmpc(sc);
+  REQUIRE(r.summary.task_done);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.struck_while_stopped == 0);
+  double t_rise = -1.0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    if (t_rise < 0 && s.mode == Mode::kRmpc && s.p4.z() > top) t_rise = s.t;
+    const auto pts = rmpc::model::arm_points<double>(sc.arm.links, s.x);
+    const double d = rmpc::control::footprint_distance(pts, r.object(k, 0).position).distance;
+    if (d < sc.objects[0].radius + sc.link_radius) {
+      CHECK(pts.p3.z() > top);
+      CHECK(pts.p4.z() > top);
+    }
+  }
+  REQUIRE(t_rise >= 0.0);
+  CHECK(t_rise < t_mid);  // up before the cart reached the nominal path
+  CHECK(r.samples.back().mode == Mode::kNominal);
+}
+
 TEST_CASE("an object too tall to fly over: the arm retracts inside its edge") {
   auto sc = paper();
   const double t_mid = crossing_at_transfer(sc, 4.4, 0.6);

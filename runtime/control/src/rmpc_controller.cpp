@@ -142,8 +142,9 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
     // Fly over it where P3 can lift high enough (the paper's way: the arm keeps working over
     // it), unless the whole arm is inside the object's edge already: an arm tucked in about the
-    // base turns under the object rather than climbing over it. Decided once per object, so that
-    // no plan switches between the two while the object is in the arm's plane.
+    // base turns under the object rather than climbing over it. Decided per object at each
+    // sample from where the arm is, for all the stages alike (deciding once per object and
+    // episode instead doubled the fallbacks and cost the batch 0.02 in its ratio).
     const double edge_now =
         std::max(retract_radius_, predicted(o, o.age + dt).norm() - grown(o, o.age + dt));
     const bool tucked_in = std::max(in_now, out_now) <= edge_now + kTuckedIn;
