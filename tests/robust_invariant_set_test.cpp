@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/control/arm_inverse_kinematics.h"
@@ -200,4 +201,45 @@ TEST_CASE("the test task's nominal trajectory stays in Z up to 2.8 m objects", "
   CHECK(tr.cycle(*exit) == 0);
   // Taller than home's reach in the time: outside from the start.
   CHECK(RobustInvariantSet(arm, with_height(3.5)).first_exit(tr) == 0.0);
+}
+
+TEST_CASE("retracting inside a radius is an escape too", "[z]") {
+  const auto& arm = default_arm();
+  const NominalTrajectory tr(arm, test_task());
+  RobustInvariantSetParameters lift_only = with_height(3.7);
+  RobustInvariantSetParameters either = lift_only;
+  either.retract_radius = 2.35;  // paths 2.9 m from the base, less 0.3 + 0.1 + 0.15 m
+  const RobustInvariantSet z_lift(arm, lift_only), z(arm, either);
+  CHECK(z.retract_radius() == 2.35);
+  // Lifting over 3.7 m objects alone cannot be done in time from the low pick; pulling in can.
+  CHECK(z_lift.first_exit(tr));
+  CHECK_FALSE(z.first_exit(tr));
+  for (int k = 0; k < tr.sample_count(); k += 5) {
+    const Joints& x = tr.sample(k);
+    CAPTURE(k);
+    const std::optional<int> n = z.steps_to_safety(x);
+    REQUIRE(n);
+    if (const std::optional<int> n_lift = z_lift.steps_to_safety(x)) CHECK(*n <= *n_lift);
+    // The target is lifted or has all of P2, P3 and P4 within the radius, and is reachable.
+    const auto y = z.safe_configuration(x);
+    REQUIRE(y);
+    CHECK(z.in_feasible_set(*y));
+    CHECK((*y)[3] == x[3]);
+    CHECK(samples_between(arm, x, *y) <= *n);
+    const auto p = rmpc::model::arm_points(arm.links, *y);
+    const bool lifted = p.p3.z() >= z.required_height() - 1e-9 &&
+                        p.p4.z() >= z.required_height() - 1e-9 &&
+                        rho4(arm, *y) >= rho4(arm, x) - 1e-9;
+    const bool retracted = p.p2.head<2>().norm() <= 2.35 + 1e-9 &&
+                           p.p3.head<2>().norm() <= 2.35 + 1e-9 &&
+                           p.p4.head<2>().norm() <= 2.35 + 1e-9;
+    CHECK((lifted || retracted));
+  }
+  // An arm tucked in about the base is safe as it stands.
+  ArmInverseKinematics ik(arm);
+  const auto tucked = ik.try_solve(Eigen::Vector3d(1.0, 0.0, 2.5));
+  REQUIRE(tucked);
+  CHECK(z.steps_to_safety(*tucked) == 0);
+  either.retract_radius = -1.0;
+  CHECK_THROWS_AS(RobustInvariantSet(arm, either), std::invalid_argument);
 }

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -47,19 +49,28 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   z.object_height = 0.0;
   z.object_speed = sc.random.count > 0 ? sc.random.speed_max : 0.0;
   z.object_radius = sc.random.count > 0 ? sc.random.radius_max : 0.0;
+  // And those it retracts from: inside what the paths' least miss distance leaves free.
+  double miss = sc.random.count > 0 ? sc.random.miss_min : std::numeric_limits<double>::infinity();
   for (const sim::Cylinder& c : sc.objects) {
     z.object_speed = std::max(z.object_speed, c.v.norm());
     z.object_radius = std::max(z.object_radius, c.radius);
     if (c.height + sc.arm.delta_z + settings.height_margin <= lift - settings.lift_reserve)
       z.object_height = std::max(z.object_height, c.height);
+    // The closest its axis comes to the base while it is there.
+    const double speed2 = c.v.squaredNorm();
+    double t = std::max(0.0, speed2 > 0.0 ? -c.p0.dot(c.v) / speed2 : 0.0);
+    if (std::isfinite(c.t_end)) t = std::min(t, c.t_end - c.t_start);
+    miss = std::min(miss, (c.p0 + c.v * t).norm());
   }
+  if (std::isfinite(miss))
+    z.retract_radius = std::max(0.0, miss - z.object_radius - sc.link_radius - settings.margin);
   const control::RobustInvariantSet set(sc.arm, z);
   const control::NominalTrajectory trajectory(sc.arm, sc.task);
   const std::optional<double> exit = set.first_exit(trajectory);
   fmt::print(out,
-             "robust invariant set Z (lift over {:.2f} m within {} samples of an object at "
-             "{:.2f} m/s): ",
-             z.object_height, set.available_steps(), z.object_speed);
+             "robust invariant set Z (lift over {:.2f} m or retract inside {:.2f} m, within {} "
+             "samples of an object at {:.2f} m/s): ",
+             z.object_height, z.retract_radius, set.available_steps(), z.object_speed);
   if (!exit)
     fmt::print(out, "the nominal trajectory stays inside\n");
   else

@@ -42,6 +42,8 @@ RobustInvariantSet::RobustInvariantSet(const config::ArmConfig& arm,
     throw std::invalid_argument(
         "robust invariant set: detection radius, object height, speed, radius and clearance "
         "must be >= 0");
+  if (!(params.retract_radius >= 0.0))
+    throw std::invalid_argument("robust invariant set: the retract radius must be >= 0");
   if (params.grid < 2 || params.grid > kMaxGrid)
     throw std::invalid_argument(
         fmt::format("robust invariant set: grid {} is not in [2, {}]", params.grid, kMaxGrid));
@@ -68,12 +70,14 @@ bool RobustInvariantSet::in_feasible_set(const Joints& x) const {
 
 // A grid search over alpha, beta, gamma (theta fixed). The planar coordinates of P3 and P4 are
 // sums of per-joint terms, so each grid line's terms are computed once.
-bool RobustInvariantSet::lifted_within(const Joints& x, int n, Joints* witness) const {
+bool RobustInvariantSet::safe_within(const Joints& x, int n, Joints* witness) const {
   const auto& L = arm_.links;
   const auto bounds = planar(arm_.joint_bounds), rates = planar(arm_.rate_bounds);
   const double rho0 = -L.l1 * std::sin(x[0]) + L.l2 * std::cos(x[1]) + L.l3 * std::sin(x[2]);
   const double z_req = required_height_ - kEps;
   const double z_top = arm_.z_max + kEps, r_max = arm_.r_arm + kEps, rho_min = rho0 - kEps;
+  const double z_floor = arm_.z_min - kEps, r_safe = params_.retract_radius + kEps;
+  const bool retract = params_.retract_radius > 0.0;
 
   struct Line {
     std::array<double, kMaxGrid> q, h, z;  // joint value, horizontal and vertical term
@@ -110,12 +114,18 @@ bool RobustInvariantSet::lifted_within(const Joints& x, int n, Joints* witness) 
   }
   const Line &la = lines[0], &lb = lines[1], &lg = lines[2];
   for (std::size_t a = 0; a < la.count; ++a) {
+    const bool in2 = std::abs(la.h[a]) <= r_safe;
     for (std::size_t b = 0; b < lb.count; ++b) {
       const double r3 = la.h[a] + lb.h[b], z3 = la.z[a] + lb.z[b];
-      if (params_.lift_elbow && z3 < z_req) continue;
+      const bool elbow_up = !params_.lift_elbow || z3 >= z_req;
+      const bool in3 = retract && in2 && std::abs(r3) <= r_safe;
+      if (!elbow_up && !in3) continue;
       for (std::size_t g = 0; g < lg.count; ++g) {
         const double r4 = r3 + lg.h[g], z4 = z3 + lg.z[g];
-        if (z4 < z_req || z4 > z_top || r4 < rho_min || std::abs(r4) > r_max) continue;
+        if (z4 < z_floor || z4 > z_top || std::abs(r4) > r_max) continue;
+        const bool lifted = elbow_up && z4 >= z_req && r4 >= rho_min;
+        const bool retracted = in3 && std::abs(r4) <= r_safe;
+        if (!lifted && !retracted) continue;
         if (witness) *witness = Joints(la.q[a], lb.q[b], lg.q[g], x[3]);
         return true;
       }
@@ -126,8 +136,8 @@ bool RobustInvariantSet::lifted_within(const Joints& x, int n, Joints* witness) 
 
 std::optional<RobustInvariantSet::Escape> RobustInvariantSet::escape(const Joints& x) const {
   Escape e{0, x};
-  if (lifted_within(x, 0, &e.target)) return e;
-  // Enough samples to reach every joint's whole range; nothing within it: no lifted state.
+  if (safe_within(x, 0, &e.target)) return e;
+  // Enough samples to reach every joint's whole range; nothing within it: no safe state.
   const auto bounds = planar(arm_.joint_bounds), rates = planar(arm_.rate_bounds);
   double full = 1.0;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -138,11 +148,11 @@ std::optional<RobustInvariantSet::Escape> RobustInvariantSet::escape(const Joint
     }
   }
   int lo = 0, hi = static_cast<int>(full);
-  if (!lifted_within(x, hi, &e.target)) return std::nullopt;
+  if (!safe_within(x, hi, &e.target)) return std::nullopt;
   while (hi - lo > 1) {  // nothing found within lo samples, e.target within hi
     const int mid = lo + (hi - lo) / 2;
     Joints y;
-    if (lifted_within(x, mid, &y)) {
+    if (safe_within(x, mid, &y)) {
       hi = mid;
       e.target = y;
     } else {
