@@ -106,10 +106,7 @@ bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
   // the path converging to the plan, not only the plan, must keep clear of every prediction.
   Joints x = m.x;
   for (int i = 1; i <= horizon_; ++i) {
-    const Joints u = clamp(settings_.rejoin_speed * trajectory_.u(s) +
-                               settings_.tracking_gain * (trajectory_.x(s) - x),
-                           x);
-    x += arm_.dt * u;
+    x += arm_.dt * nominal_input(x, s, settings_.rejoin_speed);
     s = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
     const model::ArmPoints<double> pts = model::arm_points<double>(arm_.links, x);
     for (const ObjectMeasurement& o : m.objects) {
@@ -202,9 +199,13 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   return t;
 }
 
+Joints RmpcController::nominal_input(const Joints& x, double s, double factor) const {
+  return clamp(factor * trajectory_.u(s) + settings_.tracking_gain * (trajectory_.x(s) - x), x);
+}
+
 Command RmpcController::nominal_command(const Joints& x, double factor) {
   Command cmd;
-  cmd.u = clamp(factor * trajectory_.u(s_) + settings_.tracking_gain * (trajectory_.x(s_) - x), x);
+  cmd.u = nominal_input(x, s_, factor);
   s_ = std::min(s_ + factor * arm_.dt, trajectory_.duration());
   return cmd;
 }

@@ -9,13 +9,16 @@
 //  - flying over, when the arm can lift link L3 above the object's measured height plus delta_z
 //    and a height margin: the floor of P3 and P4 rises to it, and P2 and P3 stay inside the
 //    object's inner edge (its grown distance from the base), so L1 and L2 pass beside it;
-//  - retracting, when it cannot: the whole arm stays inside the object's inner edge;
+//  - retracting, when it cannot, or when the whole arm is inside the object's inner edge
+//    already (it then passes in front of the object): the whole arm stays inside that edge;
 // and until the arm can have retracted or lifted for an object, its base rotation stays out of
 // the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the
 // first input. The paper's cost has no progress term; the reference problem's theta tracking keeps
-// the task moving: theta_ref is the nominal plan's base rotation one horizon ahead. When the
-// nominal plan has been clear for a while the arm rejoins it at its nearest point ahead, converging
-// to it rather than jumping.
+// the task moving: theta_ref is the nominal plan's base rotation one horizon ahead, and the
+// phase clock runs through the transit phases, and through descending and lifting as far as the
+// arm has got. When the nominal plan has been clear for a while, and the path converging to it
+// (the rejoin's law rolled out over the horizon) keeps clear of every prediction, the arm rejoins
+// it at its nearest point ahead, converging to it rather than jumping.
 //
 // A solve that fails or runs over its budget falls back to the previous plan's next input, else
 // to a stop, and is counted. An object whose inner edge comes soon within the smallest radius the
@@ -82,6 +85,10 @@ class RmpcController final : public Controller {
   // predictions; the arm's vertical plane at stage i is taken from the last RMPC plan while there
   // is one, else from the nominal trajectory.
   Threat assess(const Measurement& m);
+  // The input that follows the nominal trajectory at phase time s, its clock running at
+  // `factor`, converging from x with the tracking gain.
+  model::Joints<double> nominal_input(const model::Joints<double>& x, double s,
+                                      double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
   double rejoin_point(const model::Joints<double>& x) const;
