@@ -137,15 +137,18 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   d_min_ = std::numeric_limits<double>::infinity();
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
-    // Fly over it where P3 can lift high enough (the paper's way: the arm keeps working over
-    // it), unless the whole arm is inside the object's edge already: an arm tucked in about the
-    // base turns under the object rather than climbing over it. Decided per object at each
-    // sample from where the arm is, for all the stages alike (deciding once per object and
-    // episode instead doubled the fallbacks and cost the batch 0.02 in its ratio).
+    // Fly over it or retract from it, whichever asks less of the arm from where it is now (the
+    // lift to clear its top, or the pull inside its inner edge); flying only where P3 can lift
+    // high enough, and never when the arm is inside the edge already (it then passes in front
+    // of the object). Decided per object at each sample, for all the stages alike. Against
+    // "fly whenever it can, unless inside": no fallback instead of 1 and 14 on the two batches,
+    // p99 iterations 19 instead of 35 to 66, for ratios 0.01 higher (README).
     const double edge_now =
         std::max(retract_radius_, predicted(o, o.age + dt).norm() - grown(o, o.age + dt));
-    const bool tucked_in = std::max(in_now, out_now) <= edge_now + kTuckedIn;
-    const bool fly = z_over <= lift_limit_ - settings_.lift_reserve && !tucked_in;
+    const double retract_need = std::max(0.0, std::max(in_now, out_now) - edge_now);
+    const double fly_need = std::max({0.0, in_now - edge_now, z_over - low_now});
+    const bool fly = z_over <= lift_limit_ - settings_.lift_reserve && retract_need > kTuckedIn &&
+                     fly_need <= retract_need;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);

@@ -9,8 +9,9 @@
 //  - flying over, when the arm can lift link L3 above the object's measured height plus delta_z
 //    and a height margin: the floor of P3 and P4 rises to it, and P2 and P3 stay inside the
 //    object's inner edge (its grown distance from the base), so L1 and L2 pass beside it;
-//  - retracting, when it cannot, or when the whole arm is inside the object's inner edge
-//    already (it then passes in front of the object): the whole arm stays inside that edge;
+//  - retracting, when it cannot, or when pulling inside the object's inner edge asks less of the
+//    arm than lifting over it (it then passes in front of the object): the whole arm stays
+//    inside that edge;
 // and until the arm can have retracted or lifted for an object, its base rotation stays out of
 // the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the
 // first input. The paper's cost has no progress term; the reference problem's theta tracking keeps
