@@ -27,8 +27,8 @@ class RmpcStages {
   }
 
   // Stage k's variables, objective term and first 10 constraints; the next stage starts from
-  // its x_{k+1}.
-  Stage next(int k, const codegen::Expr& theta_ref) {
+  // its x_{k+1}. The |u| weights c1..c3 are scaled by rate_weight_scale.
+  Stage next(int k, const codegen::Expr& theta_ref, double rate_weight_scale = 1.0) {
     using codegen::Expr;
     const std::string sk = std::to_string(k);
     const auto u = codegen::symbols("u" + sk, 4);
@@ -43,7 +43,8 @@ class RmpcStages {
       bound(xn[i], o_.feasible.joints[i].lower, o_.feasible.joints[i].upper, x0_[i]);
 
     const auto& c = o_.weights;
-    nlp_.f += c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
+    const double w = rate_weight_scale;
+    nlp_.f += w * c[0] * s[0] + w * c[1] * s[1] + w * c[2] * s[2] + c[3] * eps +
               o_.progress_weight * codegen::sqr(xn[3] - theta_ref);
 
     const model::Joints<Expr> stepped = dynamics(o_, x_, u);

@@ -51,7 +51,7 @@ Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
 
   RmpcStages stages(nlp, o, x0);
   for (int k = 0; k < n; ++k) {
-    const RmpcStages::Stage st = stages.next(k, theta_ref);
+    const RmpcStages::Stage st = stages.next(k, theta_ref, 1.0 + kRateWeightGrowth * k);
     const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, st.x_next);
     stages.constrain(model::reach_residual<Expr>(pts.p4, r_out[k]), -kInf, 0.0);
     stages.constrain(horizontal_sq(pts.p3) - r_in[k] * r_in[k], -kInf, 0.0);
