@@ -7,18 +7,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "rmpc/control/arm_footprint.h"
 #include "rmpc/sim/random_stream.h"
 
 namespace rmpc::sim {
 
 namespace {
-
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                           const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
 
 // Drawings of one object before giving up on the station clearance: with a clearance that leaves
 // any room, a few suffice; none in this many means the ranges leave none.
@@ -57,7 +51,8 @@ void draw_objects(const RandomObjects& spec, double detection_radius, int first_
       const bool clear =
           spec.station_clearance <= 0.0 ||
           std::all_of(spec.stations.begin(), spec.stations.end(), [&](auto& s) {
-            return distance_to_segment(s, p0, p0 + chord * dir) - radius >= spec.station_clearance;
+            return control::segment_distance(s, p0, p0 + chord * dir).distance - radius >=
+                   spec.station_clearance;
           });
       if (!clear) continue;
 
