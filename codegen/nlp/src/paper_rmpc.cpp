@@ -1,8 +1,5 @@
 #include "rmpc/nlp/paper_rmpc.h"
 
-#include <stdexcept>
-#include <string>
-
 #include "rmpc/codegen/expr_num_traits.h"
 #include "rmpc_stages.h"
 
@@ -30,15 +27,8 @@ PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon) {
 }
 
 Nlp paper_rmpc(const PaperRmpcOptions& o) {
-  if (o.horizon < 1)
-    throw std::invalid_argument("paper_rmpc: horizon " + std::to_string(o.horizon) + " is below 1");
-  if (!(o.dt > 0)) throw std::invalid_argument("paper_rmpc: sample time must be positive");
+  Nlp nlp = stage_problem("paper_rmpc", o, kPaperStageW, kPaperStageG);
   const int n = o.horizon;
-  Nlp nlp;
-  nlp.name = "paper_rmpc";
-  nlp.horizon = n;
-  nlp.stage_w = kPaperStageW;
-  nlp.stage_g = kPaperStageG;
 
   const auto x0 = codegen::symbols("x0", 4);
   const Expr theta_ref = Expr::symbol("theta_ref");
@@ -63,9 +53,7 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
 }
 
 StageTemplate paper_rmpc_stage(const PaperRmpcOptions& o) {
-  if (o.horizon < 1)
-    throw std::invalid_argument("paper_rmpc: horizon " + std::to_string(o.horizon) + " is below 1");
-  if (!(o.dt > 0)) throw std::invalid_argument("paper_rmpc: sample time must be positive");
+  check_options("paper_rmpc", o);
   // The equations of one stage of paper_rmpc(), in the same order.
   StageTemplate t;
   const auto x = codegen::symbols("x", 4);

@@ -4,6 +4,9 @@
 // (dynamics, then the |u| epigraphs). Each formulation adds its geometry after them.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <stdexcept>
 #include <string>
 
 #include "rmpc/codegen/expr_num_traits.h"
@@ -12,6 +15,27 @@
 #include "rmpc/nlp/paper_rmpc.h"
 
 namespace rmpc::nlp {
+
+// Throws std::invalid_argument, naming the problem, for a horizon below 1 or a non-positive
+// sample time.
+inline void check_options(const std::string& name, const PaperRmpcOptions& o) {
+  if (o.horizon < 1)
+    throw std::invalid_argument(fmt::format("{}: horizon {} is below 1", name, o.horizon));
+  if (!(o.dt > 0))
+    throw std::invalid_argument(fmt::format("{}: sample time must be positive", name));
+}
+
+// An empty problem `name` at the options' horizon, with its stage sizes (check_options first).
+inline Nlp stage_problem(const std::string& name, const PaperRmpcOptions& o, int stage_w,
+                         int stage_g) {
+  check_options(name, o);
+  Nlp nlp;
+  nlp.name = name;
+  nlp.horizon = o.horizon;
+  nlp.stage_w = stage_w;
+  nlp.stage_g = stage_g;
+  return nlp;
+}
 
 class RmpcStages {
  public:
@@ -30,11 +54,10 @@ class RmpcStages {
   // its x_{k+1}. The |u| weights c1..c3 are scaled by rate_weight_scale.
   Stage next(int k, const codegen::Expr& theta_ref, double rate_weight_scale = 1.0) {
     using codegen::Expr;
-    const std::string sk = std::to_string(k);
-    const auto u = codegen::symbols("u" + sk, 4);
-    const auto s = codegen::symbols("s" + sk, 3);
-    const Expr eps = Expr::symbol("eps" + sk);
-    const auto xn = codegen::symbols("x" + std::to_string(k + 1), 4);
+    const auto u = codegen::symbols(fmt::format("u{}", k), 4);
+    const auto s = codegen::symbols(fmt::format("s{}", k), 3);
+    const Expr eps = Expr::symbol(fmt::format("eps{}", k));
+    const auto xn = codegen::symbols(fmt::format("x{}", k + 1), 4);
     for (int i = 0; i < 4; ++i)
       bound(u[i], o_.feasible.rates[i].lower, o_.feasible.rates[i].upper, 0.0);
     for (int i = 0; i < 3; ++i) bound(s[i], 0.0, kInf, 0.0);

@@ -1,8 +1,5 @@
 #include "rmpc/nlp/whole_arm_rmpc.h"
 
-#include <stdexcept>
-#include <string>
-
 #include "rmpc/codegen/expr_num_traits.h"
 #include "rmpc_stages.h"
 
@@ -19,16 +16,8 @@ Expr horizontal_sq(const model::Vec3<Expr>& p) {
 }  // namespace
 
 Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
-  if (o.horizon < 1)
-    throw std::invalid_argument("whole_arm_rmpc: horizon " + std::to_string(o.horizon) +
-                                " is below 1");
-  if (!(o.dt > 0)) throw std::invalid_argument("whole_arm_rmpc: sample time must be positive");
+  Nlp nlp = stage_problem("whole_arm_rmpc", o, kWholeArmStageW, kWholeArmStageG);
   const int n = o.horizon;
-  Nlp nlp;
-  nlp.name = "whole_arm_rmpc";
-  nlp.horizon = n;
-  nlp.stage_w = kWholeArmStageW;
-  nlp.stage_g = kWholeArmStageG;
 
   const auto x0 = codegen::symbols("x0", 4);
   const Expr theta_ref = Expr::symbol("theta_ref");
