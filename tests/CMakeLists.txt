@@ -122,6 +122,12 @@ add_test(NAME validate_cli_bad_actuator
          COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --actuator spring)
 add_test(NAME validate_cli_two_sources
          COMMAND rmpc validate --scenario ${rmpc_scenarios}/paper.toml --sweep --controller ssm)
+# The tolerances given reach the sweep too, whose defaults differ from a run's.
+add_test(NAME validate_cli_sweep_tolerances
+         COMMAND rmpc validate --scenario ${rmpc_scenarios}/short.toml --sweep --actuator zoh
+                 --rtol 1e-6 --atol 1e-8)
+set_tests_properties(validate_cli_sweep_tolerances PROPERTIES
+  PASS_REGULAR_EXPRESSION "CVODE BDF rtol 1e-06 atol 1e-08")
 set_tests_properties(validate_cli_unknown_flag PROPERTIES
   PASS_REGULAR_EXPRESSION "unknown argument '--bogus' for validate")
 set_tests_properties(validate_cli_missing_run PROPERTIES

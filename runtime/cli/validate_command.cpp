@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "cli_command.h"
@@ -36,7 +37,9 @@ int validate(const Arguments& args) {
   bool sweep = false;
   validate::ValidationOptions o;
   validate::SweepOptions so;  // its own tolerances and density unless given
-  bool tolerances_given = false, density_given = false, actuator_given = false;
+  std::optional<double> rtol, atol;
+  std::optional<int> dense_points;
+  bool actuator_given = false;
   FlagReader r("validate", args);
   while (r.next()) {
     const std::string_view f = r.flag();
@@ -67,14 +70,13 @@ int validate(const Arguments& args) {
       o.cvode.method = m == "bdf" ? validate::CvodeOptions::Method::kBdf
                                   : validate::CvodeOptions::Method::kAdams;
     } else if (f == "--rtol")
-      o.cvode.rtol = positive(r);
+      rtol = positive(r);
     else if (f == "--atol")
-      o.cvode.atol = positive(r);
+      atol = positive(r);
     else if (f == "--dense-points") {
       const long n = r.integer();
       if (n < 1 || n > 10000) throw UsageError("--dense-points must be in 1..10000");
-      o.dense_points = static_cast<int>(n);
-      density_given = true;
+      dense_points = static_cast<int>(n);
     } else
       r.unknown();
   }
@@ -86,15 +88,17 @@ int validate(const Arguments& args) {
     throw UsageError("--controller must be rmpc or ssm");
   if (sweep && !dense_csv.empty()) throw UsageError("--dense-csv needs --run or --controller");
 
+  // What was given overrides the defaults of whichever study runs (they differ: see --help).
+  for (validate::CvodeOptions* cvode : {&o.cvode, &so.cvode}) {
+    cvode->method = o.cvode.method;
+    if (rtol) cvode->rtol = *rtol;
+    if (atol) cvode->atol = *atol;
+  }
+  if (dense_points) o.dense_points = so.dense_points = *dense_points;
+
   const sim::Scenario sc = sim::load_scenario(scenario_file);
   if (sweep) {
     so.parameters = o.parameters;
-    so.cvode.method = o.cvode.method;
-    if (tolerances_given) {
-      so.cvode.rtol = o.cvode.rtol;
-      so.cvode.atol = o.cvode.atol;
-    }
-    if (density_given) so.dense_points = o.dense_points;
     if (actuator_given) so.models = {o.actuator};
     const auto rows = validate::accuracy_sweep(sc.arm, sc.task, so);
     fmt::print("scenario {}, arm {}\n", sc.name, sc.arm.name);
