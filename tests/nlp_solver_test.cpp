@@ -177,6 +177,10 @@ TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
     CHECK_FALSE(warm.fell_back);
     CHECK(std::string(warm.status_name) == "User_Requested_Stop");
   }
+  // A limit counts from each solve's start: a generous one, after the expired ones, passes.
+  solver.set_time_limit(1e4);
+  CHECK(solver.solve(p).success);
+  CHECK(solver.solve(p, start).success);
   solver.set_time_limit(0.0);  // none again
   CHECK(solver.solve(p).success);
   CHECK_THROWS_WITH(solver.set_time_limit(-1.0), Catch::Contains("time limit"));

@@ -26,6 +26,9 @@ TEST_CASE("RK4 and Euler dynamics constraints agree to rounding") {
     for (double& v : w) v = d(rng);
     for (double& v : p) v = d(rng);
     const auto ge = fe({w, p})[0], gr = fr({w, p})[0];
-    for (std::size_t i = 0; i < ge.size(); ++i) CHECK(gr[i] == Approx(ge[i]).margin(1e-14));
+    for (std::size_t i = 0; i < ge.size(); ++i)
+      CHECK(gr[i] == Approx(ge[i]).margin(1e-14).epsilon(0));
   }
+  // Not the same graph twice: RK4's stages are there, and only rounding tells them apart.
+  CHECK(fr.n_operations() > fe.n_operations());
 }
