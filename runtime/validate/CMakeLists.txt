@@ -31,6 +31,6 @@ target_include_directories(rmpc_validate
   PRIVATE src)
 target_compile_features(rmpc_validate PUBLIC cxx_std_20)
 target_link_libraries(rmpc_validate
-  PUBLIC rmpc::model rmpc::sim rmpc::config rmpc::control
+  PUBLIC rmpc::model rmpc::sim rmpc::config rmpc::control rmpc::solver
   PRIVATE rmpc_actuator_models SUNDIALS::cvodes SUNDIALS::nvecserial
           SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense fmt::fmt rmpc::compile_options)

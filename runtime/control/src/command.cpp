@@ -18,4 +18,10 @@ const char* mode_name(Mode m) {
   return "unknown";
 }
 
+std::optional<Mode> mode_from_name(std::string_view name) {
+  for (Mode m : {Mode::kNominal, Mode::kRmpc, Mode::kRejoin, Mode::kSlowed, Mode::kStopped})
+    if (name == mode_name(m)) return m;
+  return std::nullopt;
+}
+
 }  // namespace rmpc::control

@@ -55,13 +55,6 @@ std::vector<std::string_view> split(std::string_view line, char sep) {
   }
 }
 
-std::optional<control::Mode> mode_from_name(std::string_view name) {
-  for (control::Mode m : {control::Mode::kNominal, control::Mode::kRmpc, control::Mode::kRejoin,
-                          control::Mode::kSlowed, control::Mode::kStopped})
-    if (name == control::mode_name(m)) return m;
-  return std::nullopt;
-}
-
 // Reads one file line by line; every error names the file and line.
 class LineReader {
  public:
@@ -218,7 +211,7 @@ RunResult read_run_csv(const std::filesystem::path& path) {
       s.x[j] = num(1 + static_cast<std::size_t>(j));
       s.u[j] = num(5 + static_cast<std::size_t>(j));
     }
-    const std::optional<control::Mode> mode = mode_from_name(f[9]);
+    const std::optional<control::Mode> mode = control::mode_from_name(f[9]);
     if (!mode) in.fail(fmt::format("column mode: unknown mode '{}'", f[9]));
     s.mode = *mode;
     s.fallback = in.flag(f[10], header[10]);
@@ -235,7 +228,7 @@ RunResult read_run_csv(const std::filesystem::path& path) {
   }
   if (r.samples.empty()) in.fail_file("truncated: no samples after the header");
   r.t_final = r.samples.back().t + r.dt;
-  r.x_final = r.samples.back().x + r.dt * r.samples.back().u;
+  r.x_final = model::euler_step(r.samples.back().x, r.samples.back().u, r.dt);
   return r;
 }
 

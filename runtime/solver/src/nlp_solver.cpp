@@ -105,6 +105,16 @@ IpoptOptions IpoptOptions::warm_start(double push, double mu_init) {
 
 namespace {
 
+// A solve that ran again after `first`: its summary counts what both cost.
+void add_costs(SolveSummary& again, const SolveSummary& first) {
+  again.iterations += first.iterations;
+  again.wall_ms += first.wall_ms;
+  again.cpu_ms += first.cpu_ms;
+  again.callback_ms += first.callback_ms;
+  again.adapter_ms += first.adapter_ms;
+  again.callback_calls += first.callback_calls;
+}
+
 double thread_cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -253,12 +263,7 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
     fallback = make_app(o, start ? &warm_options : nullptr);
   }
   SolveSummary m = optimize(*fallback, start);
-  m.iterations += s.iterations;
-  m.wall_ms += s.wall_ms;
-  m.cpu_ms += s.cpu_ms;
-  m.callback_ms += s.callback_ms;
-  m.adapter_ms += s.adapter_ms;
-  m.callback_calls += s.callback_calls;
+  add_costs(m, s);
   m.linear_solver_fallback = true;
   return m;
 }
@@ -304,12 +309,7 @@ SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& star
   if (warm.success || warm.status == Ipopt::User_Requested_Stop) return warm;  // or out of time
   SolveSummary cold = impl_->run(p, nullptr);
   cold.warm_started = cold.fell_back = true;
-  cold.iterations += warm.iterations;
-  cold.wall_ms += warm.wall_ms;
-  cold.cpu_ms += warm.cpu_ms;
-  cold.callback_ms += warm.callback_ms;
-  cold.adapter_ms += warm.adapter_ms;
-  cold.callback_calls += warm.callback_calls;
+  add_costs(cold, warm);
   return cold;
 }
 

@@ -10,18 +10,9 @@
 
 namespace rmpc::validate {
 
-struct ActuatorFunctions::Generated {
-  int (*eval)(const double** arg, double** res, double* w);
-  int (*work_size)(void);
-  const int* (*sparsity_out)(int);
-};
-
 namespace {
 
-#define RMPC_ACT_FUNCTION(name)                                                     \
-  ActuatorFunctions::Generated {                                                    \
-    &rmpc_act_##name, &rmpc_act_##name##_work_size, &rmpc_act_##name##_sparsity_out \
-  }
+#define RMPC_ACT_FUNCTION(name) RMPC_SOLVER_PACKAGE_FUNCTION(rmpc_act_, name)
 
 // Scatters output j of f (compressed columns, as the generated C writes it) into a dense matrix.
 void scatter(const int* sp, const double* nz, Eigen::MatrixXd& dense) {

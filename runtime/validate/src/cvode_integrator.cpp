@@ -14,7 +14,6 @@ namespace rmpc::validate {
 
 struct CvodeIntegrator::Memory {
   const ActuatorFunctions* f = nullptr;
-  CvodeOptions options;
   int n = 0;
   Joints u = Joints::Zero();
   SUNContext ctx = nullptr;
@@ -99,7 +98,6 @@ CvodeIntegrator::CvodeIntegrator(const ActuatorFunctions& functions, const Cvode
                                             options.rtol, options.atol));
   Memory& m = *m_;
   m.f = &functions;
-  m.options = options;
   m.n = functions.states();
   if (SUNContext_Create(nullptr, &m.ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
   m.y = N_VNew_Serial(m.n, m.ctx);

@@ -1,6 +1,8 @@
 // Command: a controller's decision for one sample: the joint rates to apply and why.
 #pragma once
 
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "rmpc/model/arm_kinematics.h"
@@ -16,6 +18,8 @@ enum class Mode {
 };
 
 const char* mode_name(Mode m);
+// The mode mode_name() names, nullopt for any other name.
+std::optional<Mode> mode_from_name(std::string_view name);
 
 struct Command {
   model::Joints<double> u = model::Joints<double>::Zero();  // joint rates (rad/s)

@@ -36,7 +36,6 @@ class SparseLdl {
   int n() const { return n_; }
   int nnz_l() const;                              // strictly lower entries of L: the fill
   int delayed_pivots() const { return delays_; }  // pivots lost to cancellation, delayed
-  bool quasi_definite_order() const { return quasi_definite_ != 0; }
 
  private:
   void analyse();

@@ -9,6 +9,7 @@
 
 #include "rmpc/model/actuator_model.h"
 #include "rmpc/model/discretisation.h"
+#include "rmpc/solver/solver_package.h"
 
 namespace rmpc::validate {
 
@@ -33,7 +34,7 @@ class ActuatorFunctions {
              Eigen::MatrixXd* jac = nullptr) const;
 
  private:
-  struct Generated;  // the C entry points of one function
+  using Generated = solver::PackageSymbols::Function;  // the C entry points of one function
   model::ActuatorParameters<double> params_;
   int n_ = 0;
   const Generated* rhs_ = nullptr;
