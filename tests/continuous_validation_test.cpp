@@ -195,15 +195,34 @@ TEST_CASE("Bad input is refused with what is wrong") {
     rmpc::sim::write_run_csv(csv, run);
     const auto back = rmpc::sim::read_run_csv(csv);
     std::filesystem::remove(csv);
-    CHECK_THROWS_WITH(rmpc::validate::check_run_matches(sc, back),
+    CHECK_THROWS_WITH(rmpc::sim::check_run_matches(sc, back),
                       Catch::Contains("fingerprint 0123456789abcdef") &&
                           Catch::Contains(rmpc::config::arm_fingerprint(sc.arm)));
   }
   SECTION("a run with another sample time") {
     auto run = run_of(sc, {sc.x0}, {Joints::Zero()});
     run.dt = 0.05;
-    CHECK_THROWS_WITH(rmpc::validate::check_run_matches(sc, run),
-                      Catch::Contains("sample time 0.05"));
+    CHECK_THROWS_WITH(rmpc::sim::check_run_matches(sc, run), Catch::Contains("sample time 0.05"));
+  }
+  SECTION("a run of drawn objects: it is read with the objects of its seed") {
+    const auto base = rmpc::sim::load_scenario(kSource / "examples" / "scenarios" / "random.toml");
+    auto run = run_of(rmpc::sim::reseeded(base, 5), {base.x0}, {Joints::Zero()});
+    run.seed = 5;
+    CHECK_THROWS_WITH(rmpc::sim::check_run_matches(base, run),
+                      Catch::Contains("drawn with seed 5, the scenario's with seed 7"));
+    const auto drawn = rmpc::sim::scenario_of_run(base, run);
+    CHECK(drawn.random.seed == 5);
+    REQUIRE(drawn.objects.size() == base.objects.size());
+    CHECK(drawn.objects[0].p0 != base.objects[0].p0);
+    CHECK_NOTHROW(rmpc::sim::check_run_matches(drawn, run));
+    run.seed.reset();  // a file from before seeds were written: read as it is
+    CHECK(rmpc::sim::scenario_of_run(base, run).random.seed == 7);
+  }
+  SECTION("a run of another scenario") {
+    auto run = run_of(sc, {sc.x0}, {Joints::Zero()});
+    run.scenario = "short";
+    CHECK_THROWS_WITH(rmpc::sim::check_run_matches(sc, run),
+                      Catch::Contains("a run of scenario 'short', not of 'paper'"));
   }
   SECTION("a missing run file") {
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv("/nonexistent/run.csv"),

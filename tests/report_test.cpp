@@ -206,8 +206,9 @@ TEST_CASE("bad runs are refused with the file named") {
       out += line + "\n";
     }
     write(f.csv, out);
-    CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
-                      Contains(f.csv.string() + ": 1 objects, the scenario 'short' has 2"));
+    CHECK_THROWS_WITH(
+        load_report_run(f.csv, f.sc),
+        Contains(f.csv.string() + ": the run has 1 objects, the scenario 'short' has 2"));
   }
   SECTION("a bad plan file") {
     Fixture f("bad_plan");

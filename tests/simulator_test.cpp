@@ -278,7 +278,7 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
   CHECK(lines[0] ==
         "# rmpc run: controller=constant; scenario=test; arm=default-arm; "
         "arm_fingerprint=" +
-            rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1");
+            rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1");
   CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"
@@ -301,6 +301,8 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
     CHECK(back.arm_fingerprint == r.arm_fingerprint);
     CHECK(back.dt == r.dt);
     CHECK(back.link_radius == r.link_radius);
+    CHECK(back.seed == r.seed);
+    CHECK(back.seed == s.random.seed);
     REQUIRE(back.samples.size() == r.samples.size());
     REQUIRE(back.object_count == 2);
     for (std::size_t k = 0; k < r.samples.size(); ++k) {

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "rmpc/report/report_assets.h"
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
+#include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
 
 namespace rmpc::cli {
@@ -47,12 +49,18 @@ int report(const Arguments& args) {
   // Everything is read and checked before the report is written.
   const report::ReportAssets assets =
       report::ReportAssets::load(report::ReportAssets::default_dir());
-  const sim::Scenario sc = sim::load_scenario(scenario);
+  const sim::Scenario file_scenario = sim::load_scenario(scenario);
   std::vector<report::ReportRun> loaded;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    loaded.push_back(report::load_report_run(runs[i], sc));
+    loaded.push_back(report::load_report_run(runs[i], file_scenario));
     if (!dense[i].empty()) report::load_dense_trajectory(dense[i], loaded.back());
+    if (loaded.back().run.seed != loaded.front().run.seed)
+      throw std::runtime_error(fmt::format(
+          "{}: its objects were drawn with another seed than {}'s: a report shows one scenario",
+          runs[i].string(), runs[0].string()));
   }
+  // The objects the runs met (drawn again from their seed, for runs of rmpc simulate --seed).
+  const sim::Scenario sc = sim::scenario_of_run(file_scenario, loaded.front().run);
   options.title = fmt::format("rmpc report: {}", sc.name);
   const control::RmpcSettings rmpc_settings;  // the settings rmpc simulate runs with
   options.solve_budget_ms = rmpc_settings.solve_budget_ms;

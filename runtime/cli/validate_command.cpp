@@ -96,17 +96,18 @@ int validate(const Arguments& args) {
   }
   if (dense_points) o.dense_points = so.dense_points = *dense_points;
 
-  const sim::Scenario sc = sim::load_scenario(scenario_file);
+  const sim::Scenario file_scenario = sim::load_scenario(scenario_file);
   if (sweep) {
     so.parameters = o.parameters;
     if (actuator_given) so.models = {o.actuator};
-    const auto rows = validate::accuracy_sweep(sc.arm, sc.task, so);
-    fmt::print("scenario {}, arm {}\n", sc.name, sc.arm.name);
+    const auto rows = validate::accuracy_sweep(file_scenario.arm, file_scenario.task, so);
+    fmt::print("scenario {}, arm {}\n", file_scenario.name, file_scenario.arm.name);
     validate::print_sweep(stdout, rows, so);
     return 0;
   }
   const sim::RunResult run =
-      run_file.empty() ? run_scenario(controller, sc) : sim::read_run_csv(run_file);
+      run_file.empty() ? run_scenario(controller, file_scenario) : sim::read_run_csv(run_file);
+  const sim::Scenario sc = sim::scenario_of_run(file_scenario, run);  // a run's --seed
   const validate::ValidationReport report = validate::validate_run(sc, run, o);
   fmt::print("scenario {}, arm {}, controller {}{}\n", sc.name, sc.arm.name, run.controller,
              run_file.empty() ? "" : fmt::format(" (run {})", run_file.string()));

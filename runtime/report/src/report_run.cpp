@@ -12,7 +12,6 @@
 #include <string_view>
 #include <vector>
 
-#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/summary_statistics.h"
 
@@ -103,22 +102,11 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
   out.file = csv;
   out.run = sim::read_run_csv(csv);
   sim::RunResult& r = out.run;
-  const std::string expected = config::arm_fingerprint(sc.arm);
-  if (r.arm_fingerprint != expected)
-    throw std::runtime_error(fmt::format(
-        "{}: a run of arm '{}' (arm_fingerprint {}), but the scenario's arm is '{}' ({}): "
-        "simulate it again with this scenario",
-        csv.string(), r.arm, r.arm_fingerprint, sc.arm.name, expected));
-  if (r.scenario != sc.name)
-    throw std::runtime_error(
-        fmt::format("{}: a run of scenario '{}', not of '{}'", csv.string(), r.scenario, sc.name));
-  if (r.object_count != sc.objects.size())
-    throw std::runtime_error(fmt::format("{}: {} objects, the scenario '{}' has {}", csv.string(),
-                                         r.object_count, sc.name, sc.objects.size()));
-  if (std::abs(r.dt - sc.arm.dt) > 1e-12 || std::abs(r.link_radius - sc.link_radius) > 1e-12)
-    throw std::runtime_error(
-        fmt::format("{}: dt = {} and link_radius = {}, the scenario '{}' has {} and {}",
-                    csv.string(), r.dt, r.link_radius, sc.name, sc.arm.dt, sc.link_radius));
+  try {
+    sim::check_run_matches(sim::scenario_of_run(sc, r), r);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: {}", csv.string(), e.what()));
+  }
   const std::filesystem::path plans = sim::plan_csv_path(csv);
   if (std::filesystem::exists(plans)) {
     out.plan_file = plans;

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -13,6 +14,8 @@
 #include <stdexcept>
 #include <string_view>
 #include <vector>
+
+#include "rmpc/config/arm_fingerprint.h"
 
 namespace rmpc::sim {
 namespace {
@@ -82,6 +85,13 @@ class LineReader {
       fail(fmt::format("column {}: '{}' is not a number", column, text));
     return v;
   }
+  std::uint64_t unsigned_number(std::string_view text, std::string_view column) const {
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+      fail(fmt::format("{}: '{}' is not an unsigned integer", column, text));
+    return v;
+  }
   // The line's comma-separated values, which must be as many as the header's columns.
   std::vector<std::string_view> values(std::size_t columns) const {
     std::vector<std::string_view> f = split(line_, ',');
@@ -115,9 +125,10 @@ std::string run_csv_header(std::size_t object_count) {
 
 void write_run_csv(std::FILE* out, const RunResult& r) {
   fmt::print(out,
-             "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}\n",
+             "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}\n",
              kMetaPrefix, sanitized(r.controller), sanitized(r.scenario), sanitized(r.arm),
-             r.arm_fingerprint, r.dt, r.link_radius);
+             r.arm_fingerprint, r.dt, r.link_radius,
+             r.seed ? fmt::format("; seed={}", *r.seed) : std::string());
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
   fmt::memory_buffer row;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
@@ -187,6 +198,8 @@ RunResult read_run_csv(const std::filesystem::path& path) {
       r.dt = in.number(value, key);
     else if (key == "link_radius")
       r.link_radius = in.number(value, key);
+    else if (key == "seed")
+      r.seed = in.unsigned_number(value, key);
   }
   if (!missing.empty()) in.fail(fmt::format("the first line has no {}", missing.front()));
 
@@ -264,6 +277,38 @@ void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
     r.plans.back().p4.emplace_back(in.number(f[cx], "p4x"), in.number(f[cy], "p4y"),
                                    in.number(f[cz], "p4z"));
   }
+}
+
+Scenario scenario_of_run(const Scenario& scenario, const RunResult& run) {
+  if (!run.seed || scenario.random.count == 0 || *run.seed == scenario.random.seed) return scenario;
+  return reseeded(scenario, *run.seed);
+}
+
+void check_run_matches(const Scenario& sc, const RunResult& run) {
+  if (run.scenario != sc.name)
+    throw std::invalid_argument(
+        fmt::format("a run of scenario '{}', not of '{}'", run.scenario, sc.name));
+  const std::string fp = config::arm_fingerprint(sc.arm);
+  if (run.arm_fingerprint != fp)
+    throw std::invalid_argument(
+        fmt::format("a run of arm '{}' (arm_fingerprint {}), but the scenario's arm is '{}' "
+                    "(arm_fingerprint {}): simulate it again with this scenario",
+                    run.arm, run.arm_fingerprint, sc.arm.name, fp));
+  // Both are written in the shortest form that reads back exactly.
+  if (run.dt != sc.arm.dt)
+    throw std::invalid_argument(
+        fmt::format("the run's sample time {} s is not the arm's {} s", run.dt, sc.arm.dt));
+  if (run.link_radius != sc.link_radius)
+    throw std::invalid_argument(fmt::format("the run's link radius {} m is not the scenario's {} m",
+                                            run.link_radius, sc.link_radius));
+  if (run.object_count != sc.objects.size())
+    throw std::invalid_argument(fmt::format("the run has {} objects, the scenario '{}' has {}",
+                                            run.object_count, sc.name, sc.objects.size()));
+  if (run.seed && sc.random.count > 0 && *run.seed != sc.random.seed)
+    throw std::invalid_argument(
+        fmt::format("the run's objects were drawn with seed {}, the scenario's with seed {}",
+                    *run.seed, sc.random.seed));
+  if (run.samples.empty()) throw std::invalid_argument("the run has no samples");
 }
 
 }  // namespace rmpc::sim

@@ -73,6 +73,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   r.dt = dt;
   r.link_radius = s.link_radius;
   r.object_count = n;
+  r.seed = s.random.seed;
   r.samples.reserve(max_samples);
   r.objects.reserve(max_samples * n);
   r.collisions.reserve(4 * n);

@@ -7,34 +7,15 @@
 #include <limits>
 #include <stdexcept>
 
-#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/arm_clearance.h"
+#include "rmpc/sim/run_csv.h"
 #include "validation_text.h"
 
 namespace rmpc::validate {
 
-void check_run_matches(const sim::Scenario& sc, const sim::RunResult& run) {
-  const std::string fp = config::arm_fingerprint(sc.arm);
-  if (run.arm_fingerprint != fp)
-    throw std::invalid_argument(fmt::format(
-        "the run was made with arm '{}' (fingerprint {}), the scenario '{}' has arm '{}' "
-        "(fingerprint {}): validate it with the scenario it was run from",
-        run.arm, run.arm_fingerprint, sc.name, sc.arm.name, fp));
-  if (run.dt != sc.arm.dt)
-    throw std::invalid_argument(
-        fmt::format("the run's sample time {} s is not the arm's {} s", run.dt, sc.arm.dt));
-  if (run.link_radius != sc.link_radius)
-    throw std::invalid_argument(fmt::format("the run's link radius {} m is not the scenario's {} m",
-                                            run.link_radius, sc.link_radius));
-  if (run.object_count != sc.objects.size())
-    throw std::invalid_argument(fmt::format("the run has {} objects, the scenario '{}' has {}",
-                                            run.object_count, sc.name, sc.objects.size()));
-  if (run.samples.empty()) throw std::invalid_argument("the run has no samples");
-}
-
 ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
                               const ValidationOptions& o) {
-  check_run_matches(sc, run);
+  sim::check_run_matches(sc, run);
   const ActuatorFunctions f(o.actuator, o.parameters);
   CvodeIntegrator cvode(f, o.cvode);
   const sim::ArmClearance arm(sc.arm.links, sc.link_radius);

@@ -28,9 +28,8 @@ struct ReportRun {
 };
 
 // Throws std::runtime_error naming the file (and line, for a bad row) when a file is missing,
-// truncated or malformed, when the run was made for another arm (its arm_fingerprint differs
-// from config::arm_fingerprint(scenario.arm)) or another scenario (by name), or when its sample
-// time, link radius or number of objects differ from the scenario's.
+// truncated or malformed, or when the run does not match the scenario (sim::check_run_matches,
+// with the objects drawn again from the run's seed: sim::scenario_of_run).
 ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& scenario);
 
 // Adds the dense trajectory in `csv` (columns t, p4z and clearance, found by name) to the run.

@@ -1,6 +1,6 @@
 // The time series of a RunResult as CSV. The first line says what the run was made from,
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
-//     dt=0.1; link_radius=0.1            (one line)
+//     dt=0.1; link_radius=0.1; seed=7    (one line; seed: of the drawn objects)
 // then a header, then one row per sample,
 //   t, alpha, beta, gamma, theta, u_alpha, u_beta, u_gamma, u_theta, mode, fallback, solve_ms,
 //   iterations, p4x, p4y, p4z, clearance, then obj<i>_x, obj<i>_y, obj<i>_h, obj<i>_present
@@ -17,6 +17,7 @@
 #include <string>
 
 #include "rmpc/sim/run_result.h"
+#include "rmpc/sim/scenario.h"
 
 namespace rmpc::sim {
 
@@ -37,6 +38,14 @@ std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 // else: a missing or truncated file, a missing first line or column, a value that is not a
 // number, an unknown mode.
 RunResult read_run_csv(const std::filesystem::path& path);
+
+// The scenario a run was made with: `scenario` itself, or with its drawn objects and sensor
+// errors drawn again from the run's seed (a run of rmpc simulate --seed S).
+Scenario scenario_of_run(const Scenario& scenario, const RunResult& run);
+// Throws std::invalid_argument saying what differs between a run and the scenario it is to be
+// read with: the scenario's name, the arm (by fingerprint), the sample time, the links' radius,
+// the number of objects, the seed of drawn objects; or that the run has no samples.
+void check_run_matches(const Scenario& scenario, const RunResult& run);
 
 // Reads the plans of a run read back by read_run_csv into r.plans; columns are found by name
 // (t, p4x, p4y, p4z; others are ignored). Throws std::runtime_error naming the file and line on

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,9 @@ struct RunResult {
   double dt = 0.0;               // (s)
   double link_radius = 0.0;      // (m)
   std::size_t object_count = 0;  // the scenario's objects, in its order (index = id)
+  // The [random] seed its drawn objects came from (rmpc simulate --seed); absent in a file
+  // written before the seed was recorded.
+  std::optional<std::uint64_t> seed;
   std::vector<Sample> samples;
   std::vector<ObjectState> objects;  // samples.size() * object_count, sample-major
   std::vector<CollisionEvent> collisions;

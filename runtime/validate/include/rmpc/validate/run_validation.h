@@ -57,11 +57,6 @@ struct ValidationReport {
   std::vector<DenseSample> dense;
 };
 
-// Throws std::invalid_argument naming both values when the run was not made with this scenario's
-// arm (config::arm_fingerprint), sample time or link radius, or when it has no samples or a
-// different number of objects.
-void check_run_matches(const sim::Scenario& scenario, const sim::RunResult& run);
-
 ValidationReport validate_run(const sim::Scenario& scenario, const sim::RunResult& run,
                               const ValidationOptions& options = {});
 
