@@ -81,6 +81,12 @@ RunResult synthetic_run(const rmpc::sim::Scenario& sc) {
       r.objects.push_back({sc.objects[i].position(s.t), sc.objects[i].height, i == 0});
   }
   r.plans.push_back({10, {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3.5)}});
+  // The outcome, as the simulator would have counted it (the first line carries it).
+  r.summary.task_done = true;
+  r.summary.cycles_done = sc.task.cycles;
+  r.summary.min_clearance = -0.05;
+  r.summary.collisions = 1;
+  r.summary.struck_while_stopped = 1;
   return r;
 }
 
@@ -116,7 +122,7 @@ int rmpc_cli(const std::string& args, const std::filesystem::path& dir, std::str
 
 }  // namespace
 
-TEST_CASE("a run reads back with its plans and the summary its samples give") {
+TEST_CASE("a run reads back with its plans, its outcome and the summary its samples give") {
   Fixture f("good");
   const ReportRun run = load_report_run(f.csv, f.sc);
   REQUIRE(run.run.samples.size() == 30);
@@ -124,7 +130,7 @@ TEST_CASE("a run reads back with its plans and the summary its samples give") {
   REQUIRE(run.run.plans.size() == 1);
   CHECK(run.run.plans[0].sample == 10);
   CHECK(run.run.plans[0].p4.size() == 2);
-  CHECK(run.run.summary.task_done);  // ended long before max_time
+  CHECK(run.run.summary.task_done);
   CHECK(run.run.summary.completion_time == Approx(3.0));
   CHECK(run.run.summary.cycles_done == f.sc.task.cycles);
   CHECK(run.run.summary.min_clearance == Approx(-0.05));
@@ -176,7 +182,8 @@ TEST_CASE("bad runs are refused with the file named") {
     const std::string e =
         f.error_with_line(1,
                           "# rmpc run: controller=rmpc; scenario=short; arm=big-arm; "
-                          "arm_fingerprint=0123456789abcdef; dt=0.1; link_radius=0.1");
+                          "arm_fingerprint=0123456789abcdef; dt=0.1; link_radius=0.1; done=1; "
+                          "cycles=3; min_clearance=0.1; collisions=0; struck_while_stopped=0");
     CHECK_THAT(e, Contains(f.csv.string()) && Contains("arm 'big-arm'") &&
                       Contains("the scenario's arm is 'default-arm'"));
   }
@@ -184,7 +191,9 @@ TEST_CASE("bad runs are refused with the file named") {
     Fixture f("other_scenario");
     const std::string e = f.error_with_line(
         1, "# rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=" +
-               rmpc::config::arm_fingerprint(f.sc.arm) + "; dt=0.1; link_radius=0.1");
+               rmpc::config::arm_fingerprint(f.sc.arm) +
+               "; dt=0.1; link_radius=0.1; done=1; cycles=3; min_clearance=0.1; collisions=0; "
+               "struck_while_stopped=0");
     CHECK_THAT(e, Contains(f.csv.string() + ": a run of scenario 'paper', not of 'short'"));
   }
   SECTION("a column missing") {

@@ -1,5 +1,6 @@
 #include "rmpc/sim/simulator.h"
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -278,7 +279,11 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
   CHECK(lines[0] ==
         "# rmpc run: controller=constant; scenario=test; arm=default-arm; "
         "arm_fingerprint=" +
-            rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1");
+            rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1" +
+            fmt::format("; done={}; cycles={}; min_clearance={}; collisions={}; "
+                        "struck_while_stopped={}",
+                        r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
+                        r.summary.collisions, r.summary.struck_while_stopped));
   CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"
@@ -303,6 +308,12 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
     CHECK(back.link_radius == r.link_radius);
     CHECK(back.seed == r.seed);
     CHECK(back.seed == s.random.seed);
+    CHECK(back.summary.task_done == r.summary.task_done);
+    CHECK(back.summary.cycles_done == r.summary.cycles_done);
+    CHECK(back.summary.min_clearance == r.summary.min_clearance);
+    CHECK(back.summary.collisions == r.summary.collisions);
+    CHECK(back.summary.struck_while_stopped == r.summary.struck_while_stopped);
+    CHECK(back.summary.simulated_time == r.summary.simulated_time);
     REQUIRE(back.samples.size() == r.samples.size());
     REQUIRE(back.object_count == 2);
     for (std::size_t k = 0; k < r.samples.size(); ++k) {

@@ -130,7 +130,7 @@ function summaryTable(parent) {
   const rows = [
     ['task done', (s) => (s.task_done ? 'yes' : 'no (max_time reached)')],
     ['completion time', (s) => (s.task_done ? fmt(s.completion_time, 2, 's') : '—')],
-    ['cycles done', (s) => (s.cycles_done === null ? 'not all' : String(s.cycles_done))],
+    ['cycles done', (s) => String(s.cycles_done)],
     ['simulated time', (s) => fmt(s.simulated_time, 2, 's')],
     ['samples', (s) => String(s.samples)],
     ['min whole-arm clearance', (s) => (s.min_clearance === null ? 'no object' : fmt(s.min_clearance, 3, 'm'))],
@@ -488,7 +488,7 @@ function page() {
       `Runs: ${data.runs.map((r) => `${r.controller} (${r.file})`).join(', ')}. Click a chart or a view to move the replay there.` }));
   document.body.prepend(header);
 
-  const sum = section('Summary', 'From the runs\' CSV. Collisions are episodes of whole-arm contact over the samples, struck while stopped where the arm\'s command was zero as one began; cycles done is all of the task\'s when it is done; wall time is not in the CSV.');
+  const sum = section('Summary', 'From the runs\' CSV. Collisions, struck while stopped, cycles done and the least clearance are the simulator\'s (over its sub-steps), from the CSV\'s first line; wall time is not in the CSV.');
   summaryTable(sum);
   sum.after(document.querySelector('section:nth-of-type(1)'));  // the replay after the summary
 

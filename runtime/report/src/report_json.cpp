@@ -54,7 +54,7 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.begin_object();
   w.field("task_done", s.task_done);
   w.field("completion_time", s.completion_time);
-  w.field("cycles_done", s.cycles_done >= 0 ? s.cycles_done : std::nan(""));
+  w.field("cycles_done", s.cycles_done);
   w.field("simulated_time", s.simulated_time);
   w.field("samples", s.samples);
   w.field("min_clearance", s.min_clearance);

@@ -18,25 +18,6 @@
 namespace rmpc::report {
 namespace {
 
-void fill_summary(sim::RunResult& r, const sim::Scenario& sc) {
-  sim::RunSummary& s = r.summary;
-  const auto max_samples = static_cast<std::size_t>(std::ceil(sc.max_time / r.dt - 1e-9));
-  s.task_done = r.samples.size() < max_samples;
-  s.completion_time = s.task_done ? r.t_final : std::numeric_limits<double>::quiet_NaN();
-  s.cycles_done = s.task_done ? sc.task.cycles : -1;  // -1: not in the CSV
-  s.simulated_time = r.t_final;
-  s.min_clearance = std::numeric_limits<double>::infinity();
-  s.collisions = s.struck_while_stopped = 0;
-  bool in_contact = false;
-  for (const sim::Sample& k : r.samples) {
-    s.min_clearance = std::min(s.min_clearance, k.clearance);
-    // As the simulator tells them apart: did the arm stand still when the contact began?
-    if (k.clearance <= 0.0 && !in_contact) ++(k.u.isZero() ? s.struck_while_stopped : s.collisions);
-    in_contact = k.clearance <= 0.0;
-  }
-  sim::fill_sample_statistics(r, model::end_effector(sc.arm.links, r.x_final), r.dt);
-}
-
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> out;
   for (std::size_t begin = 0;;) {
@@ -112,7 +93,8 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
     out.plan_file = plans;
     sim::read_plan_csv(plans, r);
   }
-  fill_summary(r, sc);
+  // The outcome is in the file (read_run_csv); what the samples give is computed here.
+  sim::fill_sample_statistics(r, model::end_effector(sc.arm.links, r.x_final), r.dt);
   return out;
 }
 

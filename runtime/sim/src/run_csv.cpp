@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -125,10 +126,13 @@ std::string run_csv_header(std::size_t object_count) {
 
 void write_run_csv(std::FILE* out, const RunResult& r) {
   fmt::print(out,
-             "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}\n",
+             "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}; "
+             "done={}; cycles={}; min_clearance={}; collisions={}; struck_while_stopped={}\n",
              kMetaPrefix, sanitized(r.controller), sanitized(r.scenario), sanitized(r.arm),
              r.arm_fingerprint, r.dt, r.link_radius,
-             r.seed ? fmt::format("; seed={}", *r.seed) : std::string());
+             r.seed ? fmt::format("; seed={}", *r.seed) : std::string(),
+             r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
+             r.summary.collisions, r.summary.struck_while_stopped);
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
   fmt::memory_buffer row;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
@@ -177,8 +181,10 @@ RunResult read_run_csv(const std::filesystem::path& path) {
   if (in.line().rfind(kMetaPrefix, 0) != 0)
     in.fail(fmt::format("the first line must start with '{}' (a run written by rmpc simulate)",
                         kMetaPrefix));
-  std::vector<std::string_view> missing = {"controller",      "scenario", "arm",
-                                           "arm_fingerprint", "dt",       "link_radius"};
+  std::vector<std::string_view> missing = {
+      "controller",          "scenario", "arm",    "arm_fingerprint", "dt",
+      "link_radius",         "done",     "cycles", "min_clearance",   "collisions",
+      "struck_while_stopped"};
   for (std::string_view field :
        split(std::string_view(in.line()).substr(kMetaPrefix.size()), ';')) {
     while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
@@ -200,6 +206,16 @@ RunResult read_run_csv(const std::filesystem::path& path) {
       r.link_radius = in.number(value, key);
     else if (key == "seed")
       r.seed = in.unsigned_number(value, key);
+    else if (key == "done")
+      r.summary.task_done = in.unsigned_number(value, key) != 0;
+    else if (key == "cycles")
+      r.summary.cycles_done = static_cast<int>(in.unsigned_number(value, key));
+    else if (key == "min_clearance")
+      r.summary.min_clearance = in.number(value, key);
+    else if (key == "collisions")
+      r.summary.collisions = static_cast<int>(in.unsigned_number(value, key));
+    else if (key == "struck_while_stopped")
+      r.summary.struck_while_stopped = static_cast<int>(in.unsigned_number(value, key));
   }
   if (!missing.empty()) in.fail(fmt::format("the first line has no {}", missing.front()));
 
@@ -242,6 +258,9 @@ RunResult read_run_csv(const std::filesystem::path& path) {
   if (r.samples.empty()) in.fail_file("truncated: no samples after the header");
   r.t_final = r.samples.back().t + r.dt;
   r.x_final = model::euler_step(r.samples.back().x, r.samples.back().u, r.dt);
+  RunSummary& s = r.summary;
+  s.simulated_time = r.t_final;
+  s.completion_time = s.task_done ? r.t_final : std::numeric_limits<double>::quiet_NaN();
   return r;
 }
 

@@ -14,12 +14,9 @@ namespace rmpc::report {
 struct ReportRun {
   std::filesystem::path file;
   std::filesystem::path plan_file;  // empty when the run has no plan file
-  // With run.plans from the plan file, and run.summary filled with what the samples give:
-  // task_done is inferred from the run ending before the scenario's max_time, cycles_done is
-  // the task's cycles when it is done and -1 (unknown) otherwise, collisions and
-  // struck_while_stopped are episodes of whole-arm contact over the samples (the CSV's clearance is
-  // over all objects), apart by whether the command was zero when one began; the bound violations,
-  // wall_time and real_time_factor stay 0 (not in the CSV).
+  // With run.plans from the plan file, and run.summary as the simulator made it: the outcome
+  // from the file's first line, the rest from the samples (sim::fill_sample_statistics); the
+  // bound violations, wall_time and real_time_factor stay 0 (not in the CSV).
   sim::RunResult run;
   // The validator's continuous trajectory of this run (rmpc validate --dense-csv), where given:
   // its times, P4's height and the whole-arm clearance between the samples.

@@ -1,6 +1,8 @@
 // The time series of a RunResult as CSV. The first line says what the run was made from,
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
-//     dt=0.1; link_radius=0.1; seed=7    (one line; seed: of the drawn objects)
+//     dt=0.1; link_radius=0.1; seed=7; done=1; cycles=3; min_clearance=0.5251; collisions=0;
+//     struck_while_stopped=0            (one line; seed: of the drawn objects; then the outcome:
+//     the summary's task_done, cycles_done, min_clearance (over the sub-steps) and contacts)
 // then a header, then one row per sample,
 //   t, alpha, beta, gamma, theta, u_alpha, u_beta, u_gamma, u_theta, mode, fallback, solve_ms,
 //   iterations, p4x, p4y, p4z, clearance, then obj<i>_x, obj<i>_y, obj<i>_h, obj<i>_present
@@ -33,8 +35,8 @@ void write_plan_csv(const std::filesystem::path& path, const RunResult& r);
 // Where the plans of a run written to `run_csv` go: run.csv -> run.plan.csv.
 std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 
-// Reads a run back: the first line's fields, samples and objects (not the summary, collisions
-// or plans). Throws std::runtime_error naming the file, the line and the column on anything
+// Reads a run back: the first line's fields (the outcome into the summary, with its completion and
+// simulated times), samples and objects (not the rest of the summary, the collisions or plans). Throws std::runtime_error naming the file, the line and the column on anything
 // else: a missing or truncated file, a missing first line or column, a value that is not a
 // number, an unknown mode.
 RunResult read_run_csv(const std::filesystem::path& path);
