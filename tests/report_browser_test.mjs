@@ -1,6 +1,6 @@
 // The report in a real browser: simulates a short scenario with both controllers (rmpc compare),
 // writes the report (rmpc report), opens it from file:// in headless Chromium and checks that
-// every chart, every side and top view and the 3D replay drew something, that nothing was logged
+// every chart, every side and top view and the 3D replay drew data in colour, that nothing was logged
 // as an error, and that moving the slider moves the arm on screen. Screenshots go to the work
 // folder. Fails (never skips) without Chromium or the report's node_modules.
 //   node report_browser_test.mjs RMPC SCENARIO WORK_DIR REPORT_DIR
@@ -28,7 +28,8 @@ console.log(run('report', '--scenario', scenario, '--run', join(work, 'rmpc.csv'
 
 const { page, errors, close } = await openReport(html);
 try {
-  // Pixels that are not the white (or transparent) background, per canvas.
+  // Coloured pixels per canvas: the runs' series, links and objects. The background, grids, axes
+  // and labels are grey (r = g = b), so a canvas with only its frame drawn counts none.
   const drawn = await page.evaluate(() => {
     const count = (c) => {
       const t = document.createElement('canvas');
@@ -40,18 +41,21 @@ try {
       ctx.drawImage(c, 0, 0);
       const d = ctx.getImageData(0, 0, t.width, t.height).data;
       let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) n++;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n++;
       return n;
     };
-    const of = (sel) => [...document.querySelectorAll(sel)].map((c) => ({ title: c.closest('.uplot')?.querySelector('.u-title')?.textContent || sel, n: count(c), size: c.width * c.height }));
+    const of = (sel) => [...document.querySelectorAll(sel)].map((c) => ({ title: c.closest('.uplot')?.querySelector('.u-title')?.textContent || sel, n: count(c) }));
     return { charts: of('.uplot canvas'), side: of('canvas.fig3-side'), top: of('canvas.fig3-top'), replay: of('#replay-canvas')[0], chartCount: window.rmpcReport.charts() };
   });
+  // A frame alone has none; the thinnest series here has a few hundred.
+  const kColoured = 100;
   // 2 Fig. 4, clearance, modes, 4 joints, 4 rates, solve times.
   check(drawn.charts.length === 13 && drawn.chartCount === 13, `13 charts (found ${drawn.charts.length})`);
-  for (const c of drawn.charts) check(c.n > 0.01 * c.size, `chart "${c.title}" drew ${c.n} pixels`);
+  for (const c of drawn.charts) check(c.n >= kColoured, `chart "${c.title}" drew ${c.n} coloured pixels`);
   check(drawn.side.length >= 2 && drawn.side.length === drawn.top.length, `side and top views at each closest approach (${drawn.side.length})`);
-  for (const c of [...drawn.side, ...drawn.top]) check(c.n > 0.02 * c.size, `${c.title} drew ${c.n} pixels`);
-  check(drawn.replay && drawn.replay.n > 0.02 * drawn.replay.size, `3D replay drew ${drawn.replay?.n} pixels`);
+  for (const c of [...drawn.side, ...drawn.top]) check(c.n >= kColoured, `${c.title} drew ${c.n} coloured pixels`);
+  check(drawn.replay && drawn.replay.n >= kColoured, `3D replay drew ${drawn.replay?.n} coloured pixels`);
   const rows = await page.locator('#summary tr').count();
   check(rows >= 18, `summary table with ${rows} rows`);
 
