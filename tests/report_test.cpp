@@ -272,6 +272,14 @@ TEST_CASE("a report that cannot be written leaves nothing behind") {
   rmpc::report::write_file_atomically(out, "second");
   CHECK(read(out) == "second");
   CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);  // no temporary left
+  // The rename fails (a folder, not empty, stands where the report goes): the temporary written
+  // beside it is removed.
+  const std::filesystem::path taken = dir / "taken.html";
+  std::filesystem::create_directories(taken / "inside");
+  CHECK_THROWS_WITH(rmpc::report::write_file_atomically(taken, "x"),
+                    Contains(taken.string() + ": cannot write the report"));
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 2);  // r.html and taken
+  CHECK(std::filesystem::is_directory(taken / "inside"));
 }
 
 TEST_CASE("rmpc report refuses bad input with exit code 1 and writes no report") {
