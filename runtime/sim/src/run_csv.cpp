@@ -298,6 +298,32 @@ void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
   }
 }
 
+std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
+                                                  const std::vector<std::string>& names,
+                                                  std::string_view what) {
+  LineReader in(path);
+  if (!in.next()) in.fail_file(fmt::format("empty file (expected: {})", what));
+  const std::vector<std::string> header = [&] {
+    std::vector<std::string> h;
+    for (std::string_view c : split(in.line(), ',')) h.emplace_back(c);
+    return h;
+  }();
+  std::vector<std::size_t> at;
+  for (const std::string& name : names) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) in.fail(fmt::format("no column '{}' ({})", name, what));
+    at.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> columns(names.size());
+  while (in.next()) {
+    if (in.line().empty()) continue;
+    const std::vector<std::string_view> f = in.values(header.size());
+    for (std::size_t c = 0; c < names.size(); ++c)
+      columns[c].push_back(in.number(f[at[c]], names[c]));
+  }
+  return columns;
+}
+
 Scenario scenario_of_run(const Scenario& scenario, const RunResult& run) {
   if (!run.seed || scenario.random.count == 0 || *run.seed == scenario.random.seed) return scenario;
   return reseeded(scenario, *run.seed);

@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "rmpc/sim/run_result.h"
 #include "rmpc/sim/scenario.h"
@@ -36,10 +38,18 @@ void write_plan_csv(const std::filesystem::path& path, const RunResult& r);
 std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 
 // Reads a run back: the first line's fields (the outcome into the summary, with its completion and
-// simulated times), samples and objects (not the rest of the summary, the collisions or plans). Throws std::runtime_error naming the file, the line and the column on anything
-// else: a missing or truncated file, a missing first line or column, a value that is not a
-// number, an unknown mode.
+// simulated times), samples and objects (not the rest of the summary, the collisions or plans).
+// Throws std::runtime_error naming the file, the line and the column on anything else: a missing or
+// truncated file, a missing first line or column, a value that is not a number, an unknown mode.
 RunResult read_run_csv(const std::filesystem::path& path);
+
+// The named columns of a CSV file with a header line, one vector of numbers ("inf" too) per name,
+// in the file's order of rows (blank lines skipped; none when it has no rows). Throws
+// std::runtime_error naming the file (and line): missing or empty (`what` says what it should
+// be), a missing column, a row of another length, a value that is not a number.
+std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
+                                                  const std::vector<std::string>& names,
+                                                  std::string_view what);
 
 // The scenario a run was made with: `scenario` itself, or with its drawn objects and sensor
 // errors drawn again from the run's seed (a run of rmpc simulate --seed S).
