@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rmpc/model/feasible_set.h"
+
 namespace rmpc::validate {
 
 XrConstraints XrConstraints::of(const config::ArmConfig& arm) {
-  return {arm.joint_bounds.as_array(), arm.reach_tightened(), arm.z_min, arm.z_max};
+  return {arm.joint_bounds.as_array(),
+          model::tighten(arm.feasible_set(), arm.disturbance_set().in_arm_space(arm.dt))};
 }
 
 const char* XrConstraints::name(int i) {
@@ -24,9 +27,9 @@ std::array<double, XrConstraints::kCount> XrConstraints::residuals(
     r[static_cast<std::size_t>(2 * j)] = joints[static_cast<std::size_t>(j)].lower - q[j];
     r[static_cast<std::size_t>(2 * j + 1)] = q[j] - joints[static_cast<std::size_t>(j)].upper;
   }
-  r[8] = std::hypot(p4[0], p4[1]) - reach_radius;
-  r[9] = floor - p4[2];
-  r[10] = p4[2] - ceiling;
+  r[8] = std::hypot(p4[0], p4[1]) - set.reach_radius;  // in metres, not squared as in the NLP
+  r[9] = model::floor_residual(p4, set.floor);
+  r[10] = model::ceiling_residual(p4, set.ceiling);
   // Rounding is not a violation (as in the simulator's bound checks): a joint held on its bound,
   // as gamma = 0 is, integrates to within a few ulps of it on either side.
   for (double& v : r)

@@ -18,6 +18,7 @@
 #include "rmpc/config/arm_config.h"
 #include "rmpc/model/arm_kinematics.h"
 #include "rmpc/model/interval.h"
+#include "rmpc/model/tightened_set.h"
 
 namespace rmpc::validate {
 
@@ -25,9 +26,7 @@ struct XrConstraints {
   static constexpr int kCount = 11;
   static constexpr double kTolerance = 1e-9;  // residuals up to this count as satisfied
   std::array<model::Interval, 4> joints;
-  double reach_radius = 0.0;  // R_eff (m)
-  double floor = 0.0;         // z_min (m)
-  double ceiling = 0.0;       // z_max (m)
+  model::TightenedSet set;  // X (-) W': R_eff, z_min, z_max (the floors over objects are not here)
 
   static XrConstraints of(const config::ArmConfig& arm);
   static const char* name(int i);  // "alpha >= lower", ..., "reach", "floor", "ceiling"
