@@ -149,10 +149,10 @@ TEST_CASE("a run reads back with its plans, its outcome and the summary its samp
   CHECK_THAT(json, Contains("\"closest\":[{\"object\":0,"));  // object 1 is never present
 
   rmpc::report::ReportAssets assets;
-  assets.report_js = "let a = '</script>';";
+  assets.report_js = "let a = '</script>', b = '</SCRIPT>';";  // HTML ignores the case
   const std::string html = rmpc::report::html_report(assets, "a <b>", json);
   CHECK_THAT(html, Contains("<title>a &lt;b&gt;</title>"));
-  CHECK_THAT(html, Contains("let a = '<\\/script>';"));
+  CHECK_THAT(html, Contains("let a = '<\\/script>', b = '<\\/SCRIPT>';"));
   CHECK_THAT(html, Contains(json));
 }
 

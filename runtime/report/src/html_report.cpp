@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -31,13 +32,16 @@ std::string base64(std::string_view in) {
   return out;
 }
 
-// Inline text cannot contain its element's end tag; "<\/" is the same string in JavaScript and
-// JSON, and "<\/style" is not an end tag in CSS.
+// Inline text cannot contain its element's end tag, in any case (HTML matches tag names ignoring
+// ASCII case); "<\/" is the same string in JavaScript, and "<\/style" is not an end tag in CSS.
 std::string inline_text(std::string_view text, std::string_view tag) {
-  std::string out(text);
+  std::string out(text), lower(text);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const std::string end = fmt::format("</{}", tag);
-  for (std::size_t at = out.find(end); at != std::string::npos; at = out.find(end, at + 2))
-    out.replace(at, 2, "<\\/");
+  std::size_t shift = 0;  // out grows by one character per replacement
+  for (std::size_t at = lower.find(end); at != std::string::npos; at = lower.find(end, at + 2))
+    out.replace(at + shift++, 2, "<\\/");
   return out;
 }
 
