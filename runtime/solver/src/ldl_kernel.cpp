@@ -150,9 +150,9 @@ int build_c(int n, int nz, const int* irn, const int* jcn, int off, const int* p
 
 }  // namespace
 
-void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
-           int* work, int& nnz_c, int& nnz_l) {
-  int* pinv = work;
+Sizes count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm) {
+  std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
+  int* pinv = work.data();
   int* cp = pinv + n;
   int* mark = cp + n + 1;
   int* parent = mark + n;
@@ -160,9 +160,11 @@ void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const 
   int* flag = lnz + n;
   std::vector<int> ci(static_cast<std::size_t>(std::max(nz, 1))), map(ci.size()), slot(ci.size());
   for (int k = 0; k < n; ++k) pinv[perm[k]] = k;
-  nnz_c = build_c(n, nz, irn, jcn, one_based ? 1 : 0, pinv, cp, ci.data(), map.data(), mark,
-                  slot.data());
-  nnz_l = etree(n, cp, ci.data(), parent, lnz, flag);
+  Sizes s{n, nz, 0, 0};
+  s.nnz_c = build_c(n, nz, irn, jcn, one_based ? 1 : 0, pinv, cp, ci.data(), map.data(), mark,
+                    slot.data());
+  s.nnz_l = etree(n, cp, ci.data(), parent, lnz, flag);
+  return s;
 }
 
 void analyse(const Sizes& s, const int* irn, const int* jcn, bool one_based, const int* perm,

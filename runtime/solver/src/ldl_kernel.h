@@ -53,9 +53,9 @@ Numeric layout(const Sizes& s, double* reals);
 bool order(int n, int nz, const int* irn, const int* jcn, bool one_based, int* perm,
            const int* zero_diagonal = nullptr);
 
-// Counts nnz_c and nnz_l for a given ordering (needs n + 1 + max(nz, n) + 3n ints of work).
-void count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm,
-           int* work, int& nnz_c, int& nnz_l);
+// The sizes of the analysis for a given ordering: nnz_c and nnz_l counted (allocates its work;
+// the analysis itself, in caller-owned storage, then allocates nothing).
+Sizes count(int n, int nz, const int* irn, const int* jcn, bool one_based, const int* perm);
 
 // Fills the pattern of C, the triplet map and L's structure, by columns and by rows, so that the
 // numeric factorization follows precomputed lists (sizes.nnz_c, nnz_l set by count).

@@ -66,9 +66,7 @@ class AnalysisCache {
     e->icn.assign(icn, icn + nz);
     e->perm.resize(static_cast<std::size_t>(n));
     if (!ldl::order(n, nz, irn, icn, true, e->perm.data())) return nullptr;
-    std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
-    e->sizes = {n, nz, 0, 0};
-    ldl::count(n, nz, irn, icn, true, e->perm.data(), work.data(), e->sizes.nnz_c, e->sizes.nnz_l);
+    e->sizes = ldl::count(n, nz, irn, icn, true, e->perm.data());
     e->symbolic.resize(static_cast<std::size_t>(e->sizes.ints()));
     ldl::analyse(e->sizes, irn, icn, true, e->perm.data(),
                  ldl::layout(e->sizes, e->symbolic.data()));
@@ -107,9 +105,7 @@ bool ensure_symbolic(int n, int nz, const int* irn, const int* icn, int* iw, int
   if (cached) {
     s = cached->sizes;
   } else {
-    std::vector<int> work(static_cast<std::size_t>(6 * n + 1));
-    s = {n, nz, 0, 0};
-    ldl::count(n, nz, irn, icn, true, ikeep, work.data(), s.nnz_c, s.nnz_l);
+    s = ldl::count(n, nz, irn, icn, true, ikeep);
   }
   const std::int64_t need = kHeader + s.ints();
   if (liw < need) {

@@ -23,10 +23,10 @@ SparseLdl::SparseLdl(int n, std::vector<int> rows, std::vector<int> cols)
 }
 
 void SparseLdl::analyse() {
-  const int nz = static_cast<int>(rows_.size());
-  std::vector<int> work(static_cast<std::size_t>(6 * n_ + 1));
-  ldl::count(n_, nz, rows_.data(), cols_.data(), false, perm_.data(), work.data(), nnz_c_, nnz_l_);
-  const ldl::Sizes s{n_, nz, nnz_c_, nnz_l_};
+  const ldl::Sizes s = ldl::count(n_, static_cast<int>(rows_.size()), rows_.data(), cols_.data(),
+                                  false, perm_.data());
+  nnz_c_ = s.nnz_c;
+  nnz_l_ = s.nnz_l;
   ints_.assign(static_cast<std::size_t>(s.ints()), 0);
   reals_.assign(static_cast<std::size_t>(s.reals()), 0.0);
   ldl::analyse(s, rows_.data(), cols_.data(), false, perm_.data(), ldl::layout(s, ints_.data()));
