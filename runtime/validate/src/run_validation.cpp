@@ -21,10 +21,13 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   const sim::ArmClearance arm(sc.arm.links, sc.link_radius);
   const double dt = run.dt;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  auto clearance_at = [&](double t, const Joints& q) {
+  // The links' points once per state; each object is searched only below the least so far (the
+  // minimum stays exact: ArmClearance's cutoff).
+  auto clearance_at = [&](double t, const model::ArmPoints<double>& pts) {
     double c = kInf;
     for (const sim::Cylinder& obj : sc.objects)
-      if (obj.present(t)) c = std::min(c, arm.clearance(q, obj, t));
+      if (obj.present(t))
+        c = std::min(c, arm.clearance(pts, obj.position(t), obj.radius, obj.height, c));
     return c;
   };
 
@@ -44,7 +47,8 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
 
   auto add_dense = [&](double t, const State& x) {
     const Joints q = model::joints_of<double>(x);
-    DenseSample d{t, x, model::end_effector(sc.arm.links, q), clearance_at(t, q)};
+    const model::ArmPoints<double> pts = model::arm_points(sc.arm.links, q);
+    DenseSample d{t, x, pts.p4, clearance_at(t, pts)};
     if (d.clearance < r.continuous_clearance) {
       r.continuous_clearance = d.clearance;
       r.continuous_clearance_t = t;
@@ -66,7 +70,8 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
       r.p4_error = e;
       r.p4_error_t = s.t;
     }
-    r.sampled_clearance = std::min(r.sampled_clearance, clearance_at(s.t, s.x));
+    r.sampled_clearance =
+        std::min(r.sampled_clearance, clearance_at(s.t, model::arm_points(sc.arm.links, s.x)));
     r.substep_clearance = std::min(r.substep_clearance, s.clearance);
     violations.sample(s.t, s.x, s.p4);
     if (k == 0) add_dense(s.t, x);
