@@ -35,6 +35,24 @@ long FlagReader::integer() {
   return v;
 }
 
+double FlagReader::number_in(const config::PlausibleRange& range) {
+  const std::string_view name = flag();
+  const double v = number();
+  if (!range.contains(v))
+    throw UsageError(fmt::format("{} {} is outside the allowed range {}", name, v,
+                                 range.describe()));
+  return v;
+}
+
+long FlagReader::integer_in(long least, long most) {
+  const std::string_view name = flag();
+  const long v = integer();
+  if (v < least || v > most)
+    throw UsageError(fmt::format("{} {} is outside the allowed range [{}, {}]", name, v, least,
+                                 most));
+  return v;
+}
+
 void FlagReader::unknown() const {
   throw UsageError(fmt::format("unknown argument '{}' for {}", flag(), command_));
 }

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rmpc/config/plausible_range.h"
+
 namespace rmpc::cli {
 
 // A bad command line: rmpc prints the message and the usage, and exits with 2.
@@ -38,6 +40,10 @@ class FlagReader {
   std::string value();                // the argument after the flag, which it consumes
   double number();                    // value() as a finite number
   long integer();                     // value() as an integer
+  // value() as a number within range, or an integer within [least, most]; the message names the
+  // flag and the range.
+  double number_in(const config::PlausibleRange& range);
+  long integer_in(long least, long most);
   [[noreturn]] void unknown() const;  // "unknown argument '--x' for simulate"
 
  private:

@@ -3,7 +3,8 @@
 add_library(rmpc_config
   src/arm_config.cpp
   src/arm_fingerprint.cpp
-  src/config_error.cpp)
+  src/config_error.cpp
+  src/plausible_range.cpp)
 add_library(rmpc::config ALIAS rmpc_config)
 target_include_directories(rmpc_config
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

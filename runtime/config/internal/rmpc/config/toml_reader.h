@@ -24,6 +24,7 @@
 
 #include "rmpc/config/config_error.h"
 #include "rmpc/config/joint_bounds.h"
+#include "rmpc/config/plausible_range.h"
 #include "rmpc/model/interval.h"
 
 static_assert(TOML_EXCEPTIONS, "the loaders rely on toml::parse throwing toml::parse_error");
@@ -261,6 +262,45 @@ class Reader {
     return static_cast<std::uint64_t>(v);
   }
 
+  // A value already read must lie in its plausible range; the message gives the range.
+  void check_range(const Table& tb, std::string_view key, double v,
+                   const PlausibleRange& range) const {
+    if (!range.contains(v))
+      fail(line(tb, key), join(tb.path, key),
+           fmt::format("{} is outside the plausible range {}", v, range.describe()));
+  }
+
+  // A finite number within its plausible range.
+  double number_in(const Table& tb, std::string_view key, const PlausibleRange& range) const {
+    const double v = number(tb, key);
+    check_range(tb, key, v, range);
+    return v;
+  }
+
+  // An array of numbers, each within the plausible range (reported at its element).
+  template <std::size_t N>
+  std::array<double, N> numbers_in(const Table& tb, std::string_view key,
+                                    const std::array<std::string_view, N>& names,
+                                    const PlausibleRange& range) const {
+    const std::array<double, N> v = numbers<N>(tb, key, names);
+    const toml::array& a = *tb.t.get(key)->as_array();
+    for (std::size_t i = 0; i < N; ++i)
+      if (!range.contains(v[i]))
+        fail(line_of(*a.get(i)), fmt::format("{}[{}]", join(tb.path, key), i),
+             fmt::format("{} = {} is outside the plausible range {}", names[i], v[i],
+                         range.describe()));
+    return v;
+  }
+
+  // An integer in [least, most].
+  int integer_in(const Table& tb, std::string_view key, int least, int most) const {
+    const std::int64_t v = integer(tb, key);
+    if (v < least || v > most)
+      fail(line(tb, key), join(tb.path, key),
+           fmt::format("{} is outside the allowed range [{}, {}]", v, least, most));
+    return static_cast<int>(v);
+  }
+
   // A number in [lo, hi].
   void within(const Table& tb, std::string_view key, double v, double lo, double hi) const {
     if (!(v >= lo && v <= hi))
@@ -271,13 +311,18 @@ class Reader {
   std::string file_;
 };
 
-// The whole text of a configuration file; ConfigError (naming the file) when it is a directory,
-// cannot be opened or cannot be read.
-inline std::string read_file(const std::filesystem::path& path) {
+// The whole text of a configuration file; ConfigError (naming the file) when it is not a regular
+// file (a directory, a device such as /dev/zero, a pipe), cannot be opened or read, or is larger
+// than max_bytes.
+inline std::string read_file(const std::filesystem::path& path,
+                             std::uintmax_t max_bytes = limits::kMaxConfigBytes) {
   const std::string name = path.string();
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status))
     throw ConfigError(name, 0, "", "cannot read: is a directory");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ConfigError(name, 0, "", "cannot read: not a regular file");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -286,8 +331,15 @@ inline std::string read_file(const std::filesystem::path& path) {
                       "cannot open: " + (err != 0 ? std::generic_category().message(err)
                                                   : std::string("unknown error")));
   }
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // Read at most one byte past the limit, so a file that grows while it is read cannot hang us.
+  std::string text(static_cast<std::size_t>(max_bytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ConfigError(name, 0, "", "cannot read the file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_bytes)
+    throw ConfigError(name, 0, "",
+                      fmt::format("larger than the limit of {} bytes for this kind of file",
+                                  max_bytes));
   return text;
 }
 
