@@ -16,6 +16,7 @@
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
+#include "rmpc/config/fnv1a.h"
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/solver_package.h"
@@ -125,12 +126,8 @@ Args parse(int argc, char** argv) {
 // FNV-1a over the configuration's bytes: names the exact input of a package.
 std::uint64_t file_hash(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
-    h ^= static_cast<unsigned char>(*it);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return rmpc::config::fnv1a(bytes);
 }
 
 }  // namespace

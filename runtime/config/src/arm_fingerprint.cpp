@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <cstdint>
+#include <string_view>
+
+#include "rmpc/config/fnv1a.h"
 
 namespace rmpc::config {
 
@@ -17,12 +19,7 @@ std::string arm_fingerprint(const ArmConfig& a) {
   for (double w : a.weights) fmt::format_to(out, "|{}", w);
   fmt::format_to(out, "|{}|{}", a.eps_max, a.w_theta);
 
-  std::uint64_t h = 14695981039346656037ULL;
-  for (char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  return fmt::format("{:016x}", h);
+  return fmt::format("{:016x}", fnv1a(std::string_view(text.data(), text.size())));
 }
 
 }  // namespace rmpc::config
