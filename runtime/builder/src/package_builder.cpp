@@ -1,35 +1,19 @@
 #include "rmpc/builder/package_builder.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
-#include <cerrno>
+
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include <exception>
+#include <optional>
 #include <stdexcept>
-#include <vector>
+#include <utility>
 
+#include "cache_entry.h"
+#include "rmpc/config/fnv1a.h"
 #include "rmpc/nlp/solver_package.h"
-
-extern char** environ;
 
 namespace rmpc::builder {
 namespace {
-
-std::uint64_t fnv1a(std::string_view a, std::string_view b) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::string_view s : {a, b})
-    for (unsigned char c : s) {
-      h ^= c;
-      h *= 0x100000001b3ULL;
-    }
-  return h;
-}
 
 std::filesystem::path default_cache() {
   if (const char* d = std::getenv("RMPC_CACHE_DIR"); d && *d) return d;
@@ -40,38 +24,25 @@ std::filesystem::path default_cache() {
   return std::filesystem::temp_directory_path() / "rmpc-cache";
 }
 
-void write_file(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream os(p, std::ios::binary);
-  os << text;
-  os.close();
-  if (!os) throw std::runtime_error("cannot write '" + p.string() + "'");
+std::string compiler_of(const PackageBuildOptions& options) {
+  if (!options.compiler.empty()) return options.compiler;
+  const char* cc = std::getenv("CC");
+  return cc && *cc ? cc : "cc";
 }
 
-// Runs argv with stdout and stderr into log; returns the exit status, or -1 if it could not start.
-int run(const std::vector<std::string>& argv, const std::filesystem::path& log, int& spawn_errno) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  spawn_errno = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawn_errno != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+// The library at path if it loads and names itself build_id; otherwise nothing, and why.
+std::optional<solver::PackageLibrary> load(const std::filesystem::path& path,
+                                           const std::string& prefix, const std::string& build_id,
+                                           std::string& why) {
+  try {
+    solver::PackageLibrary library(path, prefix);
+    if (library.build_id() == build_id) return library;
+    why = fmt::format("'{}' identifies itself as '{}', not '{}'", path.string(), library.build_id(),
+                      build_id);
+  } catch (const std::exception& e) {
+    why = e.what();
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status)
-                           : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return std::nullopt;
 }
 
 }  // namespace
@@ -86,47 +57,22 @@ BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptio
   const auto package =
       nlp::solver_package(nlp::make_nlp(options.formulation, arm, horizon), name, cg);
   const std::string header = package.header(), source = package.source();
-  const std::uint64_t hash = fnv1a(header, source);
+  const std::uint64_t hash = config::Fnv1a().update(header).update(source).value();
+  const std::string build_id = fmt::format("{} {:016x}", name, hash);
 
-  const std::filesystem::path dir =
-      (options.cache_dir.empty() ? default_cache() : options.cache_dir) /
-      fmt::format("{}-{:016x}", name, hash);
-  const std::filesystem::path so = dir / ("lib" + name + ".so");
-  if (std::filesystem::exists(so)) return {solver::PackageLibrary(so, cg.prefix), hash, true};
-
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the package cache '" + dir.string() +
-                             "': " + ec.message());
-  write_file(dir / (name + ".h"), header);
-  write_file(dir / (name + ".c"), source);
-
-  std::string compiler = options.compiler;
-  if (compiler.empty()) {
-    const char* cc = std::getenv("CC");
-    compiler = cc && *cc ? cc : "cc";
-  }
-  // Built under a temporary name and renamed, so a concurrent or interrupted build never leaves
-  // a half-written library where the cache would find it.
-  const std::filesystem::path tmp =
-      dir / fmt::format("lib{}.so.tmp{}", name, static_cast<long>(getpid()));
-  const std::filesystem::path log = dir / "build.log";
-  int err = 0;
-  const int status = run({compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-o", tmp.string(),
-                          (dir / (name + ".c")).string(), "-lm"},
-                         log, err);
-  if (status < 0)
-    throw std::runtime_error(
-        fmt::format("cannot run the C compiler '{}': {} (set CC or install one)", compiler,
-                    std::strerror(err)));
-  if (status != 0)
-    throw std::runtime_error(fmt::format("the C compiler '{}' failed (exit {}) on '{}':\n{}",
-                                         compiler, status, (dir / (name + ".c")).string(),
-                                         read_file(log)));
-  std::filesystem::rename(tmp, so, ec);
-  if (ec) throw std::runtime_error("cannot install '" + so.string() + "': " + ec.message());
-  return {solver::PackageLibrary(so, cg.prefix), hash, false};
+  CacheEntry entry((options.cache_dir.empty() ? default_cache() : options.cache_dir) /
+                       fmt::format("{}-{:016x}", name, hash),
+                   name, build_id);
+  std::string why;
+  // Only a library that matches its manifest is opened: a damaged file can crash dlopen.
+  if (entry.occupied() && (why = entry.problem()).empty())
+    if (auto library = load(entry.library(), cg.prefix, build_id, why))
+      return {std::move(*library), hash, true, {}};
+  entry.build(header, source, compiler_of(options));
+  std::string wrong;
+  auto library = load(entry.library(), cg.prefix, build_id, wrong);
+  if (!library) throw std::runtime_error("the package just built does not load: " + wrong);
+  return {std::move(*library), hash, false, why};
 }
 
 }  // namespace rmpc::builder

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -51,18 +52,30 @@ SolverPackage load(void* handle, const std::filesystem::path& path, const std::s
   return SolverPackage(prefix, s);
 }
 
+// The package's <prefix>build_id string, if it has one. Bounded, as the loaded file vouches for
+// nothing until it matches.
+std::string read_build_id(void* handle, const std::string& prefix) {
+  const void* p = dlsym(handle, (prefix + "build_id").c_str());
+  if (!p) return {};
+  const char* s = static_cast<const char*>(p);
+  return std::string(s, strnlen(s, 256));
+}
+
 }  // namespace
 
 PackageLibrary::PackageLibrary(const std::filesystem::path& shared_object,
                                const std::string& prefix)
-    : path_(shared_object), handle_(open(shared_object)), package_([&] {
+    : path_(shared_object),
+      handle_(open(shared_object)),
+      package_([&] {
         try {
           return load(handle_, path_, prefix);
         } catch (...) {
           dlclose(handle_);
           throw;
         }
-      }()) {}
+      }()),
+      build_id_(read_build_id(handle_, prefix)) {}
 
 PackageLibrary::~PackageLibrary() {
   if (handle_) dlclose(handle_);
@@ -71,7 +84,8 @@ PackageLibrary::~PackageLibrary() {
 PackageLibrary::PackageLibrary(PackageLibrary&& other) noexcept
     : path_(std::move(other.path_)),
       handle_(std::exchange(other.handle_, nullptr)),
-      package_(std::move(other.package_)) {}
+      package_(std::move(other.package_)),
+      build_id_(std::move(other.build_id_)) {}
 
 PackageLibrary& PackageLibrary::operator=(PackageLibrary&& other) noexcept {
   if (this != &other) {
@@ -79,6 +93,7 @@ PackageLibrary& PackageLibrary::operator=(PackageLibrary&& other) noexcept {
     path_ = std::move(other.path_);
     handle_ = std::exchange(other.handle_, nullptr);
     package_ = std::move(other.package_);
+    build_id_ = std::move(other.build_id_);
   }
   return *this;
 }

@@ -3,6 +3,13 @@
 // system C compiler into a shared object and loads it, so a changed geometry runs without
 // rebuilding the program. Shared objects are cached by the hash of the generated code (a
 // function of the arm file and the horizon): the same arm loads at once the second time.
+//
+// The cache is verified before anything in it is loaded: a shared object is opened only when it
+// is a regular file whose size and content hash are those its manifest recorded after a
+// successful build, and it is used only when the build id it defines is the expected one (the
+// package's name and code hash). Anything else (a truncated, corrupted, replaced or missing
+// file, one copied from another package) is rebuilt and replaced, and the reason returned.
+// Processes building the same package take turns under a lock in its cache directory.
 #pragma once
 
 #include <cstdint>
@@ -29,10 +36,13 @@ struct BuiltPackage {
   solver::PackageLibrary library;
   std::uint64_t hash = 0;
   bool from_cache = false;  // true when no compilation was needed
+  // Why the cached package was not used, naming the file (empty when it was, or there was none).
+  std::string rebuilt_because;
 };
 
-// Throws std::runtime_error naming the compiler when it cannot be run, and with the compiler's
-// output (also kept in the cache as build.log) when the compilation fails.
+// Throws std::runtime_error naming the compiler when it cannot be run, with the compiler's
+// output (also kept in the cache as build.log) when the compilation fails, and naming the path
+// and the cause when the cache cannot be written.
 BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptions& options = {});
 
 }  // namespace rmpc::builder

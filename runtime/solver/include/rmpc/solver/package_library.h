@@ -23,11 +23,15 @@ class PackageLibrary {
 
   const SolverPackage& package() const { return package_; }
   const std::filesystem::path& path() const { return path_; }
+  // The string <prefix>build_id the library defines (a package built by rmpc::builder names
+  // itself there), or empty when it defines none.
+  const std::string& build_id() const { return build_id_; }
 
  private:
   std::filesystem::path path_;
   void* handle_ = nullptr;
   SolverPackage package_;
+  std::string build_id_;
 };
 
 }  // namespace rmpc::solver
