@@ -9,12 +9,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <random>
 #include <sstream>
-#include <cstring>
 #include <stdexcept>
 
 #include "default_arm_n20.h"
@@ -200,6 +200,11 @@ TEST_CASE("a damaged or foreign cache entry is rebuilt and never loaded") {
        },
        "is a directory"},
       {"no manifest", [&] { fs::remove(manifest); }, "has no manifest"},
+      {"its manifest cut short", [&] { fs::resize_file(manifest, fs::file_size(manifest) - 3); },
+       "is not one"},
+      {"its manifest garbage", [&] { write_text(manifest, "\x7f\n\n size -1\n"); }, "is not one"},
+      {"its manifest huge", [&] { write_text(manifest, std::string(1 << 20, '\n')); },
+       "at most 4096 bytes"},
       {"another arm's, with its manifest",
        [&] {
          fs::copy_file(other_so, so, fs::copy_options::overwrite_existing);
@@ -235,10 +240,14 @@ TEST_CASE("a damaged or foreign cache entry is rebuilt and never loaded") {
   CHECK_THROWS_WITH(rmpc::builder::build_package(default_arm(), o),
                     Contains(log.string()) && Contains("is a directory"));
   fs::remove_all(log);
+  // What a killed build left is never trusted, and the next build removes it.
+  const fs::path leftover = so.string() + ".tmp.99999";
+  write_text(leftover, "half a library");
   const auto b = rmpc::builder::build_package(default_arm(), o);
   CHECK_THAT(b.rebuilt_because, Contains(so.string()) && Contains("missing"));
   CHECK(g_at_w0(b.library.package()) == good);
   CHECK(fs::is_regular_file(log));
+  CHECK_FALSE(fs::exists(leftover));
 }
 
 TEST_CASE("two processes building the same package take turns and agree") {
