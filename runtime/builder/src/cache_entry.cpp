@@ -40,6 +40,10 @@ std::runtime_error failure(std::string_view what, const fs::path& path, int err)
       fmt::format("cannot write {} '{}': {}", what, path.string(), std::strerror(err)));
 }
 
+void rename_into(const fs::path& from, const fs::path& target, std::string_view what) {
+  if (::rename(from.c_str(), target.c_str()) != 0) throw failure(what, target, errno);
+}
+
 // A file descriptor, closed when it goes out of scope.
 class Fd {
  public:
@@ -68,7 +72,7 @@ class TempFile {
   TempFile& operator=(const TempFile&) = delete;
   const fs::path& path() const { return path_; }
   void rename_to(const fs::path& target, std::string_view what) const {
-    if (::rename(path_.c_str(), target.c_str()) != 0) throw failure(what, target, errno);
+    rename_into(path_, target, what);
   }
 
  private:
@@ -228,6 +232,8 @@ CacheEntry::CacheEntry(const fs::path& dir, const std::string& name, std::string
       so_(dir / ("lib" + name + ".so")),
       manifest_(dir / ("lib" + name + ".so.manifest")),
       log_(dir / "build.log"),
+      source_(dir / (name + ".c")),
+      id_source_(dir / (name + "_build_id.c")),
       name_(name),
       build_id_(std::move(build_id)) {
   std::error_code ec;
@@ -304,44 +310,50 @@ void CacheEntry::build(const std::string& header, const std::string& source,
     throw std::runtime_error(fmt::format("cannot write the build log '{}': it is {}; remove it",
                                          log_.string(),
                                          S_ISDIR(st.st_mode) ? "a directory" : "not a file"));
-  const fs::path c = dir_ / (name_ + ".c");
   write_atomically(dir_ / (name_ + ".h"), header, "the generated header");
-  write_atomically(c, source, "the generated source");
-  const fs::path id = dir_ / (name_ + "_build_id.c");
-  write_atomically(id,
+  write_atomically(source_, source, "the generated source");
+  write_atomically(id_source_,
                    fmt::format("/* The package's identity, checked after it is loaded. */\n"
                                "const char {}_build_id[] = \"{}\";\n",
                                name_, build_id_),
                    "the build id's source");
+  const TempFile so(so_);
+  compile(compiler, so.path());
+  install(so.path(), compiler);
+}
 
-  const TempFile so(so_), log(log_);
-  Fd log_fd(create(log.path(), O_RDWR));
-  if (log_fd.get() < 0) throw failure("the build log", log_, errno);
+void CacheEntry::compile(const std::string& compiler, const fs::path& so) const {
+  const TempFile log(log_);
+  Fd fd(create(log.path(), O_RDWR));
+  if (fd.get() < 0) throw failure("the build log", log_, errno);
   int spawn_errno = 0;
-  const int status = run({compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-o", so.path().string(),
-                          c.string(), id.string(), "-lm"},
-                         log_fd.get(), spawn_errno);
+  const int status = run({compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-o", so.string(),
+                          source_.string(), id_source_.string(), "-lm"},
+                         fd.get(), spawn_errno);
   if (status < 0)
     throw std::runtime_error(
         fmt::format("cannot run the C compiler '{}': {} (set CC or install one)", compiler,
                     std::strerror(spawn_errno)));
-  struct stat log_st {};
-  const long log_size = ::fstat(log_fd.get(), &log_st) == 0 ? static_cast<long>(log_st.st_size) : 0;
-  const long from = std::max(0L, log_size - kQuotedOutputBytes);
-  const std::string output = read_at(log_fd.get(), from, log_size - from);
-  if (!log_fd.close()) throw failure("the build log", log_, errno);
+  struct stat st {};
+  const long size = ::fstat(fd.get(), &st) == 0 ? static_cast<long>(st.st_size) : 0;
+  const long from = std::max(0L, size - kQuotedOutputBytes);
+  const std::string output = read_at(fd.get(), from, size - from);
+  if (!fd.close()) throw failure("the build log", log_, errno);
   log.rename_to(log_, "the build log");
   if (status != 0)
     throw std::runtime_error(
         fmt::format("the C compiler '{}' failed (exit {}) on '{}'; {}, all of it in '{}':\n{}",
-                    compiler, status, c.string(), from > 0 ? "the end of its output" : "its output",
-                    log_.string(), output));
+                    compiler, status, source_.string(),
+                    from > 0 ? "the end of its output" : "its output", log_.string(), output));
+}
 
+void CacheEntry::install(const fs::path& so, const std::string& compiler) const {
   Manifest m{build_id_, {}};
-  if (const std::string bad = content_of(so.path(), m.content); !bad.empty())
-    throw std::runtime_error(fmt::format("the C compiler '{}' left no library '{}': {}", compiler,
-                                         so.path().string(), bad));
+  if (const std::string bad = content_of(so, m.content); !bad.empty())
+    throw std::runtime_error(
+        fmt::format("the C compiler '{}' left no library '{}': {}", compiler, so.string(), bad));
   // What stands in the library's place is replaced; a directory cannot be renamed over.
+  struct stat st {};
   if (::lstat(so_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
     std::error_code ec;
     fs::remove_all(so_, ec);
@@ -350,7 +362,7 @@ void CacheEntry::build(const std::string& header, const std::string& source,
           fmt::format("cannot replace the directory '{}': {}", so_.string(), ec.message()));
   }
   // The library first: an older manifest beside it matches only the same bytes.
-  so.rename_to(so_, "the library");
+  rename_into(so, so_, "the library");
   write_atomically(manifest_, manifest_text(m), "the manifest");
 }
 

@@ -38,8 +38,12 @@ class CacheEntry {
 
  private:
   void remove_leftovers() const;
+  // Compiles the sources into so, the compiler's output into build.log.
+  void compile(const std::string& compiler, const std::filesystem::path& so) const;
+  // Renames the library so into its place, then writes its manifest.
+  void install(const std::filesystem::path& so, const std::string& compiler) const;
 
-  std::filesystem::path dir_, so_, manifest_, log_;
+  std::filesystem::path dir_, so_, manifest_, log_, source_, id_source_;
   std::string name_, build_id_;
   int lock_ = -1;
 };
