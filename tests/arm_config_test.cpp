@@ -277,7 +277,8 @@ TEST_CASE("disturbance bounds, weights and the slack bound must not be negative"
   check_error(with_line(31, "progress_weight = -10.0"),
               {31, "controller.progress_weight", "-10 is negative"});
   // The tightened reach R_arm - delta_v dt must stay positive.
-  check_error(with_line(23, "delta_v = 50"), {23, "disturbance.delta_v", "tightened reach radius"});
+  check_error(rmpc::testing::replace_line(with_line(23, "delta_v = 5"), 27, "sample_time = 1"),
+              {23, "disturbance.delta_v", "tightened reach radius"});
 }
 
 TEST_CASE("a lower bound above its upper bound") {
@@ -286,19 +287,103 @@ TEST_CASE("a lower bound above its upper bound") {
   check_error(with_line(15, "theta = [1.0, -1.0]"),
               {15, "arm.rate_bounds.theta", "lower bound 1 is above upper bound -1"});
   check_error(with_line(19, "floor = 6.5"),
-              {19, "workspace.floor", "floor 6.5 is above ceiling 6"});
+              {19, "workspace.floor", "floor 6.5 is not below ceiling 6"});
 }
 
 TEST_CASE("the horizon is an integer of at least 1") {
-  check_error(with_line(28, "horizon = 0"), {28, "controller.horizon", "0 is below 1"});
-  check_error(with_line(28, "horizon = -3"), {28, "controller.horizon", "-3 is below 1"});
+  check_error(with_line(28, "horizon = 0"),
+              {28, "controller.horizon", "0 is outside the allowed range [1, 1000]"});
+  check_error(with_line(28, "horizon = -3"),
+              {28, "controller.horizon", "-3 is outside the allowed range [1, 1000]"});
   check_error(
       with_line(28, "horizon = 20.5"),
       {28, "controller.horizon", "expected an integer, got the floating-point number 20.5"});
   check_error(with_line(28, "horizon = 20.0"), {28, "controller.horizon", "expected an integer"});
   check_error(with_line(28, "horizon = \"20\""),
               {28, "controller.horizon", "expected an integer, got a string"});
-  check_error(with_line(28, "horizon = 9999999999"), {28, "controller.horizon", "too large"});
+  check_error(with_line(28, "horizon = 9999999999"),
+              {28, "controller.horizon", "9999999999 is outside the allowed range [1, 1000]"});
+  // A horizon the code generator and the solver could not size is refused here, located.
+  check_error(with_line(28, "horizon = 100000"), {28, "controller.horizon", "[1, 1000]"});
+  CHECK(parse_arm_config(with_line(28, "horizon = 1000"), "t.toml").horizon == 1000);
+}
+
+TEST_CASE("every number has a plausible range, given in the message") {
+  const std::string outside = "is outside the plausible range ";
+  check_error(with_line(3, "link_lengths = [1e300, 2.0, 1.0]"),
+              {3, "arm.link_lengths[0]", "L1 = 1e+300 " + outside + "(0, 100] m"});
+  check_error(with_line(3, "link_lengths = [2.5, 2.0, 101]"),
+              {3, "arm.link_lengths[2]", "L3 = 101 " + outside + "(0, 100] m"});
+  check_error(with_line(6, "alpha = [-1.0, 1e300]"),
+              {6, "arm.joint_bounds.alpha[1]", "upper = 1e+300 " + outside + "[-12.56"});
+  check_error(with_line(9, "theta = [-13.0, 3.0]"),
+              {9, "arm.joint_bounds.theta[0]", "lower = -13 " + outside});
+  check_error(with_line(15, "theta = [-1e300, 1.0]"),
+              {15, "arm.rate_bounds.theta[0]", outside + "[-100, 100] rad/s"});
+  check_error(with_line(18, "reach_radius = 1e300"),
+              {18, "workspace.reach_radius", "1e+300 " + outside + "(0, 100] m"});
+  check_error(with_line(19, "floor = -1e300"),
+              {19, "workspace.floor", outside + "[-1000, 1000] m"});
+  check_error(with_line(20, "ceiling = 1e300"),
+              {20, "workspace.ceiling", outside + "[-1000, 1000] m"});
+  check_error(with_line(23, "delta_v = 1e300"),
+              {23, "disturbance.delta_v", outside + "[0, 20] m/s"});
+  check_error(with_line(24, "delta_z = 1e300"),
+              {24, "disturbance.delta_z", outside + "[0, 100] m"});
+  check_error(with_line(27, "sample_time = 5e-324"),
+              {27, "controller.sample_time", outside + "[0.001, 1] s"});
+  check_error(with_line(27, "sample_time = 1e-9"),
+              {27, "controller.sample_time", outside + "[0.001, 1] s"});
+  check_error(with_line(27, "sample_time = 2"),
+              {27, "controller.sample_time", "2 " + outside + "[0.001, 1] s"});
+  check_error(with_line(29, "weights = [1.0, 3.0, 1e300, 100.0]"),
+              {29, "controller.weights[2]", "c3 = 1e+300 " + outside + "[0, 1000000]"});
+  check_error(with_line(30, "slack_max = 1e300"),
+              {30, "controller.slack_max", outside + "[0, 1000000]"});
+  check_error(with_line(31, "progress_weight = 1e300"),
+              {31, "controller.progress_weight", outside + "[0, 1000000]"});
+  // The ends of the ranges are valid.
+  CHECK(parse_arm_config(with_line(27, "sample_time = 0.001"), "t.toml").dt == 0.001);
+  CHECK(parse_arm_config(with_line(27, "sample_time = 1"), "t.toml").dt == 1.0);
+  CHECK(parse_arm_config(with_line(20, "ceiling = 1000"), "t.toml").z_max == 1000.0);
+}
+
+TEST_CASE("every rate bound contains 0: the arm must be able to stand still") {
+  check_error(with_line(12, "alpha = [0.1, 0.8]"),
+              {12, "arm.rate_bounds.alpha", "[0.1, 0.8] does not contain 0"});
+  check_error(with_line(15, "theta = [-1.0, -0.5]"),
+              {15, "arm.rate_bounds.theta", "does not contain 0: the arm could not stand still"});
+  // A joint that may move one way only, or not at all, can still stand still.
+  CHECK(parse_arm_config(with_line(13, "beta = [0.0, 0.8]"), "t.toml").rate_bounds.beta.lower ==
+        0.0);
+  CHECK(parse_arm_config(with_line(14, "gamma = [0, 0]"), "t.toml").rate_bounds.gamma.upper == 0.0);
+}
+
+TEST_CASE("the floor is below the ceiling") {
+  check_error(with_line(19, "floor = 6.0"),
+              {19, "workspace.floor", "floor 6 is not below ceiling 6"});
+}
+
+TEST_CASE("the arm's name is an identifier the code generator can use as a C prefix") {
+  for (const char* good : {"a", "default-arm", "Arm_2", "_arm", "kuka-kr10-r1100"})
+    CHECK(parse_arm_config(with_line(2, "name = \"" + std::string(good) + "\""), "t.toml").name ==
+          good);
+  check_error(with_line(2, "name = \"default arm\""),
+              {2, "arm.name", "'default arm' is not a name of letters, digits, '_' and '-'"});
+  check_error(with_line(2, "name = \"arm.v2\""), {2, "arm.name", "starting with a letter or '_'"});
+  check_error(with_line(2, "name = \"2arm\""), {2, "arm.name", "starting with a letter or '_'"});
+  check_error(with_line(2, "name = \"-arm\""), {2, "arm.name", "starting with a letter or '_'"});
+  check_error(with_line(2, "name = \"bras-\u00e9\""), {2, "arm.name", "letters, digits"});
+  check_error(with_line(2, "name = \"__arm\""), {2, "arm.name", "C reserves"});
+  check_error(with_line(2, "name = \"_Arm\""), {2, "arm.name", "C reserves"});
+  check_error(with_line(2, "name = \"" + std::string(65, 'a') + "\""),
+              {2, "arm.name", "65 characters, more than 64"});
+  CHECK(parse_arm_config(with_line(2, "name = \"" + std::string(64, 'a') + "\""), "t.toml")
+            .name.size() == 64);
+}
+
+TEST_CASE("a string with an embedded NUL is refused, not cut") {
+  check_error(with_line(2, "name = \"arm\\u0000x\""), {2, "arm.name", "NUL"});
 }
 
 TEST_CASE("non-finite numbers are rejected") {

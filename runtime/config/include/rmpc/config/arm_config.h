@@ -15,25 +15,31 @@
 
 namespace rmpc::config {
 
+// The ranges are those of config::limits (plausible_range.h), checked by the loader with the
+// semantic checks noted here.
 struct ArmConfig {
+  // Letters, digits, '_' and '-', starting with a letter or '_' (not "__" or '_' and a capital),
+  // at most limits::kMaxNameLength characters: it becomes the C prefix of the solver package.
   std::string name;
 
-  model::LinkLengths links;  // L1, L2, L3 (m), each > 0
-  JointBounds joint_bounds;  // alpha, beta, gamma, theta (rad), lower <= upper
-  JointBounds rate_bounds;   // alpha', beta', gamma', theta' (rad/s), lower <= upper
+  model::LinkLengths links;  // L1, L2, L3 (m), each in kLength (0, 100]
+  JointBounds joint_bounds;  // alpha, beta, gamma, theta (rad), lower <= upper, in kAngle
+  // alpha', beta', gamma', theta' (rad/s), lower <= 0 <= upper (the arm can stand still), in
+  // kRate
+  JointBounds rate_bounds;
 
-  double r_arm = 0.0;  // reach radius R_arm (m), > 0
-  double z_min = 0.0;  // floor (m), <= z_max
-  double z_max = 0.0;  // ceiling (m)
+  double r_arm = 0.0;  // reach radius R_arm (m), in kLength
+  double z_min = 0.0;  // floor (m), < z_max, in kCoordinate
+  double z_max = 0.0;  // ceiling (m), in kCoordinate
 
-  double delta_v = 0.0;  // velocity disturbance bound (m/s), >= 0
-  double delta_z = 0.0;  // height disturbance bound (m), >= 0
+  double delta_v = 0.0;  // velocity disturbance bound (m/s), in kSpeed
+  double delta_z = 0.0;  // height disturbance bound (m), in kNonNegativeLength
 
-  double dt = 0.0;                  // sample time (s), > 0
-  int horizon = 0;                  // N, >= 1
-  std::array<double, 4> weights{};  // c1..c4 (weights[0] is c1), each >= 0
-  double eps_max = 0.0;             // slack bound, 0 <= eps_k <= eps_max, eps_max >= 0
-  double w_theta = 0.0;             // progress weight w_theta, >= 0
+  double dt = 0.0;                  // sample time (s), in kSampleTime
+  int horizon = 0;                  // N, in [1, kMaxHorizon]
+  std::array<double, 4> weights{};  // c1..c4 (weights[0] is c1), each in kWeight
+  double eps_max = 0.0;             // slack bound, 0 <= eps_k <= eps_max, eps_max in kWeight
+  double w_theta = 0.0;             // progress weight w_theta, in kWeight
 
   // Radial displacement bound from the velocity disturbance over one sample (m).
   double delta_r() const { return delta_v * dt; }
@@ -48,8 +54,9 @@ struct ArmConfig {
 };
 
 // Reads and checks an arm file. Throws ConfigError (naming the file, line and key) when the file
-// cannot be read, is not TOML, misses a key, has an unknown key, a value of the wrong type or
-// an invalid value.
+// cannot be read, is not TOML, misses a key, has an unknown key, a value of the wrong type, a
+// value outside its plausible range (given in the message) or values that contradict each other
+// (floor not below ceiling, a rate bound excluding 0, a tightened reach radius <= 0).
 ArmConfig load_arm_config(const std::filesystem::path& path);
 
 // The same for TOML text already in memory; source_name stands for the file in errors.

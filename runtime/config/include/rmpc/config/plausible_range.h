@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <numbers>
 #include <string>
@@ -58,6 +59,14 @@ inline constexpr int kMaxSubsteps = 1000;      // clearance checks per control s
 inline constexpr std::int64_t kMaxBatch = 100000;  // scenarios in one batch
 // Simulated samples times clearance sub-steps in one run: bounds the work before it starts.
 inline constexpr std::int64_t kMaxSubstepsPerRun = 100'000'000;
+// Control samples in one run (a day at a sample time of 0.1 s is 864,000), and the longest
+// nominal trajectory of a task (a longer one could not be done in any run). One CSV row each.
+inline constexpr std::int64_t kMaxSamplesPerRun = 1'000'000;
+// Samples times objects in one run: the object states a run records and writes (four CSV
+// columns each), kept so that a run's file stays within kMaxRunBytes.
+inline constexpr std::int64_t kMaxObjectStatesPerRun = 4'000'000;
+// An arm's name: it becomes the C prefix of its solver package and of the symbols in it.
+inline constexpr std::size_t kMaxNameLength = 64;
 
 // Input sizes: a configuration file is kilobytes; a run file of a day at 1 ms with many objects
 // is a few hundred megabytes.

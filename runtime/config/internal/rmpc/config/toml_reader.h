@@ -122,6 +122,9 @@ class Reader {
     if (!n.is_string()) fail(line_of(n), path, "expected a string, got " + type_name(n));
     std::string s = n.as_string()->get();
     if (s.empty()) fail(line_of(n), path, "must not be empty");
+    // TOML allows "\u0000"; every use of a string (a path, a C prefix) would cut it there.
+    if (const auto nul = s.find('\0'); nul != std::string::npos)
+      fail(line_of(n), path, fmt::format("holds a NUL character (at byte {})", nul));
     return s;
   }
 
