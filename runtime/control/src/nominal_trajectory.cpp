@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "rmpc/config/plausible_range.h"
 #include "rmpc/control/arm_inverse_kinematics.h"
 #include "rmpc/model/feasible_set.h"
 
@@ -28,8 +29,10 @@ double rate_limit(const std::array<model::Interval, 4>& rates, int i, double dir
   return direction >= 0.0 ? r.upper : -r.lower;
 }
 
-int whole_steps(double t, double dt) {
-  return static_cast<int>(std::ceil(t / dt - kEps));
+// In double: a long dwell or a slow rate bound may need more steps than an int holds, which the
+// constructor refuses before converting.
+double whole_steps(double t, double dt) {
+  return std::ceil(t / dt - kEps);
 }
 
 }  // namespace
@@ -107,15 +110,30 @@ NominalTrajectory::NominalTrajectory(const config::ArmConfig& arm, const PickAnd
     return whole_steps(t, dt_);
   };
 
+  // The length is checked before anything is stored: a task longer than the longest run could
+  // never be done.
+  std::array<double, std::size(cycle)> steps{};
+  double per_cycle = 0.0;
+  for (std::size_t i = 0; i < steps.size(); ++i) per_cycle += steps[i] = steps_of(cycle[i]);
+  const double total = per_cycle * cycles_;
+  if (!(total <= static_cast<double>(config::limits::kMaxSamplesPerRun)))
+    throw std::invalid_argument(fmt::format(
+        "pick-and-place task: its nominal trajectory takes {:.0f} samples ({} cycles of {:.0f}), "
+        "more than the limit of {} samples of a run: fewer cycles, shorter dwells or faster "
+        "rate bounds",
+        total, cycles_, per_cycle, config::limits::kMaxSamplesPerRun));
+
   int k = 0;
+  x_.reserve(static_cast<std::size_t>(total) + 1);
   x_.push_back(w.home);
   for (int c = 0; c < cycles_; ++c) {
-    for (const Step& st : cycle) {
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const Step& st = cycle[i];
       Segment seg;
       seg.phase = st.phase;
       seg.cycle = c;
       seg.first_step = k;
-      seg.steps = steps_of(st);
+      seg.steps = static_cast<int>(steps[i]);
       seg.start = k * dt_;
       seg.end = (k + seg.steps) * dt_;
       seg.from = *st.from;
