@@ -15,7 +15,9 @@
 
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/arm_clearance.h"
+#include "rmpc/sim/simulator.h"
 
 using rmpc::config::ConfigError;
 using rmpc::sim::Cylinder;
@@ -334,19 +336,24 @@ TEST_CASE("bad ranges and values") {
               "negative");
   check_error(with_line(23, "station_clearance = 6.0"), 23, "random.station_clearance",
               "no path in the miss_distance range keeps 6 m from the pick and the place");
-  check_error(with_line(17, "count = -1"), 17, "random.count", "below 0");
+  check_error(with_line(17, "count = -1"), 17, "random.count",
+              "-1 is outside the allowed range [0, 10000]");
   check_error(with_line(16, "seed = -3"), 16, "random.seed", "negative");
   check_error(with_line(28, "delay_max = 0.01"), 28, "sensor.delay_max", "below delay_min");
   check_error(with_line(27, "delay_min = -0.1"), 27, "sensor.delay_min", "negative");
-  check_error(with_line(29, "error_scale = 1.5"), 29, "sensor.error_scale", "outside [0, 1]");
+  check_error(with_line(29, "error_scale = 1.5"), 29, "sensor.error_scale",
+              "outside the plausible range [0, 1]");
   check_error(with_line(32, "link_radius = 0"), 32, "safety.link_radius", "not positive");
   check_error(with_line(36, "r3 = 3.0"), 36, "ssm.r3", "not below r2");
-  check_error(with_line(37, "slow_factor = 1.5"), 37, "ssm.slow_factor", "outside [0, 1]");
+  check_error(with_line(37, "slow_factor = 1.5"), 37, "ssm.slow_factor",
+              "outside the plausible range [0, 1]");
   check_error(with_line(38, "repulsive_gain = -1"), 38, "ssm.repulsive_gain", "negative");
   check_error(with_line(41, "max_time = 0.05"), 41, "simulation.max_time", "shorter than one");
-  check_error(with_line(42, "substeps = 0"), 42, "simulation.substeps", "below 1");
+  check_error(with_line(42, "substeps = 0"), 42, "simulation.substeps",
+              "0 is outside the allowed range [1, 1000]");
   check_error(with_line(13, "radius = 4.0"), 13, "detection.radius", "does not enclose");
-  check_error(with_line(10, "cycles = 0"), 10, "task.cycles", "below 1");
+  check_error(with_line(10, "cycles = 0"), 10, "task.cycles",
+              "0 is outside the allowed range [1, 10000]");
   check_error(with_line(9, "dwell = -0.5"), 9, "task.dwell", "negative");
   check_error(with_line(8, "approach_height = 0"), 8, "task.approach_height", "not positive");
   check_error(with_line(8, "approach_height = 5.7"), 8, "task.approach_height", "ceiling");
@@ -390,4 +397,174 @@ TEST_CASE("errors in the arm file name the arm file") {
     CHECK(e.line() > 0);
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("every number of a scenario has a plausible range, given in the message") {
+  const std::string outside = "is outside the plausible range ";
+  check_error(with_line(5, "home = [1e300, 0.0, 3.0]"), 5, "task.home[0]",
+              "x = 1e+300 " + outside + "[-1000, 1000] m");
+  check_error(with_line(8, "approach_height = 1e300"), 8, "task.approach_height",
+              outside + "(0, 100] m");
+  check_error(with_line(9, "dwell = 1e300"), 9, "task.dwell", outside + "[0, 86400] s");
+  check_error(with_line(13, "radius = 1e300"), 13, "detection.radius", outside + "(0, 100] m");
+  check_error(with_line(18, "start = [0.0, 1e300]"), 18, "random.start[1]",
+              "max = 1e+300 " + outside + "[0, 86400] s");
+  check_error(with_line(19, "height = [2.0, 1e300]"), 19, "random.height[1]",
+              outside + "(0, 100] m");
+  check_error(with_line(20, "speed = [0.25, 1e300]"), 20, "random.speed[1]",
+              "max = 1e+300 " + outside + "[0, 20] m/s");
+  check_error(with_line(21, "radius = [0.2, 1e300]"), 21, "random.radius[1]",
+              outside + "(0, 100] m");
+  check_error(with_line(23, "station_clearance = 1e300"), 23, "random.station_clearance",
+              outside + "[0, 100] m");
+  check_error(with_line(27, "delay_min = 1e300"), 27, "sensor.delay_min", outside + "[0, 86400] s");
+  check_error(with_line(28, "delay_max = 1e300"), 28, "sensor.delay_max", outside + "[0, 86400] s");
+  check_error(with_line(32, "link_radius = 1e300"), 32, "safety.link_radius",
+              "1e+300 " + outside + "(0, 100] m");
+  check_error(with_line(35, "r2 = 1e300"), 35, "ssm.r2", outside + "(0, 100] m");
+  check_error(with_line(38, "repulsive_gain = 1e300"), 38, "ssm.repulsive_gain",
+              outside + "[0, 1000000]");
+  check_error(with_line(41, "max_time = 1e300"), 41, "simulation.max_time",
+              outside + "[0, 86400] s");
+  check_error(with_line(41, "max_time = 1e6"), 41, "simulation.max_time", outside + "[0, 86400] s");
+  check_error(with_line(45, "position = [1e300, 0.0]"), 45, "objects[0].position[0]",
+              outside + "[-1000, 1000] m");
+  check_error(with_line(46, "velocity = [1e300, 0]"), 46, "objects[0].velocity[0]",
+              "vx = 1e+300 " + outside + "[-20, 20] m/s");
+  check_error(with_line(47, "radius = 1e300"), 47, "objects[0].radius", outside + "(0, 100] m");
+  check_error(with_line(48, "height = 1e300"), 48, "objects[0].height", outside + "(0, 100] m");
+  check_error(with_line(49, "start = 1e300"), 49, "objects[0].start", outside + "[0, 86400] s");
+  check_error(with_line(58, "end = 1e300"), 58, "objects[1].end", outside + "[0, 86400] s");
+  // end = inf stays "never leaves".
+  CHECK(std::isinf(parse(std::string(kValid)).objects[0].t_end));
+}
+
+TEST_CASE("an object's speed is within the speed limit") {
+  check_error(with_line(46, "velocity = [15.0, 15.0]"), 46, "objects[0].velocity",
+              "speed 21.2132 m/s is above the limit of 20 m/s");
+  CHECK(parse(with_line(46, "velocity = [12.0, 16.0]")).objects[0].v.norm() == Approx(20.0));
+}
+
+TEST_CASE("counts that would size an allocation are located errors, not std::bad_alloc") {
+  check_error(with_line(17, "count = 1000000000"), 17, "random.count",
+              "outside the allowed range [0, 10000]");
+  check_error(with_line(17, "count = 9999"), 17, "random.count",
+              "2 listed objects and 9999 drawn ones are 10001, more than the limit of 10000");
+  check_error(with_line(10, "cycles = 1000000000"), 10, "task.cycles",
+              "outside the allowed range [1, 10000]");
+  check_error(with_line(10, "cycles = 2147483648"), 10, "task.cycles",
+              "outside the allowed range [1, 10000]");
+  check_error(with_line(42, "substeps = 100000000"), 42, "simulation.substeps",
+              "outside the allowed range [1, 1000]");
+  // Cycles within their range whose nominal trajectory is longer than any run may be.
+  check_error(with_line(10, "cycles = 10000"), 4, "task", "samples");
+  check_error(with_line(9, "dwell = 86400"), 4, "task", "samples");
+}
+
+TEST_CASE("the work of a run is bounded before it starts") {
+  // 864,000 samples at 0.1 s, each with 1,000 clearance sub-steps.
+  check_error(rmpc::testing::replace_line(with_line(41, "max_time = 86400"), 42, "substeps = 1000"),
+              41, "simulation.max_time",
+              "864000 samples (max_time / sample_time) times 1000 substeps");
+  // The states of all objects at every sample are recorded.
+  check_error(rmpc::testing::replace_line(with_line(41, "max_time = 86400"), 17, "count = 10"), 41,
+              "simulation.max_time", "864000 samples of 12 objects");
+  // Within the limits: a day at 0.1 s with 10 sub-steps and the two listed objects.
+  const Scenario day =
+      parse(rmpc::testing::replace_line(with_line(41, "max_time = 86400"), 17, "count = 0"));
+  CHECK(day.max_time == 86400.0);
+  CHECK(rmpc::sim::max_samples(day) == 864000);
+}
+
+TEST_CASE("drawn traffic that could not be seen is an error at its key, never silently none") {
+  // At 20 m/s, a path 7.99 m from the base is inside the 8 m detection circle for 0.04 s, less
+  // than one sample.
+  check_error(rmpc::testing::replace_line(with_line(20, "speed = [0.5, 20.0]"), 22,
+                                          "miss_distance = [3.0, 7.99]"),
+              20, "random.speed", "less than one sample time");
+  // Every drawn object would start after the run has ended.
+  check_error(with_line(18, "start = [61.0, 70.0]"), 18, "random.start",
+              "no drawn object starts before max_time = 60 s");
+  // Without drawn objects the [random] ranges are not used.
+  CHECK(parse(rmpc::testing::replace_line(with_line(18, "start = [61.0, 70.0]"), 17, "count = 0"))
+            .objects.size() == 2);
+}
+
+TEST_CASE("a delay at or beyond the horizon's length is a warning that says what it means") {
+  CHECK(parse(std::string(kValid)).warnings.empty());
+  const Scenario s = parse(with_line(28, "delay_max = 2.0"));  // N dt = 20 * 0.1 s
+  REQUIRE(s.warnings.size() == 1);
+  const std::string& w = s.warnings[0];
+  INFO(w);
+  CHECK(w.rfind("s.toml:28: warning: sensor.delay_max: ", 0) == 0);
+  CHECK(w.find("2 s is at or beyond the horizon's length N * dt = 20 * 0.1 = 2 s") !=
+        std::string::npos);
+  CHECK(parse(with_line(28, "delay_max = 1.99")).warnings.empty());
+}
+
+TEST_CASE("a string with an embedded NUL is refused, not cut") {
+  check_error(with_line(2, "arm = \"../arms/default-arm.toml\\u0000.bak\""), 2, "arm", "NUL");
+  check_error(with_line(1, "name = \"te\\u0000st\""), 1, "name", "NUL");
+}
+
+TEST_CASE("a sample time that would make a run too long is refused at the run's length") {
+  const auto dir = std::filesystem::temp_directory_path() / "rmpc_scenario_test_dt";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kSource / "examples" / "arms" / "default-arm.toml");
+  std::stringstream arm;
+  arm << in.rdbuf();
+  std::string text = arm.str();
+  text.replace(text.find("sample_time = 0.1"), 17, "sample_time = 0.001");
+  std::ofstream(dir / "fast-arm.toml") << text;
+  const std::string scenario = rmpc::testing::replace_line(
+      rmpc::testing::replace_line(with_line(2, "arm = \"fast-arm.toml\""), 42, "substeps = 1"), 41,
+      "max_time = 2000");
+  try {
+    (void)parse_scenario(scenario, "s.toml", dir);
+    FAIL("no ConfigError");
+  } catch (const ConfigError& e) {
+    INFO(e.what());
+    CHECK(e.key() == "simulation.max_time");
+    CHECK(e.line() == 41);
+    CHECK(std::string(e.what()).find("2000000 samples (max_time / sample_time), more than the "
+                                     "limit of 1000000") != std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("valid but probably unmeant values are warnings, located") {
+  // The nominal trajectory of three cycles is longer than 10 s.
+  const Scenario short_run = parse(with_line(41, "max_time = 10.0"));
+  REQUIRE(short_run.warnings.size() == 1);
+  CHECK(short_run.warnings[0].rfind("s.toml:41: warning: simulation.max_time: 10 s is shorter "
+                                    "than the task's nominal trajectory",
+                                    0) == 0);
+  // A listed object that starts after the run has ended.
+  const Scenario late =
+      parse(rmpc::testing::replace_line(with_line(57, "start = 60.0"), 58, "end = 70.0"));
+  REQUIRE(late.warnings.size() == 1);
+  CHECK(late.warnings[0].rfind("s.toml:57: warning: objects[1].start: 60 s is at or after "
+                               "max_time = 60 s: the object never appears in the run",
+                               0) == 0);
+}
+
+TEST_CASE("too many listed objects are refused at the objects key") {
+  std::string text = std::string(kValid).substr(0, std::string(kValid).find("[[objects]]"));
+  text = rmpc::testing::replace_line(text, 17, "count = 0");
+  text.insert(text.find("[task]"), "objects = [\n");
+  std::string objects;
+  for (int i = 0; i <= 10000; ++i)
+    objects +=
+        "{position = [5, 0], velocity = [0, 0], radius = 0.1, height = 1, start = 0, end = 1},\n";
+  text.insert(text.find("[task]"), objects + "]\n");
+  check_error(text, 4, "objects", "10001 listed objects, more than the limit of 10000");
+}
+
+TEST_CASE("the simulator refuses a scenario built in code beyond the work limits") {
+  Scenario s = parse(std::string(kValid));
+  s.max_time = 1e7;
+  rmpc::control::SsmController ssm(s.arm, rmpc::control::NominalTrajectory(s.arm, s.task), s.ssm);
+  CHECK_THROWS_WITH(rmpc::sim::Simulator(s).run(ssm),
+                    Catch::Contains("100000000 samples (max_time / sample_time), more than the "
+                                    "limit of 1000000 per run"));
 }

@@ -7,7 +7,9 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "rmpc/builder/package_builder.h"
@@ -20,8 +22,20 @@
 #include "rmpc/sim/simulator.h"
 
 namespace rmpc::cli {
+namespace {
+
+// The scenario file's warnings, on stderr before its first run: once per process, as a batch
+// runs variants of the same file many times.
+void print_warnings(const sim::Scenario& sc) {
+  static std::set<std::string> printed;
+  for (const std::string& w : sc.warnings)
+    if (printed.insert(w).second) fmt::print(stderr, "{}\n", w);
+}
+
+}  // namespace
 
 sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc) {
+  print_warnings(sc);
   control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
     control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);

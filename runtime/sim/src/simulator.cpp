@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/arm_clearance.h"
@@ -62,7 +65,10 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   const Scenario& s = scenario_;
   const double dt = s.arm.dt;
   const std::size_t n = s.objects.size();
-  const auto max_samples = static_cast<std::size_t>(std::ceil(s.max_time / dt - 1e-9));
+  // The loader refuses such scenarios; one built in code is refused here, before any work.
+  if (const auto excess = run_limit_excess(s))
+    throw std::invalid_argument(fmt::format("Simulator: scenario '{}': {}", s.name, *excess));
+  const auto max_samples = static_cast<std::size_t>(sim::max_samples(s));
   constexpr double kInf = std::numeric_limits<double>::infinity();
 
   RunResult r;

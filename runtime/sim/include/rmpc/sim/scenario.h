@@ -2,10 +2,14 @@
 // use, the pick-and-place task, the detection circle, the objects (listed, or drawn from a seeded
 // generator), the sensor's error and delay model, the whole-arm safety margin, the baseline's
 // radii and the simulation's settings. Every key is required; errors name file, line and key.
+// Every number lies in its plausible range (config::limits, given in the message), and the
+// loader checks what the physics needs across keys (the task reachable, the detection circle
+// enclosing the reach, drawn traffic that can be seen, a run's work within the limits).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,7 +64,19 @@ struct Scenario {
   // The arm's joints at t = 0: the start of the task's nominal trajectory (task.home with the
   // gripper vertical, control::NominalTrajectory::start_state()).
   model::Joints<double> x0 = model::Joints<double>::Zero();
+  // What the file asks for that is valid but probably not meant, each worded
+  // "<file>:<line>: warning: <key>: <what it means>" (e.g. a sensor delay at or beyond the
+  // horizon's length); the commands print them before running.
+  std::vector<std::string> warnings;
 };
+
+// The samples a run of the scenario simulates at most: max_time / dt, rounded up.
+std::int64_t max_samples(const Scenario& scenario);
+
+// What of a run of the scenario exceeds the work limits of config::limits (samples, samples
+// times substeps, samples times objects), or nothing when it is within them. The loader refuses
+// such a scenario at simulation.max_time; the simulator before it starts.
+std::optional<std::string> run_limit_excess(const Scenario& scenario);
 
 // Throws config::ConfigError naming the file, line and key (as the arm loader does), also for
 // errors in the arm file it names. The task is checked by building its nominal trajectory: a
