@@ -567,4 +567,15 @@ TEST_CASE("the simulator refuses a scenario built in code beyond the work limits
   CHECK_THROWS_WITH(rmpc::sim::Simulator(s).run(ssm),
                     Catch::Contains("100000000 samples (max_time / sample_time), more than the "
                                     "limit of 1000000 per run"));
+  for (const double absurd : {1e300, std::numeric_limits<double>::quiet_NaN()}) {
+    s.max_time = absurd;
+    CHECK_THROWS_WITH(rmpc::sim::Simulator(s).run(ssm),
+                      Catch::Contains("more than the limit of 1000000 per run"));
+  }
+  // Objects added in code count as well.
+  s.max_time = 60.0;
+  s.objects.resize(70000, s.objects[0]);
+  CHECK_THROWS_WITH(rmpc::sim::Simulator(s).run(ssm),
+                    Catch::Contains("600 samples of 70000 objects are 42000000 recorded object "
+                                    "states, more than the limit of 4000000"));
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -375,12 +376,18 @@ Scenario load_scenario(const std::filesystem::path& path) {
 }
 
 std::int64_t max_samples(const Scenario& s) {
-  return static_cast<std::int64_t>(std::ceil(s.max_time / s.arm.dt - 1e-9));
+  const double n = std::ceil(s.max_time / s.arm.dt - 1e-9);
+  // Saturated (nan too), so that an absurd scenario built in code is too long, not an overflow.
+  constexpr double kMost = 9e18;
+  if (!(n < kMost)) return std::numeric_limits<std::int64_t>::max();
+  return n > 0.0 ? static_cast<std::int64_t>(n) : 0;
 }
 
 std::optional<std::string> run_limit_excess(const Scenario& s) {
   const std::int64_t samples = max_samples(s);
-  const auto objects = static_cast<std::int64_t>(s.listed_objects) + s.random.count;
+  // While loading, the drawn objects are not there yet; a scenario built in code may list all.
+  const auto objects = std::max(static_cast<std::int64_t>(s.objects.size()),
+                                static_cast<std::int64_t>(s.listed_objects) + s.random.count);
   if (samples > config::limits::kMaxSamplesPerRun)
     return fmt::format(
         "max_time = {} s at sample_time = {} s is {} samples (max_time / sample_time), more than "
@@ -393,10 +400,9 @@ std::optional<std::string> run_limit_excess(const Scenario& s) {
         samples, s.substeps, samples * s.substeps, config::limits::kMaxSubstepsPerRun);
   if (samples * objects > config::limits::kMaxObjectStatesPerRun)
     return fmt::format(
-        "{} samples of {} objects ({} listed, {} drawn) are {} recorded object states, more than "
-        "the limit of {} per run: shorten max_time or use fewer objects",
-        samples, objects, s.listed_objects, s.random.count, samples * objects,
-        config::limits::kMaxObjectStatesPerRun);
+        "{} samples of {} objects are {} recorded object states, more than the limit of {} per "
+        "run: shorten max_time or use fewer objects",
+        samples, objects, samples * objects, config::limits::kMaxObjectStatesPerRun);
   return std::nullopt;
 }
 
