@@ -239,6 +239,11 @@ TEST_CASE("the example scenarios load") {
 
   const Scenario intrusion = load_scenario(kScenarios / "base-intrusion.toml");
   CHECK(intrusion.name == "base-intrusion");
+  const Scenario short_run = load_scenario(kScenarios / "short.toml");
+  for (const Scenario* s : {&paper, &random, &through, &intrusion, &short_run}) {
+    INFO(s->name);
+    CHECK(s->warnings.empty());
+  }
   REQUIRE(intrusion.objects.size() == 2);
   CHECK(miss_distance(intrusion.objects[0]) < 1e-12);  // straight at the base
   CHECK(

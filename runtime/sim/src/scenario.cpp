@@ -336,7 +336,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
     const Table sim = r.table(top, "simulation");
     warn(r, s, sim, "max_time",
          fmt::format("{} s is shorter than the task's nominal trajectory ({} s): the run ends "
-                     "before the task can be done",
+                     "before the nominal trajectory does, so the task is not expected to be done",
                      s.max_time, nominal_duration));
   }
   read_objects(r, top, s);
