@@ -22,7 +22,7 @@ struct ArmConfig {
   // at most limits::kMaxNameLength characters: it becomes the C prefix of the solver package.
   std::string name;
 
-  model::LinkLengths links;  // L1, L2, L3 (m), each in kLength (0, 100]
+  model::LinkLengths links;  // L1, L2, L3 (m), each in kLength
   JointBounds joint_bounds;  // alpha, beta, gamma, theta (rad), lower <= upper, in kAngle
   // alpha', beta', gamma', theta' (rad/s), lower <= 0 <= upper (the arm can stand still), in
   // kRate

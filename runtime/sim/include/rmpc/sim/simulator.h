@@ -19,7 +19,9 @@ class Simulator {
   explicit Simulator(Scenario scenario);
 
   // From the scenario's initial joints x0 (task.home), or from given ones. Each run starts the
-  // sensor afresh from its seed, so runs of the same controller are identical.
+  // sensor afresh from its seed, so runs of the same controller are identical. Throws
+  // std::invalid_argument before any work when the run would exceed the limits of
+  // run_limit_excess (scenario.h).
   RunResult run(control::Controller& controller) const;
   RunResult run(control::Controller& controller, const model::Joints<double>& x0) const;
 
