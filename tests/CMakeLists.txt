@@ -47,7 +47,7 @@ foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_s
 endforeach()
 
 # The simulator: scenario files, whole-arm clearance, the sensor model, the closed loop.
-foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test)
+foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test run_csv_test)
   rmpc_add_test(${t} LIBS rmpc::sim rmpc::control rmpc::config)
   target_include_directories(${t} PRIVATE support)  # replace_line.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 // rmpc::validate: CVODE against closed forms, the observed orders of Euler and RK4, the
 // inter-sample check, the CVODES Jacobian check, and bad input.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -33,7 +34,7 @@ rmpc::sim::Scenario paper() {
 rmpc::sim::RunResult run_of(const rmpc::sim::Scenario& sc, const std::vector<Joints>& x,
                             const std::vector<Joints>& u) {
   rmpc::sim::RunResult r;
-  r.controller = "test";
+  r.controller = "ssm";
   r.scenario = sc.name;
   r.arm = sc.arm.name;
   r.arm_fingerprint = rmpc::config::arm_fingerprint(sc.arm);
@@ -50,6 +51,7 @@ rmpc::sim::RunResult run_of(const rmpc::sim::Scenario& sc, const std::vector<Joi
       r.objects.push_back({c.position(s.t), c.height, c.present(s.t)});
   }
   r.object_count = sc.objects.size();
+  r.summary.min_clearance = INFINITY;  // no sample's clearance is finite
   return r;
 }
 
@@ -223,6 +225,13 @@ TEST_CASE("Bad input is refused with what is wrong") {
     run.scenario = "short";
     CHECK_THROWS_WITH(rmpc::sim::check_run_matches(sc, run),
                       Catch::Contains("a run of scenario 'short', not of 'paper'"));
+  }
+  SECTION("validate names the run file of a run of another scenario") {
+    auto run = run_of(sc, {sc.x0}, {Joints::Zero()});
+    run.scenario = "short";
+    run.file = "runs/short.csv";
+    CHECK_THROWS_WITH(rmpc::validate::validate_run(sc, run),
+                      Catch::Contains("runs/short.csv: a run of scenario 'short', not of 'paper'"));
   }
   SECTION("a missing run file") {
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv("/nonexistent/run.csv"),

@@ -182,8 +182,9 @@ TEST_CASE("bad runs are refused with the file named") {
     const std::string e =
         f.error_with_line(1,
                           "# rmpc run: controller=rmpc; scenario=short; arm=big-arm; "
-                          "arm_fingerprint=0123456789abcdef; dt=0.1; link_radius=0.1; done=1; "
-                          "cycles=3; min_clearance=0.1; collisions=0; struck_while_stopped=0");
+                          "arm_fingerprint=0123456789abcdef; dt=0.1; link_radius=0.1; "
+                          "samples=30; done=1; cycles=3; min_clearance=-0.05; collisions=1; "
+                          "struck_while_stopped=1");
     CHECK_THAT(e, Contains(f.csv.string()) && Contains("arm 'big-arm'") &&
                       Contains("the scenario's arm is 'default-arm'"));
   }
@@ -192,8 +193,8 @@ TEST_CASE("bad runs are refused with the file named") {
     const std::string e = f.error_with_line(
         1, "# rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=" +
                rmpc::config::arm_fingerprint(f.sc.arm) +
-               "; dt=0.1; link_radius=0.1; done=1; cycles=3; min_clearance=0.1; collisions=0; "
-               "struck_while_stopped=0");
+               "; dt=0.1; link_radius=0.1; samples=30; done=1; cycles=3; min_clearance=-0.05; "
+               "collisions=1; struck_while_stopped=1");
     CHECK_THAT(e, Contains(f.csv.string() + ": a run of scenario 'paper', not of 'short'"));
   }
   SECTION("a column missing") {
@@ -224,7 +225,7 @@ TEST_CASE("bad runs are refused with the file named") {
     const std::filesystem::path plan = rmpc::sim::plan_csv_path(f.csv);
     write(plan, "t,step,p4x,p4y,p4z\n1.05,1,0,0,1\n");
     CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
-                      Contains(plan.string() + ":2: t = 1.05 is not a sample of the run"));
+                      Contains(plan.string() + ":2: column t: '1.05' is not a sample of the run"));
     write(plan, "t,step,p4x,p4y\n");
     CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
                       Contains(plan.string() + ":1: no column 'p4z'"));

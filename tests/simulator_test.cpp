@@ -268,7 +268,8 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
   s.objects.push_back(walker(1, {4.0, -2.0}, {0.0, 1.0}, 1.0, 0.3, 2.0));
   s.objects[1].t_start = 0.5;
   ConstantRates c(Joints(0.1, 0.0, 0.0, 0.1));
-  const RunResult r = Simulator(s).run(c);
+  RunResult r = Simulator(s).run(c);
+  r.controller = "ssm";  // the reader knows rmpc's controllers only
   const auto path = std::filesystem::temp_directory_path() / "rmpc_simulator_test.csv";
   rmpc::sim::write_run_csv(path, r);
   std::ifstream in(path);
@@ -277,13 +278,14 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
   while (std::getline(in, line)) lines.push_back(line);
   REQUIRE(lines.size() == r.samples.size() + 2);
   CHECK(lines[0] ==
-        "# rmpc run: controller=constant; scenario=test; arm=default-arm; "
+        "# rmpc run: controller=ssm; scenario=test; arm=default-arm; "
         "arm_fingerprint=" +
             rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1" +
-            fmt::format("; done={}; cycles={}; min_clearance={}; collisions={}; "
+            fmt::format("; samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
                         "struck_while_stopped={}",
-                        r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
-                        r.summary.collisions, r.summary.struck_while_stopped));
+                        r.samples.size(), r.summary.task_done ? 1 : 0, r.summary.cycles_done,
+                        r.summary.min_clearance, r.summary.collisions,
+                        r.summary.struck_while_stopped));
   CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"
@@ -300,7 +302,7 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
 
   SECTION("it reads back exactly") {
     const RunResult back = rmpc::sim::read_run_csv(path);
-    CHECK(back.controller == "constant");
+    CHECK(back.controller == "ssm");
     CHECK(back.scenario == "test");
     CHECK(back.arm == "default-arm");
     CHECK(back.arm_fingerprint == r.arm_fingerprint);
@@ -353,7 +355,7 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
     renamed.replace(renamed.find("p4z"), 3, "p4w");
     write({lines[0], renamed, lines[2]});
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("column 16 is 'p4w'"));
-    write({"# rmpc run: controller=x; scenario=y", lines[1], lines[2]});
+    write({"# rmpc run: controller=ssm; scenario=y", lines[1], lines[2]});
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("the first line has no arm"));
     std::filesystem::remove(bad);
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("cannot open"));

@@ -3,8 +3,12 @@
 add_library(rmpc_sim
   src/arm_clearance.cpp
   src/batch_comparison.cpp
+  src/csv_columns.cpp
+  src/csv_line_reader.cpp
   src/object_generator.cpp
+  src/plan_csv.cpp
   src/run_csv.cpp
+  src/run_matches.cpp
   src/run_summary.cpp
   src/scenario.cpp
   src/sensor_model.cpp

@@ -5,19 +5,32 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rmpc/config/plausible_range.h"
+#include "rmpc/sim/csv_columns.h"
+#include "rmpc/sim/run_cell_ranges.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/summary_statistics.h"
 
 namespace rmpc::report {
 
 void load_dense_trajectory(const std::filesystem::path& csv, ReportRun& out) {
-  auto columns = sim::read_csv_columns(csv, {"t", "p4z", "clearance"}, "rmpc validate --dense-csv");
+  namespace limits = config::limits;
+  auto columns = sim::read_csv_columns(csv,
+                                       {{"t", limits::kDuration},
+                                        {"p4z", limits::kCoordinate},
+                                        {"clearance", sim::kClearance, true}},
+                                       "rmpc validate --dense-csv");
   out.dense_t = std::move(columns[0]);
   out.dense_p4z = std::move(columns[1]);
   out.dense_clearance = std::move(columns[2]);
   if (out.dense_t.empty())
     throw std::runtime_error(
         fmt::format("{}: truncated: no points after the header", csv.string()));
+  for (std::size_t i = 1; i < out.dense_t.size(); ++i)
+    if (!(out.dense_t[i] > out.dense_t[i - 1]))
+      throw std::runtime_error(fmt::format("{}:{}: column t: {} s does not follow {} s",
+                                           csv.string(), i + 2, out.dense_t[i],
+                                           out.dense_t[i - 1]));
   const double end = out.run.t_final + 1e-9;
   if (out.dense_t.front() < -1e-9 || out.dense_t.back() > end)
     throw std::runtime_error(fmt::format(
@@ -32,9 +45,9 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
   out.run = sim::read_run_csv(csv);
   sim::RunResult& r = out.run;
   try {
-    sim::check_run_matches(sim::scenario_of_run(sc, r), r);
+    sim::check_run_matches(sim::scenario_of_run(sc, r), r);  // its message names the file
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(fmt::format("{}: {}", csv.string(), e.what()));
+    throw std::runtime_error(e.what());
   }
   const std::filesystem::path plans = sim::plan_csv_path(csv);
   if (std::filesystem::exists(plans)) {

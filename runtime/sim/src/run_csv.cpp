@@ -3,12 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -16,14 +15,34 @@
 #include <string_view>
 #include <vector>
 
-#include "rmpc/config/arm_fingerprint.h"
+#include "csv_line_reader.h"
+#include "rmpc/config/plausible_range.h"
+#include "rmpc/sim/run_cell_ranges.h"
 
 namespace rmpc::sim {
 namespace {
 
+namespace limits = config::limits;
+
 constexpr std::string_view kMetaPrefix = "# rmpc run: ";
 constexpr std::size_t kFixedColumns = 17;  // t .. clearance
 constexpr std::size_t kObjectColumns = 4;
+constexpr std::array<std::string_view, 2> kControllers = {"rmpc", "ssm"};
+// The first line's keys, in the order they are written; all but seed are required.
+constexpr std::array<std::string_view, 13> kMetaKeys = {"controller",
+                                                        "scenario",
+                                                        "arm",
+                                                        "arm_fingerprint",
+                                                        "dt",
+                                                        "link_radius",
+                                                        "seed",
+                                                        "samples",
+                                                        "done",
+                                                        "cycles",
+                                                        "min_clearance",
+                                                        "collisions",
+                                                        "struck_while_stopped"};
+constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();
 
 std::string sanitized(std::string_view name) {
   std::string s(name);
@@ -49,69 +68,182 @@ void close_written(File f, const std::filesystem::path& path) {
     throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
 }
 
-std::vector<std::string_view> split(std::string_view line, char sep) {
-  std::vector<std::string_view> fields;
-  for (std::size_t begin = 0;;) {
-    const std::size_t end = line.find(sep, begin);
-    fields.push_back(line.substr(begin, end == std::string_view::npos ? end : end - begin));
-    if (end == std::string_view::npos) return fields;
-    begin = end + 1;
+std::string_view name_in(const CsvLineReader& in, std::string_view key, std::string_view value) {
+  if (value.empty()) in.fail(fmt::format("key {}: empty", key));
+  return value;
+}
+
+std::string_view fingerprint_in(const CsvLineReader& in, std::string_view value) {
+  const bool hex = value.size() == 16 && std::all_of(value.begin(), value.end(), [](char c) {
+                     return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+                   });
+  if (!hex)
+    in.fail(fmt::format("key arm_fingerprint: {} is not 16 hexadecimal digits", quoted(value)));
+  return value;
+}
+
+std::string_view controller_in(const CsvLineReader& in, std::string_view value) {
+  if (std::find(kControllers.begin(), kControllers.end(), value) == kControllers.end())
+    in.fail(
+        fmt::format("key controller: {} is not a controller of rmpc (rmpc or ssm)", quoted(value)));
+  return value;
+}
+
+int count_in(const CsvLineReader& in, std::string_view label, std::string_view value,
+             std::int64_t most = kMaxCount) {
+  return static_cast<int>(in.integer_in(value, label, 0, most));
+}
+
+// One key of the first line into `r` (samples: the number of rows to come).
+void read_meta_value(const CsvLineReader& in, std::string_view key, std::string_view value,
+                     RunResult& r, std::size_t& samples) {
+  const std::string label = fmt::format("key {}", key);
+  RunSummary& s = r.summary;
+  if (key == "controller")
+    r.controller = controller_in(in, value);
+  else if (key == "scenario")
+    r.scenario = name_in(in, key, value);
+  else if (key == "arm")
+    r.arm = name_in(in, key, value);
+  else if (key == "arm_fingerprint")
+    r.arm_fingerprint = fingerprint_in(in, value);
+  else if (key == "dt")
+    r.dt = in.number_in(value, label, limits::kSampleTime);
+  else if (key == "link_radius")
+    r.link_radius = in.number_in(value, label, limits::kLength);
+  else if (key == "seed")
+    r.seed = in.unsigned_integer(value, label);
+  else if (key == "samples")
+    samples = static_cast<std::size_t>(in.integer_in(value, label, 1, kMaxRunSamples));
+  else if (key == "done")
+    s.task_done = in.flag(value, label);
+  else if (key == "cycles")
+    s.cycles_done = count_in(in, label, value, limits::kMaxCycles);
+  else if (key == "min_clearance")
+    s.min_clearance = in.number_in(value, label, kClearance, true);
+  else if (key == "collisions")
+    s.collisions = count_in(in, label, value);
+  else if (key == "struck_while_stopped")
+    s.struck_while_stopped = count_in(in, label, value);
+}
+
+// The first line into `r`; returns the number of samples it announces.
+std::size_t read_meta(CsvLineReader& in, RunResult& r) {
+  if (!in.next()) in.fail_file("empty file, not a run of rmpc simulate");
+  if (in.line().rfind(kMetaPrefix, 0) != 0)
+    in.fail(fmt::format("the first line must start with '{}' (a run written by rmpc simulate)",
+                        kMetaPrefix));
+  std::vector<std::string_view> seen;
+  std::size_t samples = 0;
+  for (std::string_view field :
+       split(std::string_view(in.line()).substr(kMetaPrefix.size()), ';')) {
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    const std::size_t eq = field.find('=');
+    if (eq == std::string_view::npos) in.fail(fmt::format("{} is not key=value", quoted(field)));
+    const std::string_view key = field.substr(0, eq), value = field.substr(eq + 1);
+    if (std::find(kMetaKeys.begin(), kMetaKeys.end(), key) == kMetaKeys.end())
+      in.fail(fmt::format("unknown key {} in the first line", quoted(key)));
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      in.fail(fmt::format("key {} appears twice in the first line", key));
+    seen.push_back(key);
+    read_meta_value(in, key, value, r, samples);
+  }
+  for (std::string_view key : kMetaKeys) {
+    if (key == "seed" || std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    if (key == "samples")
+      in.fail(
+          "the first line has no samples= (a run written by an older rmpc, whose truncation "
+          "cannot be detected): make the run again with rmpc simulate or rmpc compare");
+    in.fail(fmt::format("the first line has no {}", key));
+  }
+  return samples;
+}
+
+// The header line; returns its columns (the number of objects follows from them).
+std::vector<std::string> read_header(CsvLineReader& in) {
+  if (!in.next()) in.fail_file("truncated: no header line");
+  const std::vector<std::string_view> header = split(in.line(), ',');
+  if (header.size() < kFixedColumns || (header.size() - kFixedColumns) % kObjectColumns != 0 ||
+      (header.size() - kFixedColumns) / kObjectColumns > limits::kMaxObjects)
+    in.fail(fmt::format("the header has {} columns, expected 17 + 4 per object (at most {})",
+                        header.size(), limits::kMaxObjects));
+  const std::string expected_header =
+      run_csv_header((header.size() - kFixedColumns) / kObjectColumns);
+  std::vector<std::string> columns;
+  for (std::string_view c : split(expected_header, ',')) columns.emplace_back(c);
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (header[c] != columns[c])
+      in.fail(fmt::format("column {} is {}, expected '{}'", c + 1, quoted(header[c]), columns[c]));
+  return columns;
+}
+
+// The time of sample k, which must be k dt (as the simulator makes it).
+double time_in(const CsvLineReader& in, std::string_view text, std::size_t k, const RunResult& r) {
+  const double t = in.number_in(text, "column t", limits::kDuration);
+  const double expected = static_cast<double>(k) * r.dt;
+  if (std::abs(t - expected) <= 1e-6 * r.dt) return t;
+  if (k > 0 && t == r.samples[k - 1].t)
+    in.fail(fmt::format("column t: {} repeats the time of the row before (a duplicated row?)",
+                        quoted(text)));
+  if (k > 0 && t < r.samples[k - 1].t)
+    in.fail(fmt::format("column t: {} goes back in time (rows out of order?)", quoted(text)));
+  in.fail(fmt::format(
+      "column t: {} is not the time of sample {}, {} s: the samples go by the sample time {} s "
+      "from 0 (a row missing or added?)",
+      quoted(text), k, expected, r.dt));
+}
+
+// Row k (line() of `in`) into r.samples and r.objects.
+void read_row(const CsvLineReader& in, const std::vector<std::string>& columns, std::size_t k,
+              RunResult& r) {
+  const std::vector<std::string_view> f = in.cells(columns.size());
+  const auto num = [&](std::size_t c, const config::PlausibleRange& range, bool inf = false) {
+    return in.number_in(f[c], "column " + columns[c], range, inf);
+  };
+  Sample& s = r.samples.emplace_back();
+  s.t = time_in(in, f[0], k, r);
+  for (int j = 0; j < 4; ++j) {
+    s.x[j] = num(1 + static_cast<std::size_t>(j), limits::kAngle);
+    s.u[j] = num(5 + static_cast<std::size_t>(j), limits::kRate);
+  }
+  const std::optional<control::Mode> mode = control::mode_from_name(f[9]);
+  if (!mode)
+    in.fail(fmt::format("column mode: unknown mode {} (nominal, rmpc, rejoin, slowed or stopped)",
+                        quoted(f[9])));
+  s.mode = *mode;
+  s.fallback = in.flag(f[10], "column fallback");
+  s.solve_ms = num(11, kSolveMs);
+  s.iterations = static_cast<int>(in.integer_in(f[12], "column iterations", 0, kMaxCount));
+  s.solved = s.iterations > 0;
+  s.p4 = Eigen::Vector3d(num(13, limits::kCoordinate), num(14, limits::kCoordinate),
+                         num(15, limits::kCoordinate));
+  s.clearance = num(16, kClearance, true);
+  for (std::size_t i = 0; i < r.object_count; ++i) {
+    const std::size_t c = kFixedColumns + kObjectColumns * i;
+    r.objects.push_back(
+        ObjectState{Eigen::Vector2d(num(c, kObjectCoordinate), num(c + 1, kObjectCoordinate)),
+                    num(c + 2, limits::kLength), in.flag(f[c + 3], "column " + columns[c + 3])});
   }
 }
 
-// Reads one file line by line; every error names the file and line.
-class LineReader {
- public:
-  explicit LineReader(const std::filesystem::path& path) : path_(path), in_(path) {
-    if (!in_) fail_file(fmt::format("cannot open: {}", std::strerror(errno)));
-  }
-  bool next() {
-    if (!std::getline(in_, line_)) return false;
-    ++number_;
-    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
-    return true;
-  }
-  const std::string& line() const { return line_; }
-  [[noreturn]] void fail(std::string_view what) const {
-    throw std::runtime_error(fmt::format("{}:{}: {}", path_.string(), number_, what));
-  }
-  [[noreturn]] void fail_file(std::string_view what) const {
-    throw std::runtime_error(fmt::format("{}: {}", path_.string(), what));
-  }
-  double number(std::string_view text, std::string_view column) const {
-    if (text == "inf") return std::numeric_limits<double>::infinity();
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size() || text.empty())
-      fail(fmt::format("column {}: '{}' is not a number", column, text));
-    return v;
-  }
-  std::uint64_t unsigned_number(std::string_view text, std::string_view column) const {
-    std::uint64_t v = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size() || text.empty())
-      fail(fmt::format("{}: '{}' is not an unsigned integer", column, text));
-    return v;
-  }
-  // The line's comma-separated values, which must be as many as the header's columns.
-  std::vector<std::string_view> values(std::size_t columns) const {
-    std::vector<std::string_view> f = split(line_, ',');
-    if (f.size() != columns)
-      fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(), columns));
-    return f;
-  }
-  bool flag(std::string_view text, std::string_view column) const {
-    if (text != "0" && text != "1")
-      fail(fmt::format("column {}: '{}' is not 0 or 1", column, text));
-    return text == "1";
-  }
-
- private:
-  std::filesystem::path path_;
-  std::ifstream in_;
-  std::string line_;
-  int number_ = 0;
-};
+// The first line's outcome against the rows: the least clearance is the rows' least, and there
+// were contacts exactly when it is not positive (the simulator counts one at clearance <= 0).
+void check_outcome(const CsvLineReader& in, const RunResult& r) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const Sample& s : r.samples) least = std::min(least, s.clearance);
+  const RunSummary& o = r.summary;
+  if (o.min_clearance != least)
+    in.fail_file(fmt::format(
+        "the first line's min_clearance={} is not the rows' least clearance {}: the file was "
+        "changed",
+        o.min_clearance, least));
+  const int contacts = o.collisions + o.struck_while_stopped;
+  if ((contacts > 0) != (least <= 0.0))
+    in.fail_file(fmt::format(
+        "the first line has {} contacts (collisions + struck_while_stopped) with min_clearance={}: "
+        "a contact is a clearance <= 0, so the file was changed",
+        contacts, o.min_clearance));
+}
 
 }  // namespace
 
@@ -127,10 +259,11 @@ std::string run_csv_header(std::size_t object_count) {
 void write_run_csv(std::FILE* out, const RunResult& r) {
   fmt::print(out,
              "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}; "
-             "done={}; cycles={}; min_clearance={}; collisions={}; struck_while_stopped={}\n",
+             "samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
+             "struck_while_stopped={}\n",
              kMetaPrefix, sanitized(r.controller), sanitized(r.scenario), sanitized(r.arm),
              r.arm_fingerprint, r.dt, r.link_radius,
-             r.seed ? fmt::format("; seed={}", *r.seed) : std::string(),
+             r.seed ? fmt::format("; seed={}", *r.seed) : std::string(), r.samples.size(),
              r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
              r.summary.collisions, r.summary.struck_while_stopped);
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
@@ -175,185 +308,29 @@ std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv) {
 }
 
 RunResult read_run_csv(const std::filesystem::path& path) {
-  LineReader in(path);
+  CsvLineReader in(path);
   RunResult r;
-  if (!in.next()) in.fail_file("empty file, not a run of rmpc simulate");
-  if (in.line().rfind(kMetaPrefix, 0) != 0)
-    in.fail(fmt::format("the first line must start with '{}' (a run written by rmpc simulate)",
-                        kMetaPrefix));
-  std::vector<std::string_view> missing = {
-      "controller",          "scenario", "arm",    "arm_fingerprint", "dt",
-      "link_radius",         "done",     "cycles", "min_clearance",   "collisions",
-      "struck_while_stopped"};
-  for (std::string_view field :
-       split(std::string_view(in.line()).substr(kMetaPrefix.size()), ';')) {
-    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
-    const std::size_t eq = field.find('=');
-    if (eq == std::string_view::npos) in.fail(fmt::format("'{}' is not key=value", field));
-    const std::string_view key = field.substr(0, eq), value = field.substr(eq + 1);
-    std::erase(missing, key);
-    if (key == "controller")
-      r.controller = value;
-    else if (key == "scenario")
-      r.scenario = value;
-    else if (key == "arm")
-      r.arm = value;
-    else if (key == "arm_fingerprint")
-      r.arm_fingerprint = value;
-    else if (key == "dt")
-      r.dt = in.number(value, key);
-    else if (key == "link_radius")
-      r.link_radius = in.number(value, key);
-    else if (key == "seed")
-      r.seed = in.unsigned_number(value, key);
-    else if (key == "done")
-      r.summary.task_done = in.unsigned_number(value, key) != 0;
-    else if (key == "cycles")
-      r.summary.cycles_done = static_cast<int>(in.unsigned_number(value, key));
-    else if (key == "min_clearance")
-      r.summary.min_clearance = in.number(value, key);
-    else if (key == "collisions")
-      r.summary.collisions = static_cast<int>(in.unsigned_number(value, key));
-    else if (key == "struck_while_stopped")
-      r.summary.struck_while_stopped = static_cast<int>(in.unsigned_number(value, key));
-  }
-  if (!missing.empty()) in.fail(fmt::format("the first line has no {}", missing.front()));
-
-  if (!in.next()) in.fail_file("truncated: no header line");
-  const std::vector<std::string_view> header = split(in.line(), ',');
-  if (header.size() < kFixedColumns || (header.size() - kFixedColumns) % kObjectColumns != 0)
-    in.fail(fmt::format("the header has {} columns, expected 17 + 4 per object", header.size()));
-  r.object_count = (header.size() - kFixedColumns) / kObjectColumns;
-  const std::string expected_header = run_csv_header(r.object_count);
-  const std::vector<std::string_view> expected = split(expected_header, ',');
-  for (std::size_t c = 0; c < expected.size(); ++c)
-    if (header[c] != expected[c])
-      in.fail(fmt::format("column {} is '{}', expected '{}'", c + 1, header[c], expected[c]));
-
+  r.file = path;
+  const std::size_t samples = read_meta(in, r);
+  const std::vector<std::string> columns = read_header(in);
+  r.object_count = (columns.size() - kFixedColumns) / kObjectColumns;
   while (in.next()) {
-    if (in.line().empty()) continue;
-    const std::vector<std::string_view> f = in.values(header.size());
-    const auto num = [&](std::size_t c) { return in.number(f[c], header[c]); };
-    Sample& s = r.samples.emplace_back();
-    s.t = num(0);
-    for (int j = 0; j < 4; ++j) {
-      s.x[j] = num(1 + static_cast<std::size_t>(j));
-      s.u[j] = num(5 + static_cast<std::size_t>(j));
-    }
-    const std::optional<control::Mode> mode = control::mode_from_name(f[9]);
-    if (!mode) in.fail(fmt::format("column mode: unknown mode '{}'", f[9]));
-    s.mode = *mode;
-    s.fallback = in.flag(f[10], header[10]);
-    s.solve_ms = num(11);
-    s.iterations = static_cast<int>(num(12));
-    s.solved = s.iterations > 0;
-    s.p4 = Eigen::Vector3d(num(13), num(14), num(15));
-    s.clearance = num(16);
-    for (std::size_t i = 0; i < r.object_count; ++i) {
-      const std::size_t c = kFixedColumns + kObjectColumns * i;
-      r.objects.push_back(ObjectState{Eigen::Vector2d(num(c), num(c + 1)), num(c + 2),
-                                      in.flag(f[c + 3], header[c + 3])});
-    }
+    if (r.samples.size() == samples)
+      in.fail(fmt::format("a row after the {} samples the first line announces", samples));
+    read_row(in, columns, r.samples.size(), r);
   }
   if (r.samples.empty()) in.fail_file("truncated: no samples after the header");
+  if (r.samples.size() != samples)
+    in.fail_file(fmt::format(
+        "truncated: {} rows of the {} samples the first line announces (rows removed or cut?)",
+        r.samples.size(), samples));
+  check_outcome(in, r);
   r.t_final = r.samples.back().t + r.dt;
   r.x_final = model::euler_step(r.samples.back().x, r.samples.back().u, r.dt);
   RunSummary& s = r.summary;
   s.simulated_time = r.t_final;
   s.completion_time = s.task_done ? r.t_final : std::numeric_limits<double>::quiet_NaN();
   return r;
-}
-
-void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
-  LineReader in(path);
-  if (!in.next()) in.fail_file("empty file, not the plans of rmpc simulate");
-  const std::vector<std::string> header = [&] {
-    std::vector<std::string> h;
-    for (std::string_view c : split(in.line(), ',')) h.emplace_back(c);
-    return h;
-  }();
-  const auto column = [&](std::string_view name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) in.fail(fmt::format("no column '{}'", name));
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t ct = column("t"), cx = column("p4x"), cy = column("p4y"), cz = column("p4z");
-  r.plans.clear();
-  while (in.next()) {
-    if (in.line().empty()) continue;
-    const std::vector<std::string_view> f = in.values(header.size());
-    const double t = in.number(f[ct], "t");
-    const double k = std::round(t / r.dt);
-    if (!(k >= 0.0 && k < static_cast<double>(r.samples.size())) ||
-        std::abs(r.samples[static_cast<std::size_t>(k)].t - t) > 1e-6 * r.dt)
-      in.fail(fmt::format("t = {} is not a sample of the run", f[ct]));
-    const auto sample = static_cast<std::size_t>(k);
-    if (r.plans.empty() || r.plans.back().sample != sample) {
-      if (!r.plans.empty() && r.plans.back().sample > sample)
-        in.fail(fmt::format("t = {} goes back in time", f[ct]));
-      r.plans.push_back(PlanRecord{sample, {}});
-    }
-    r.plans.back().p4.emplace_back(in.number(f[cx], "p4x"), in.number(f[cy], "p4y"),
-                                   in.number(f[cz], "p4z"));
-  }
-}
-
-std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
-                                                  const std::vector<std::string>& names,
-                                                  std::string_view what) {
-  LineReader in(path);
-  if (!in.next()) in.fail_file(fmt::format("empty file (expected: {})", what));
-  const std::vector<std::string> header = [&] {
-    std::vector<std::string> h;
-    for (std::string_view c : split(in.line(), ',')) h.emplace_back(c);
-    return h;
-  }();
-  std::vector<std::size_t> at;
-  for (const std::string& name : names) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) in.fail(fmt::format("no column '{}' ({})", name, what));
-    at.push_back(static_cast<std::size_t>(it - header.begin()));
-  }
-  std::vector<std::vector<double>> columns(names.size());
-  while (in.next()) {
-    if (in.line().empty()) continue;
-    const std::vector<std::string_view> f = in.values(header.size());
-    for (std::size_t c = 0; c < names.size(); ++c)
-      columns[c].push_back(in.number(f[at[c]], names[c]));
-  }
-  return columns;
-}
-
-Scenario scenario_of_run(const Scenario& scenario, const RunResult& run) {
-  if (!run.seed || scenario.random.count == 0 || *run.seed == scenario.random.seed) return scenario;
-  return reseeded(scenario, *run.seed);
-}
-
-void check_run_matches(const Scenario& sc, const RunResult& run) {
-  if (run.scenario != sc.name)
-    throw std::invalid_argument(
-        fmt::format("a run of scenario '{}', not of '{}'", run.scenario, sc.name));
-  const std::string fp = config::arm_fingerprint(sc.arm);
-  if (run.arm_fingerprint != fp)
-    throw std::invalid_argument(
-        fmt::format("a run of arm '{}' (arm_fingerprint {}), but the scenario's arm is '{}' "
-                    "(arm_fingerprint {}): simulate it again with this scenario",
-                    run.arm, run.arm_fingerprint, sc.arm.name, fp));
-  // Both are written in the shortest form that reads back exactly.
-  if (run.dt != sc.arm.dt)
-    throw std::invalid_argument(
-        fmt::format("the run's sample time {} s is not the arm's {} s", run.dt, sc.arm.dt));
-  if (run.link_radius != sc.link_radius)
-    throw std::invalid_argument(fmt::format("the run's link radius {} m is not the scenario's {} m",
-                                            run.link_radius, sc.link_radius));
-  if (run.object_count != sc.objects.size())
-    throw std::invalid_argument(fmt::format("the run has {} objects, the scenario '{}' has {}",
-                                            run.object_count, sc.name, sc.objects.size()));
-  if (run.seed && sc.random.count > 0 && *run.seed != sc.random.seed)
-    throw std::invalid_argument(
-        fmt::format("the run's objects were drawn with seed {}, the scenario's with seed {}",
-                    *run.seed, sc.random.seed));
-  if (run.samples.empty()) throw std::invalid_argument("the run has no samples");
 }
 
 }  // namespace rmpc::sim

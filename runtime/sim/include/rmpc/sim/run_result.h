@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,7 +58,8 @@ struct PlanRecord {
 };
 
 struct RunResult {
-  std::string controller;  // Controller::name()
+  std::filesystem::path file;  // the CSV it was read from (read_run_csv); empty for a run made here
+  std::string controller;      // Controller::name()
   // What the run was made from, written into its CSV so tools can check they are given the same
   // scenario and arm (config::arm_fingerprint).
   std::string scenario;
