@@ -226,6 +226,30 @@ TEST_CASE("Bad input is refused with what is wrong") {
     CHECK_THROWS_WITH(rmpc::sim::check_run_matches(sc, run),
                       Catch::Contains("a run of scenario 'short', not of 'paper'"));
   }
+  SECTION("a NaN command or state is refused before CVODE, with its time and the run's file") {
+    auto run = run_of(sc, {sc.x0, sc.x0, sc.x0},
+                      {Joints::Zero(), Joints(NAN, 0.0, 0.0, 0.0), Joints::Zero()});
+    CHECK_THROWS_WITH(rmpc::validate::validate_run(sc, run),
+                      Catch::StartsWith("the sample at t = " + fmt::format("{}", run.dt) +
+                                        " s has a command that is not finite"));
+    run.file = "runs/nan.csv";
+    CHECK_THROWS_WITH(rmpc::validate::validate_run(sc, run),
+                      Catch::StartsWith("runs/nan.csv: the sample at t = "));
+    run.samples[1].u.setZero();
+    run.samples[2].x[1] = INFINITY;
+    CHECK_THROWS_WITH(rmpc::validate::validate_run(sc, run),
+                      Catch::Contains("has a state or time that is not finite"));
+    const ActuatorFunctions zoh(ActuatorModel::kZeroOrderHold, {});
+    CvodeIntegrator cvode(zoh, {});
+    State x = zoh.at_rest(sc.x0);
+    CHECK_THROWS_WITH(cvode.sample(x, Joints(0.0, NAN, 0.0, 0.0), 0.1),
+                      Catch::Contains("the command is not finite"));
+    x[0] = NAN;
+    CHECK_THROWS_WITH(cvode.sample(x, Joints::Zero(), 0.1),
+                      Catch::Contains("the initial state is not finite"));
+    CHECK_THROWS_WITH(cvode.sample(zoh.at_rest(sc.x0), Joints::Zero(), NAN),
+                      Catch::Contains("the sample time nan s is not positive"));
+  }
   SECTION("validate names the run file of a run of another scenario") {
     auto run = run_of(sc, {sc.x0}, {Joints::Zero()});
     run.scenario = "short";

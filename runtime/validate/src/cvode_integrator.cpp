@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -35,10 +36,19 @@ struct CvodeIntegrator::Memory {
     throw std::runtime_error(text);
   }
 
-  void check_state(const State& x) const {
+  // CVODE given a NaN or an infinity fails deep inside with a message about its step size; the
+  // input is refused here instead.
+  void check_input(const State& x, const Joints& command, double dt) const {
     if (x.size() != n)
       throw std::invalid_argument(
           fmt::format("CvodeIntegrator: state of size {}, the model has {}", x.size(), n));
+    if (!x.allFinite())
+      throw std::invalid_argument("CvodeIntegrator: the initial state is not finite");
+    if (!command.allFinite())
+      throw std::invalid_argument("CvodeIntegrator: the command is not finite");
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw std::invalid_argument(
+          fmt::format("CvodeIntegrator: the sample time {} s is not positive and finite", dt));
   }
 
   ~Memory() {
@@ -124,7 +134,7 @@ CvodeIntegrator::~CvodeIntegrator() = default;
 State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int points,
                               const DensePoint& dense) {
   Memory& m = *m_;
-  m.check_state(x);
+  m.check_input(x, u, dt);
   if (points > 0 && !dense)
     throw std::invalid_argument("CvodeIntegrator: dense points without a function to take them");
   m.u = u;
@@ -157,7 +167,7 @@ State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, int po
 State CvodeIntegrator::sample(const State& x, const Joints& u, double dt, Eigen::MatrixXd& s) {
   Memory& m = *m_;
   const int ns = m.n + 4;
-  m.check_state(x);
+  m.check_input(x, u, dt);
   m.u = u;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), m.n) = x;
   m.check(CVodeReInit(m.cvode, 0.0, m.y), "ReInit");

@@ -6,16 +6,38 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
 #include "validation_text.h"
 
 namespace rmpc::validate {
+namespace {
+
+// "<file>: " for a run read from a file, as the readers' messages start.
+std::string where(const sim::RunResult& run) {
+  return run.file.empty() ? std::string() : run.file.string() + ": ";
+}
+
+// The run's states and commands drive CVODE, which given a NaN fails with a message about its
+// step size: they are refused first, with the sample's time (read_run_csv refuses them in a
+// file; this is for a run made in the process).
+void check_finite(const sim::RunResult& run) {
+  for (const sim::Sample& s : run.samples)
+    if (!std::isfinite(s.t) || !s.x.allFinite() || !s.u.allFinite())
+      throw std::invalid_argument(
+          fmt::format("{}the sample at t = {} s has a {} that is not finite: the run cannot be "
+                      "replayed",
+                      where(run), s.t, !s.u.allFinite() ? "command" : "state or time"));
+}
+
+}  // namespace
 
 ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
                               const ValidationOptions& o) {
   sim::check_run_matches(sc, run);
+  check_finite(run);
   const ActuatorFunctions f(o.actuator, o.parameters);
   CvodeIntegrator cvode(f, o.cvode);
   const sim::ArmClearance arm(sc.arm.links, sc.link_radius);
@@ -79,8 +101,13 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
       jac_x.push_back(x);
       jac_u.push_back(s.u);
     }
-    x = cvode.sample(x, s.u, dt, o.dense_points,
-                     [&](double h, const State& xh) { add_dense(s.t + h, xh); });
+    try {
+      x = cvode.sample(x, s.u, dt, o.dense_points,
+                       [&](double h, const State& xh) { add_dense(s.t + h, xh); });
+    } catch (const std::runtime_error& failure) {
+      throw std::runtime_error(
+          fmt::format("{}the sample at t = {} s: {}", where(run), s.t, failure.what()));
+    }
   }
   r.constraints = violations.result();
   r.jacobian = jacobian_check(f, cvode, jac_x, jac_u, dt);

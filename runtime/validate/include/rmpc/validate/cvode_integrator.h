@@ -35,7 +35,8 @@ class CvodeIntegrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   // x(dt) from x(0) = x with u held. With points > 0, dense(t, x(t)) is called at
-  // t = j dt / points, j = 1 .. points (the last one at dt). Throws std::runtime_error with
+  // t = j dt / points, j = 1 .. points (the last one at dt). Throws std::invalid_argument for a
+  // state or command that is not finite or a dt that is not positive, std::runtime_error with
   // CVODE's message when it fails.
   State sample(const State& x, const Joints& u, double dt, int points = 0,
                const DensePoint& dense = {});

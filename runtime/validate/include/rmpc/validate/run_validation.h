@@ -57,6 +57,9 @@ struct ValidationReport {
   std::vector<DenseSample> dense;
 };
 
+// Throws std::invalid_argument when the run does not match the scenario (sim::check_run_matches)
+// or a sample's state or command is not finite, std::runtime_error when CVODE fails; the
+// messages name the run's file (run.file) where it has one, and the sample's time.
 ValidationReport validate_run(const sim::Scenario& scenario, const sim::RunResult& run,
                               const ValidationOptions& options = {});
 
