@@ -262,6 +262,8 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_meta("min_clearance", "nan"), "key min_clearance: 'nan' is not a finite number");
   refused(with_meta("arm_fingerprint", "xyz"), "key arm_fingerprint: 'xyz' is not 16 hexadecimal");
   refused(with_meta("scenario", ""), "key scenario: empty");
+  refused(with_meta("scenario", "sh\x01ort"),
+          "key scenario: 'sh\\x01ort' holds a control character");
   refused(with_meta("samples", "0"), "key samples: '0' is not an integer in [1, 86400000]");
   refused(with_meta("colour", "red"), "unknown key 'colour' in the first line");
   refused(with_line(1, good().lines[0] + "; done=1"), "key done appears twice in the first line");
@@ -470,6 +472,17 @@ TEST_CASE("a run that does not match its scenario is refused naming the run file
   const RunResult back = rmpc::sim::read_run_csv(good().file);
   CHECK_THROWS_WITH(rmpc::sim::check_run_matches(paper, back),
                     Contains(good().file.string() + ": a run of scenario 'short', not of 'paper'"));
+  // Names are written with ';' and control characters replaced, and matched so.
+  RunResult odd = back;
+  odd.scenario = "a;b\tc";
+  auto odd_scenario = good().sc;
+  odd_scenario.name = "a;b\tc";
+  const auto odd_file = work_dir() / "odd.csv";
+  rmpc::sim::write_run_csv(odd_file, odd);
+  const RunResult odd_back = rmpc::sim::read_run_csv(odd_file);
+  CHECK(odd_back.scenario == "a_b_c");
+  CHECK_NOTHROW(rmpc::sim::check_run_matches(odd_scenario, odd_back));
+  CHECK_NOTHROW(rmpc::sim::check_run_matches(odd_scenario, odd));
   RunResult made_here = good().run;  // no file: the message is the mismatch alone
   CHECK_THROWS_WITH(rmpc::sim::check_run_matches(paper, made_here),
                     Catch::Matchers::StartsWith("a run of scenario 'short'"));

@@ -74,7 +74,7 @@ bool CsvLineReader::next() {
   ++number_;
   // The size was checked on opening; this keeps a file that grows meanwhile from hanging us.
   bytes_ += line_.size() + 1;
-  if (bytes_ > max_bytes_ + 1)
+  if (bytes_ > max_bytes_)
     fail(fmt::format("the file is larger than the limit of {} bytes for this kind of file",
                      max_bytes_));
   if (in_.eof())

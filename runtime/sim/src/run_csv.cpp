@@ -44,13 +44,6 @@ constexpr std::array<std::string_view, 13> kMetaKeys = {"controller",
                                                         "struck_while_stopped"};
 constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();
 
-std::string sanitized(std::string_view name) {
-  std::string s(name);
-  for (char& c : s)
-    if (c == ';' || c == '\n' || c == '\r') c = '_';
-  return s;
-}
-
 using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 
 File open_for_writing(const std::filesystem::path& path) {
@@ -70,6 +63,8 @@ void close_written(File f, const std::filesystem::path& path) {
 
 std::string_view name_in(const CsvLineReader& in, std::string_view key, std::string_view value) {
   if (value.empty()) in.fail(fmt::format("key {}: empty", key));
+  if (run_csv_name(value) != value)
+    in.fail(fmt::format("key {}: {} holds a control character", key, quoted(value)));
   return value;
 }
 
@@ -247,6 +242,13 @@ void check_outcome(const CsvLineReader& in, const RunResult& r) {
 
 }  // namespace
 
+std::string run_csv_name(std::string_view name) {
+  std::string s(name);
+  for (char& c : s)
+    if (c == ';' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+  return s;
+}
+
 std::string run_csv_header(std::size_t object_count) {
   std::string h =
       "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,iterations,"
@@ -261,7 +263,7 @@ void write_run_csv(std::FILE* out, const RunResult& r) {
              "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}; "
              "samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
              "struck_while_stopped={}\n",
-             kMetaPrefix, sanitized(r.controller), sanitized(r.scenario), sanitized(r.arm),
+             kMetaPrefix, run_csv_name(r.controller), run_csv_name(r.scenario), run_csv_name(r.arm),
              r.arm_fingerprint, r.dt, r.link_radius,
              r.seed ? fmt::format("; seed={}", *r.seed) : std::string(), r.samples.size(),
              r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,

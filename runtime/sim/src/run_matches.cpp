@@ -24,7 +24,7 @@ Scenario scenario_of_run(const Scenario& scenario, const RunResult& run) {
 }
 
 void check_run_matches(const Scenario& sc, const RunResult& run) {
-  if (run.scenario != sc.name)
+  if (run_csv_name(run.scenario) != run_csv_name(sc.name))  // as a run's file holds them
     mismatch(run, fmt::format("a run of scenario '{}', not of '{}'", run.scenario, sc.name));
   const std::string fp = config::arm_fingerprint(sc.arm);
   if (run.arm_fingerprint != fp)

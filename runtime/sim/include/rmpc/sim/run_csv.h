@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "rmpc/sim/run_result.h"
 #include "rmpc/sim/scenario.h"
@@ -31,9 +32,13 @@ namespace rmpc::sim {
 // The header line (without the newline) for `object_count` objects.
 std::string run_csv_header(std::size_t object_count);
 
+// A name (controller, scenario, arm) as the first line holds it: ';' and control characters
+// (line breaks among them) replaced by '_'.
+std::string run_csv_name(std::string_view name);
+
 // Writes the CSV to an open stream, or to a file (created or replaced); throws
-// std::runtime_error naming the file when it cannot be written. Names in the first line have
-// ';' and line breaks replaced by '_'.
+// std::runtime_error naming the file when it cannot be written. Names in the first line are
+// run_csv_name's.
 void write_run_csv(std::FILE* out, const RunResult& r);
 void write_run_csv(const std::filesystem::path& path, const RunResult& r);
 void write_plan_csv(const std::filesystem::path& path, const RunResult& r);
