@@ -260,6 +260,12 @@ TEST_CASE("the validator's dense trajectory joins its run, by column name, and l
   write(dense, "t,p4z,clearance\n0,1,1\n40,1,1\n");
   CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
                     Contains("the dense file of another run?"));
+  write(dense, "t,p4z,clearance\n0,1,1\n0.5,1,1\n0.5,1,1\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
+                    Contains("dense.csv:4: column t: 0.5 s does not follow 0.5 s"));
+  write(dense, "t,p4z,clearance\n0,1,nan\n");
+  CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(dense, run),
+                    Contains("dense.csv:2: column clearance: 'nan' is not a finite number"));
   CHECK_THROWS_WITH(rmpc::report::load_dense_trajectory(f.dir / "none.csv", run),
                     Contains("none.csv: cannot open"));
 }

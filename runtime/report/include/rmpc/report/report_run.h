@@ -31,7 +31,8 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
 
 // Adds the dense trajectory in `csv` (columns t, p4z and clearance, found by name) to the run.
 // Throws std::runtime_error naming the file (and line) when it is missing, truncated or
-// malformed, lacks a column, or runs outside the run's time span.
+// malformed (sim::read_csv_columns: every cell a finite number, clearance also inf), lacks a
+// column, has times that do not increase, or runs outside the run's time span.
 void load_dense_trajectory(const std::filesystem::path& csv, ReportRun& run);
 
 }  // namespace rmpc::report
