@@ -269,6 +269,13 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_line(1, good().lines[0] + "; done=1"), "key done appears twice in the first line");
   refused(with_meta("arm", "", true), "the first line has no arm");
   refused(with_line(1, good().lines[0] + "; oops"), "'oops' is not key=value");
+  // Separators are counted before the line is split: a line of them costs no memory.
+  refused(with_line(1, good().lines[0] + std::string(100000, ';')),
+          "100013 fields separated by ';', more than the 52 this line can have");
+  CHECK_THAT(run_error(with_line(2, std::string(100000, ','))),
+             Contains(at(2) + "100001 fields separated by ','"));
+  CHECK_THAT(run_error(with_line(late_row(), std::string(100000, ','))),
+             Contains(at(late_row()) + "100001 values, the header has 25 columns"));
   // A run of the former format has no sample count: it must be made again.
   refused(with_meta("samples", "", true),
           "the first line has no samples= (a run written by an older rmpc");

@@ -17,7 +17,7 @@ constexpr config::PlausibleRange kAnyNumber{-std::numeric_limits<double>::max(),
 std::vector<std::string> read_header(CsvLineReader& in, std::string_view what) {
   if (!in.next()) in.fail_file(fmt::format("empty file (expected: {})", what));
   std::vector<std::string> header;
-  for (std::string_view c : split(in.line(), ',')) {
+  for (std::string_view c : in.fields(in.line(), ',', kMaxCsvColumns)) {
     if (c.empty()) in.fail(fmt::format("column {} has no name", header.size() + 1));
     if (std::find(header.begin(), header.end(), c) != header.end())
       in.fail(fmt::format("column {} appears twice in the header", quoted(c)));

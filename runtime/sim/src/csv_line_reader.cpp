@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -92,10 +93,19 @@ void CsvLineReader::fail_file(std::string_view what) const {
 }
 
 std::vector<std::string_view> CsvLineReader::cells(std::size_t columns) const {
-  std::vector<std::string_view> f = split(line_, ',');
-  if (f.size() != columns)
-    fail(fmt::format("{} values, the header has {} columns (truncated?)", f.size(), columns));
-  return f;
+  const auto n = static_cast<std::size_t>(std::count(line_.begin(), line_.end(), ',')) + 1;
+  if (n != columns)
+    fail(fmt::format("{} values, the header has {} columns (truncated?)", n, columns));
+  return split(line_, ',');
+}
+
+std::vector<std::string_view> CsvLineReader::fields(std::string_view text, char sep,
+                                                    std::size_t max_fields) const {
+  const auto n = static_cast<std::size_t>(std::count(text.begin(), text.end(), sep)) + 1;
+  if (n > max_fields)
+    fail(fmt::format("{} fields separated by '{}', more than the {} this line can have", n, sep,
+                     max_fields));
+  return split(text, sep);
 }
 
 double CsvLineReader::number_in(std::string_view text, std::string_view label,

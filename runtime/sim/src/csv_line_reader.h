@@ -34,6 +34,10 @@ class CsvLineReader {
 
   // The line's comma-separated cells, which must be `columns` many; they view line().
   std::vector<std::string_view> cells(std::size_t columns) const;
+  // The fields of `text` (a part of line()) between `sep`s, at most max_fields of them: they are
+  // counted before they are split, so that a line of separators is refused without the memory.
+  std::vector<std::string_view> fields(std::string_view text, char sep,
+                                       std::size_t max_fields) const;
 
   // One cell (`label` says which: "column t", "key dt"). A finite number in `range`; with
   // infinite_allowed, also "inf" (+infinity, as the writer writes it).
@@ -55,6 +59,10 @@ class CsvLineReader {
   std::uintmax_t bytes_ = 0;
   int number_ = 0;
 };
+
+// The most columns a CSV file of rmpc has: a run of the most objects.
+inline constexpr std::size_t kMaxCsvColumns =
+    17 + 4 * static_cast<std::size_t>(config::limits::kMaxObjects);
 
 // `text` between quotes for a message: control bytes escaped, long text cut.
 std::string quoted(std::string_view text);

@@ -2,6 +2,7 @@
 // program wrote: every plan at a sample of the run, in time order, steps 1..N with one N.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <vector>
@@ -20,7 +21,7 @@ constexpr std::string_view kPlanHeader = "t,step,p4x,p4y,p4z";
 void read_plan_header(CsvLineReader& in) {
   if (!in.next()) in.fail_file("empty file, not the plans of rmpc simulate");
   if (in.line() == kPlanHeader) return;
-  const std::vector<std::string_view> header = split(in.line(), ',');
+  const std::vector<std::string_view> header = in.fields(in.line(), ',', kMaxCsvColumns);
   for (std::string_view name : split(kPlanHeader, ','))
     if (std::find(header.begin(), header.end(), name) == header.end())
       in.fail(fmt::format("no column '{}'", name));

@@ -130,8 +130,10 @@ std::size_t read_meta(CsvLineReader& in, RunResult& r) {
                         kMetaPrefix));
   std::vector<std::string_view> seen;
   std::size_t samples = 0;
+  // Room for a few unknown or repeated keys, each then named; a line of far more is refused.
+  constexpr std::size_t kMaxFields = 4 * kMetaKeys.size();
   for (std::string_view field :
-       split(std::string_view(in.line()).substr(kMetaPrefix.size()), ';')) {
+       in.fields(std::string_view(in.line()).substr(kMetaPrefix.size()), ';', kMaxFields)) {
     while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
     const std::size_t eq = field.find('=');
     if (eq == std::string_view::npos) in.fail(fmt::format("{} is not key=value", quoted(field)));
@@ -157,7 +159,7 @@ std::size_t read_meta(CsvLineReader& in, RunResult& r) {
 // The header line; returns its columns (the number of objects follows from them).
 std::vector<std::string> read_header(CsvLineReader& in) {
   if (!in.next()) in.fail_file("truncated: no header line");
-  const std::vector<std::string_view> header = split(in.line(), ',');
+  const std::vector<std::string_view> header = in.fields(in.line(), ',', kMaxCsvColumns);
   if (header.size() < kFixedColumns || (header.size() - kFixedColumns) % kObjectColumns != 0 ||
       (header.size() - kFixedColumns) / kObjectColumns > limits::kMaxObjects)
     in.fail(fmt::format("the header has {} columns, expected 17 + 4 per object (at most {})",
