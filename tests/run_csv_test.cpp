@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -494,4 +495,47 @@ TEST_CASE("a run that does not match its scenario is refused naming the run file
   CHECK_THROWS_WITH(rmpc::sim::check_run_matches(paper, made_here),
                     Catch::Matchers::StartsWith("a run of scenario 'short'"));
   CHECK_NOTHROW(rmpc::sim::check_run_matches(good().sc, back));
+}
+
+TEST_CASE("one-byte mutations of a run and its plans are read or refused, never crash") {
+  const GoodRun& g = good();
+  std::mt19937 random(13);
+  const std::string bytes = std::string("019-.e,;\n\r x+ni") + '\0';
+  const auto mutated = [&](std::string text) {
+    const std::size_t at = std::uniform_int_distribution<std::size_t>(0, text.size() - 1)(random);
+    const char c = bytes[std::uniform_int_distribution<std::size_t>(0, bytes.size() - 1)(random)];
+    switch (std::uniform_int_distribution<int>(0, 2)(random)) {
+      case 0:
+        text[at] = c;
+        break;
+      case 1:
+        text.insert(at, 1, c);
+        break;
+      default:
+        text.erase(at, 1);
+    }
+    return text;
+  };
+  int refused = 0;
+  for (int i = 0; i < 400; ++i) {
+    write(kBad, mutated(g.text));
+    try {
+      const RunResult r = rmpc::sim::read_run_csv(kBad);
+      for (const rmpc::sim::Sample& s : r.samples)
+        REQUIRE((std::isfinite(s.t) && s.x.allFinite() && s.u.allFinite() && s.p4.allFinite()));
+    } catch (const std::runtime_error& e) {
+      REQUIRE_THAT(e.what(), Catch::Matchers::StartsWith(kBad.string() + ":"));
+      ++refused;
+    }
+  }
+  CHECK(refused > 150);  // most: a digit changed in a number still makes a valid file
+  RunResult r = rmpc::sim::read_run_csv(g.file);
+  for (int i = 0; i < 400; ++i) {
+    write(kBadPlan, mutated(g.plan_text));
+    try {
+      rmpc::sim::read_plan_csv(kBadPlan, r);
+    } catch (const std::runtime_error& e) {
+      REQUIRE_THAT(e.what(), Catch::Matchers::StartsWith(kBadPlan.string() + ":"));
+    }
+  }
 }
