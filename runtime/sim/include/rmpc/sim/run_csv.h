@@ -2,10 +2,10 @@
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
 //     dt=0.1; link_radius=0.1; seed=7; samples=300; done=1; cycles=3; min_clearance=0.5251;
 //     collisions=0; struck_while_stopped=0
-// (one line; seed: of the drawn objects, absent when none were drawn; samples: the number of rows,
-// so that a file cut at a row boundary is known; then the outcome: the summary's task_done,
-// cycles_done, min_clearance (over the sub-steps) and contacts), then a header, then one row per
-// sample,
+// (one line; seed: the [random] seed of the drawn objects, optional when read; samples: the
+// number of rows, so that a file cut at a row boundary is known; then the outcome: the summary's
+// task_done, cycles_done, min_clearance (over the sub-steps) and contacts), then a header, then
+// one row per sample,
 //   t, alpha, beta, gamma, theta, u_alpha, u_beta, u_gamma, u_theta, mode, fallback, solve_ms,
 //   iterations, p4x, p4y, p4z, clearance, then obj<i>_x, obj<i>_y, obj<i>_h, obj<i>_present
 // for each object i of the scenario (i = its id). mode is its name (nominal, rmpc, rejoin,
