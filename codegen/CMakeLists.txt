@@ -7,6 +7,8 @@ target_include_directories(rmpc_model
 target_compile_features(rmpc_model INTERFACE cxx_std_20)
 target_link_libraries(rmpc_model INTERFACE Eigen3::Eigen)
 
+add_subdirectory(io)
+
 # rmpc::codegen: the symbolic front end (expression graph, differentiation, C emitter).
 add_library(rmpc_codegen
   src/algorithm.cpp
@@ -26,7 +28,7 @@ target_include_directories(rmpc_codegen
 target_compile_features(rmpc_codegen PUBLIC cxx_std_20)
 target_link_libraries(rmpc_codegen
   PUBLIC Eigen3::Eigen rmpc::model
-  PRIVATE fmt::fmt rmpc::compile_options)
+  PRIVATE fmt::fmt rmpc::io rmpc::compile_options)
 add_subdirectory(nlp)
 
 # rmpc-codegen: the solver-package generator.

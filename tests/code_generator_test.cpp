@@ -1195,3 +1195,22 @@ TEST_CASE("write() reports a directory it cannot create") {
   CodeGenerator gen("pkg", CodeGenOptions{});
   CHECK_THROWS_AS(gen.write(blocker / "sub"), std::runtime_error);
 }
+
+TEST_CASE("write() that fails on the .c leaves the older pair as it was and no temporary") {
+  const fs::path dir = subdir("half_written");
+  const Expr x = Expr::symbol("x");
+  CodeGenerator old_gen("pkg", CodeGenOptions{});
+  old_gen.add(Function("f", {{"x", {x}}}, {{"y", std::vector<Expr>{x}}}));
+  old_gen.write(dir);
+  const std::string old_h = read_text(dir / "pkg.h");
+  CodeGenerator gen("pkg", CodeGenOptions{});
+  gen.add(Function("f", {{"x", {x}}}, {{"y", std::vector<Expr>{x * x, x}}}));
+  REQUIRE(gen.header() != old_h);
+  // A directory where the .c goes: the new header must not replace the old one either.
+  fs::remove(dir / "pkg.c");
+  fs::create_directories(dir / "pkg.c" / "inside");
+  CHECK_THROWS_WITH(gen.write(dir), Catch::Matchers::Contains((dir / "pkg.c").string()));
+  CHECK(read_text(dir / "pkg.h") == old_h);
+  CHECK(fs::is_directory(dir / "pkg.c" / "inside"));
+  CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 2);
+}

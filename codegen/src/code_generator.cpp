@@ -5,10 +5,11 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <stdexcept>
+
+#include "rmpc/io/output_files.h"
 
 namespace rmpc::codegen {
 namespace {
@@ -468,17 +469,12 @@ std::string CodeGenerator::source() const {
 }
 
 void CodeGenerator::write(const std::filesystem::path& dir) const {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create directory '" + dir.string() + "': " + ec.message());
-  for (const auto& [ext, text] : {std::pair{".h", header()}, std::pair{".c", source()}}) {
-    const auto path = dir / (basename_ + ext);
-    std::ofstream os(path, std::ios::binary);
-    os << text;
-    os.close();
-    if (!os) throw std::runtime_error("cannot write '" + path.string() + "'");
-  }
+  // Both or neither: a header without its source, or beside an older one, would not build.
+  io::OutputFiles out;
+  out.create_directories(dir);
+  out.write(dir / (basename_ + ".h"), header());
+  out.write(dir / (basename_ + ".c"), source());
+  out.commit();
 }
 
 }  // namespace rmpc::codegen

@@ -50,8 +50,8 @@ class CodeGenerator {
 
   std::string header() const;
   std::string source() const;
-  // Writes both files into dir (created if missing); throws std::runtime_error naming the file
-  // when it cannot be written.
+  // Writes both files into dir (created if missing), both or neither (io::OutputFiles): throws
+  // std::runtime_error naming the file when one cannot be written, leaving dir as it was.
   void write(const std::filesystem::path& dir) const;
 
   const std::string& basename() const { return basename_; }
