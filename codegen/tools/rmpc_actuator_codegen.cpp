@@ -102,5 +102,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     fmt::print(stderr, "rmpc-actuator-codegen: {}\n", e.what());
     return 1;
+  } catch (...) {
+    std::fputs("rmpc-actuator-codegen: failed with an unknown error\n", stderr);
+    return 1;
   }
 }

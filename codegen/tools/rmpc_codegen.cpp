@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
+#include "rmpc/config/plausible_range.h"
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/solver_package.h"
@@ -31,8 +33,10 @@ as DIR/<NAME>.c and DIR/<NAME>.h.
 
 options:
   --config FILE      arm configuration (TOML), e.g. examples/arms/default-arm.toml
-  --out DIR          output directory, created if missing
-  --horizon N        prediction horizon (default: the config's controller.horizon)
+  --out DIR          output directory, created if missing; the .c and the .h are written
+                     both or neither, an older pair left as it was on failure
+  --horizon N        prediction horizon in [1, 1000] (default: the config's
+                     controller.horizon)
   --name NAME        file name and C prefix (default: the arm's name and horizon, e.g.
                      default_arm_n20); the C symbols are NAME_f, NAME_grad_f, ...
   --real TYPE        double (default) or float
@@ -66,6 +70,18 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The stages, and so the problem's size and the generator's work, grow with N.
+int horizon(const std::string& v) {
+  constexpr int kMax = rmpc::config::limits::kMaxHorizon;
+  int n = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+  if (ec != std::errc() || end != v.data() + v.size())
+    throw UsageError(fmt::format("--horizon needs an integer in [1, {}], got '{}'", kMax, v));
+  if (n < 1 || n > kMax)
+    throw UsageError(fmt::format("--horizon {} is outside the allowed range [1, {}]", n, kMax));
+  return n;
+}
+
 Args parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
@@ -79,12 +95,7 @@ Args parse(int argc, char** argv) {
     } else if (flag == "--out") {
       a.out = value();
     } else if (flag == "--horizon") {
-      const std::string v = value();
-      int n = 0;
-      auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-      if (ec != std::errc() || end != v.data() + v.size() || n < 1)
-        throw UsageError(fmt::format("--horizon '{}' is not an integer of at least 1", v));
-      a.horizon = n;
+      a.horizon = horizon(value());
     } else if (flag == "--name") {
       a.name = value();
     } else if (flag == "--real") {
@@ -141,14 +152,10 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-  Args args;
+  std::string doing = "reading the command line";  // for the out-of-memory message
   try {
-    args = parse(argc, argv);
-  } catch (const UsageError& e) {
-    fmt::print(stderr, "rmpc-codegen: {}\n\n{}", e.what(), kUsage);
-    return 2;
-  }
-  try {
+    const Args args = parse(argc, argv);
+    doing = fmt::format("loading {}", args.config.string());
     const rmpc::config::ArmConfig arm = rmpc::config::load_arm_config(args.config);
     const int n = args.horizon.value_or(arm.horizon);
     const std::string name =
@@ -167,6 +174,7 @@ int main(int argc, char** argv) {
             paper ? "" : fmt::format(" --formulation {}", problem), rk4 ? " --integrator rk4" : ""),
         fmt::format("Problem {} for arm '{}' (config FNV-1a {:016x}).", problem, arm.name,
                     file_hash(args.config))};
+    doing = fmt::format("generating the {}-stage problem {}", n, name);
     auto options = rmpc::nlp::paper_rmpc_options(arm, n);
     options.integrator = args.integrator;
     const auto package =
@@ -174,11 +182,21 @@ int main(int argc, char** argv) {
                                                    rmpc::nlp::paper_rmpc_stage(options), name, cg)
                   : rmpc::nlp::solver_package(
                         rmpc::nlp::make_nlp(args.formulation, arm, n, args.integrator), name, cg);
+    doing = fmt::format("writing {}", args.out.string());
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
     return 0;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "rmpc-codegen: {}\n\n{}", e.what(), kUsage);
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "rmpc-codegen: out of memory while %s\n", doing.c_str());
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "rmpc-codegen: {}\n", e.what());
+    return 1;
+  } catch (...) {
+    fmt::print(stderr, "rmpc-codegen: failed with an unknown error while {}\n", doing);
     return 1;
   }
 }
