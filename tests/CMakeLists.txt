@@ -108,6 +108,15 @@ set_tests_properties(rmpc_cli_batch PROPERTIES
   PASS_REGULAR_EXPRESSION "batch of 2 scenarios from 'random'.*collisions \\(arm moving\\) +0 in 0"
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache" TIMEOUT 600)
 
+# Both command lines' flags within their ranges, and their outputs all or nothing.
+rmpc_add_test(cli_test)
+target_compile_definitions(cli_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            RMPC_BINARY="$<TARGET_FILE:rmpc>"
+                                            RMPC_CODEGEN_BINARY="$<TARGET_FILE:rmpc-codegen>")
+add_dependencies(cli_test rmpc rmpc-codegen)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 300
+  ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
+
 # The Euler model against the continuous truth (CVODE, CVODES), and RK4 in the reference problem.
 rmpc_add_test(continuous_validation_test LIBS rmpc::validate rmpc::sim rmpc::config)
 rmpc_add_test(paper_rmpc_integrator_test LIBS rmpc::nlp rmpc::config)

@@ -263,25 +263,6 @@ TEST_CASE("the validator's dense trajectory joins its run, by column name, and l
                     Contains("none.csv: cannot open"));
 }
 
-TEST_CASE("a report that cannot be written leaves nothing behind") {
-  const std::filesystem::path dir = work_dir("atomic");
-  CHECK_THROWS_WITH(rmpc::report::write_file_atomically(dir / "missing" / "r.html", "x"),
-                    Contains((dir / "missing").string()));
-  const std::filesystem::path out = dir / "r.html";
-  rmpc::report::write_file_atomically(out, "first");
-  rmpc::report::write_file_atomically(out, "second");
-  CHECK(read(out) == "second");
-  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);  // no temporary left
-  // The rename fails (a folder, not empty, stands where the report goes): the temporary written
-  // beside it is removed.
-  const std::filesystem::path taken = dir / "taken.html";
-  std::filesystem::create_directories(taken / "inside");
-  CHECK_THROWS_WITH(rmpc::report::write_file_atomically(taken, "x"),
-                    Contains(taken.string() + ": cannot write the report"));
-  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 2);  // r.html and taken
-  CHECK(std::filesystem::is_directory(taken / "inside"));
-}
-
 TEST_CASE("rmpc report refuses bad input with exit code 1 and writes no report") {
   Fixture f("cli");
   const std::filesystem::path out = f.dir / "report.html";

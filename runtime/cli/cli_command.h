@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -28,6 +29,12 @@ struct CliCommand {
   int (*run)(const Arguments& args);
 };
 
+// What the running command is doing, for rmpc's message when memory runs out ("rmpc simulate:
+// out of memory while running the closed loop with rmpc"); each command names the steps that
+// may need much memory before it starts them.
+void set_activity(std::string what);
+const std::string& activity();
+
 // Walks a command's flags: "--flag value" pairs and bare "--switch"es.
 //   FlagReader r("simulate", args);
 //   while (r.next()) if (r.flag() == "--csv") csv = r.value(); else r.unknown();
@@ -37,13 +44,15 @@ class FlagReader {
 
   bool next() { return ++i_ < args_.size(); }
   std::string_view flag() const { return args_[i_]; }
-  std::string value();                // the argument after the flag, which it consumes
-  double number();                    // value() as a finite number
-  long integer();                     // value() as an integer
+  std::string value();  // the argument after the flag, which it consumes
+  double number();      // value() as a finite number
+  long integer();       // value() as an integer
   // value() as a number within range, or an integer within [least, most]; the message names the
   // flag and the range.
   double number_in(const config::PlausibleRange& range);
   long integer_in(long least, long most);
+  // value() as an unsigned 64-bit integer (a seed): a sign, even "-0", is refused.
+  std::uint64_t unsigned_integer();
   [[noreturn]] void unknown() const;  // "unknown argument '--x' for simulate"
 
  private:

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <string_view>
 
@@ -40,21 +41,18 @@ std::string usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  rmpc::cli::Arguments args(argv + (argc > 1 ? 2 : 1), argv + argc);
-  for (std::string_view a : args)
-    if (a == "--help" || a == "-h") {
+  const std::string_view name = argc > 1 ? argv[1] : "";
+  try {
+    const rmpc::cli::Arguments args(argv + (argc > 1 ? 2 : 1), argv + argc);
+    bool help = name == "--help" || name == "-h";
+    for (std::string_view a : args) help = help || a == "--help" || a == "-h";
+    if (help) {
       std::fputs(usage().c_str(), stdout);
       return 0;
     }
-  const std::string_view name = argc > 1 ? argv[1] : "";
-  if (name == "--help" || name == "-h") {
-    std::fputs(usage().c_str(), stdout);
-    return 0;
-  }
-  const CliCommand* command = nullptr;
-  for (const CliCommand* c : kCommands)
-    if (c->name == name) command = c;
-  try {
+    const CliCommand* command = nullptr;
+    for (const CliCommand* c : kCommands)
+      if (c->name == name) command = c;
     if (name.empty()) throw rmpc::cli::UsageError("a command is required");
     if (command == nullptr) throw rmpc::cli::UsageError(fmt::format("unknown command '{}'", name));
     rmpc::solver::retain_freed_heap();
@@ -62,8 +60,17 @@ int main(int argc, char** argv) {
   } catch (const rmpc::cli::UsageError& e) {
     fmt::print(stderr, "rmpc: {}\n\n{}", e.what(), usage());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // What the command was doing tells which input was too large.
+    const std::string& doing = rmpc::cli::activity();
+    std::fprintf(stderr, "rmpc %.*s: out of memory%s%s\n", static_cast<int>(name.size()),
+                 name.data(), doing.empty() ? "" : " while ", doing.c_str());
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "rmpc: {}\n", e.what());
+    return 1;
+  } catch (...) {
+    fmt::print(stderr, "rmpc {}: failed with an unknown error\n", name);
     return 1;
   }
 }

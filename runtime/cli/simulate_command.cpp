@@ -4,9 +4,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "cli_command.h"
+#include "output_check.h"
+#include "rmpc/io/output_files.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/summary_table.h"
 #include "run_scenario.h"
@@ -14,10 +17,20 @@
 namespace rmpc::cli {
 namespace {
 
+// The run and its plans, both or neither.
+void write_run(const std::filesystem::path& csv, const sim::RunResult& run) {
+  set_activity(fmt::format("writing {}", csv.string()));
+  io::OutputFiles out;
+  out.write_with(csv, [&](const std::filesystem::path& tmp) { sim::write_run_csv(tmp, run); });
+  out.write_with(sim::plan_csv_path(csv),
+                 [&](const std::filesystem::path& tmp) { sim::write_plan_csv(tmp, run); });
+  out.commit();
+}
+
 int simulate(const Arguments& args) {
   std::filesystem::path scenario, csv;
   std::string controller;
-  long seed = -1;
+  std::optional<std::uint64_t> seed;
   FlagReader r("simulate", args);
   while (r.next()) {
     if (r.flag() == "--scenario")
@@ -27,23 +40,27 @@ int simulate(const Arguments& args) {
     else if (r.flag() == "--csv")
       csv = r.value();
     else if (r.flag() == "--seed")
-      seed = r.integer();
+      seed = r.unsigned_integer();
     else
       r.unknown();
   }
   if (scenario.empty()) throw UsageError("--scenario is required");
   if (controller != "rmpc" && controller != "ssm")
     throw UsageError("--controller must be rmpc or ssm");
+  if (!csv.empty()) {
+    check_output("--csv", csv);
+    check_output("--csv", sim::plan_csv_path(csv));
+  }
 
-  if (seed < -1) throw UsageError("--seed must be >= 0");
+  set_activity(fmt::format("loading the scenario {}", scenario.string()));
   sim::Scenario sc = sim::load_scenario(scenario);
-  if (seed >= 0) sc = sim::reseeded(sc, static_cast<std::uint64_t>(seed));
+  if (seed) sc = sim::reseeded(sc, *seed);
+  set_activity(fmt::format("running {} with {}", sc.name, controller));
   const sim::RunResult run = run_scenario(controller, sc);
   sim::print_summary(stdout, run.summary, run.controller);
   print_invariant_set_check(stdout, sc);
   if (!csv.empty()) {
-    sim::write_run_csv(csv, run);
-    sim::write_plan_csv(sim::plan_csv_path(csv), run);
+    write_run(csv, run);
     fmt::print("time series written to {} (plans: {})\n", csv.string(),
                sim::plan_csv_path(csv).string());
   }
@@ -56,7 +73,8 @@ extern const CliCommand kSimulateCommand{
     "simulate",
     "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
     "      runs one scenario with one controller, prints its summary and writes the time series\n"
-    "      (and the plans beside it); --seed draws its random objects and sensor errors anew\n",
+    "      (and the plans beside it, both or neither); --seed S in [0, 2^64 - 1] draws its\n"
+    "      random objects and sensor errors anew\n",
     simulate};
 
 }  // namespace rmpc::cli

@@ -3,12 +3,18 @@
 // time and the actuator model on the scenario's nominal task.
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "cli_command.h"
+#include "output_check.h"
+#include "rmpc/io/output_files.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
 #include "rmpc/validate/accuracy_sweep.h"
@@ -24,11 +30,36 @@ model::ActuatorModel actuator_named(const std::string& name) {
   throw UsageError(fmt::format("--actuator '{}' must be zoh, lag or second-order", name));
 }
 
-double positive(FlagReader& r) {
-  const std::string flag(r.flag());
-  const double v = r.number();
-  if (!(v > 0.0)) throw UsageError(fmt::format("{} must be positive, got {}", flag, v));
-  return v;
+// Which actuator model reads each parameter flag: given for a run validated with another model
+// it would silently change nothing.
+struct ParameterFlag {
+  std::string_view flag;
+  model::ActuatorModel used_by;
+};
+constexpr ParameterFlag kParameterFlags[] = {{"--tau", model::ActuatorModel::kFirstOrderLag},
+                                             {"--omega", model::ActuatorModel::kSecondOrder},
+                                             {"--zeta", model::ActuatorModel::kSecondOrder},
+                                             {"--accel-max", model::ActuatorModel::kSecondOrder}};
+
+void check_parameters_used(const std::vector<std::string_view>& given,
+                           const std::optional<model::ActuatorModel>& actuator, bool sweep) {
+  if (sweep && !actuator) return;  // every model runs
+  const model::ActuatorModel m = actuator.value_or(model::ActuatorModel::kZeroOrderHold);
+  for (const ParameterFlag& p : kParameterFlags)
+    for (std::string_view g : given)
+      if (g == p.flag && p.used_by != m)
+        throw UsageError(fmt::format("{} is a parameter of --actuator {}, not of {}", p.flag,
+                                     model::actuator_name(p.used_by), model::actuator_name(m)));
+}
+
+// The dense points a run's validation keeps, bounded before CVODE starts.
+void check_dense_points(const sim::RunResult& run, int per_sample, bool explicit_points) {
+  const auto total = static_cast<std::int64_t>(run.samples.size()) * per_sample;
+  if (total > config::limits::kMaxDensePointsPerRun)
+    throw std::runtime_error(fmt::format(
+        "{} samples x {} dense points per sample = {} dense points, over the limit of {}{}",
+        run.samples.size(), per_sample, total, config::limits::kMaxDensePointsPerRun,
+        explicit_points ? ": give fewer --dense-points" : ": give --dense-points"));
 }
 
 int validate(const Arguments& args) {
@@ -39,7 +70,9 @@ int validate(const Arguments& args) {
   validate::SweepOptions so;  // its own tolerances and density unless given
   std::optional<double> rtol, atol;
   std::optional<int> dense_points;
-  bool actuator_given = false;
+  std::optional<model::ActuatorModel> actuator;
+  std::vector<std::string_view> parameters_given;
+  namespace limits = config::limits;
   FlagReader r("validate", args);
   while (r.next()) {
     const std::string_view f = r.flag();
@@ -53,32 +86,31 @@ int validate(const Arguments& args) {
       sweep = true;
     else if (f == "--dense-csv")
       dense_csv = r.value();
-    else if (f == "--actuator") {
-      o.actuator = actuator_named(r.value());
-      actuator_given = true;
-    } else if (f == "--tau")
-      o.parameters.tau = positive(r);
+    else if (f == "--actuator")
+      actuator = o.actuator = actuator_named(r.value());
+    else if (f == "--tau")
+      o.parameters.tau = r.number_in(limits::kActuatorTimeConstant);
     else if (f == "--omega")
-      o.parameters.omega = positive(r);
+      o.parameters.omega = r.number_in(limits::kNaturalFrequency);
     else if (f == "--zeta")
-      o.parameters.zeta = positive(r);
+      o.parameters.zeta = r.number_in(limits::kDampingRatio);
     else if (f == "--accel-max")
-      o.parameters.accel_max = positive(r);
+      o.parameters.accel_max = r.number_in(limits::kAcceleration);
     else if (f == "--method") {
       const std::string m = r.value();
       if (m != "bdf" && m != "adams") throw UsageError("--method must be bdf or adams");
       o.cvode.method = m == "bdf" ? validate::CvodeOptions::Method::kBdf
                                   : validate::CvodeOptions::Method::kAdams;
     } else if (f == "--rtol")
-      rtol = positive(r);
+      rtol = r.number_in(limits::kRelativeTolerance);
     else if (f == "--atol")
-      atol = positive(r);
-    else if (f == "--dense-points") {
-      const long n = r.integer();
-      if (n < 1 || n > 10000) throw UsageError("--dense-points must be in 1..10000");
-      dense_points = static_cast<int>(n);
-    } else
+      atol = r.number_in(limits::kAbsoluteTolerance);
+    else if (f == "--dense-points")
+      dense_points = static_cast<int>(r.integer_in(1, limits::kMaxDensePoints));
+    else
       r.unknown();
+    if (f == "--tau" || f == "--omega" || f == "--zeta" || f == "--accel-max")
+      parameters_given.push_back(f);
   }
   if (scenario_file.empty()) throw UsageError("--scenario is required");
   const int sources = (sweep ? 1 : 0) + (run_file.empty() ? 0 : 1) + (controller.empty() ? 0 : 1);
@@ -87,6 +119,8 @@ int validate(const Arguments& args) {
   if (!controller.empty() && controller != "rmpc" && controller != "ssm")
     throw UsageError("--controller must be rmpc or ssm");
   if (sweep && !dense_csv.empty()) throw UsageError("--dense-csv needs --run or --controller");
+  check_parameters_used(parameters_given, actuator, sweep);
+  if (!dense_csv.empty()) check_output("--dense-csv", dense_csv);
 
   // What was given overrides the defaults of whichever study runs (they differ: see --help).
   for (validate::CvodeOptions* cvode : {&o.cvode, &so.cvode}) {
@@ -96,24 +130,35 @@ int validate(const Arguments& args) {
   }
   if (dense_points) o.dense_points = so.dense_points = *dense_points;
 
+  set_activity(fmt::format("loading the scenario {}", scenario_file.string()));
   const sim::Scenario file_scenario = sim::load_scenario(scenario_file);
   if (sweep) {
     so.parameters = o.parameters;
-    if (actuator_given) so.models = {o.actuator};
+    if (actuator) so.models = {*actuator};
+    set_activity(fmt::format("sweeping the sample times of {}", file_scenario.name));
     const auto rows = validate::accuracy_sweep(file_scenario.arm, file_scenario.task, so);
     fmt::print("scenario {}, arm {}\n", file_scenario.name, file_scenario.arm.name);
     validate::print_sweep(stdout, rows, so);
     return 0;
   }
+  set_activity(run_file.empty() ? fmt::format("running {} with {}", file_scenario.name, controller)
+                                : fmt::format("reading the run {}", run_file.string()));
   const sim::RunResult run =
       run_file.empty() ? run_scenario(controller, file_scenario) : sim::read_run_csv(run_file);
   const sim::Scenario sc = sim::scenario_of_run(file_scenario, run);  // a run's --seed
+  check_dense_points(run, o.dense_points, dense_points.has_value());
+  set_activity(fmt::format("replaying {} samples through CVODE", run.samples.size()));
   const validate::ValidationReport report = validate::validate_run(sc, run, o);
   fmt::print("scenario {}, arm {}, controller {}{}\n", sc.name, sc.arm.name, run.controller,
              run_file.empty() ? "" : fmt::format(" (run {})", run_file.string()));
   validate::print_validation(stdout, report);
   if (!dense_csv.empty()) {
-    validate::write_dense_csv(dense_csv, report);
+    set_activity(fmt::format("writing {}", dense_csv.string()));
+    io::OutputFiles out;
+    out.write_with(dense_csv, [&](const std::filesystem::path& tmp) {
+      validate::write_dense_csv(tmp, report);
+    });
+    out.commit();
     fmt::print("dense trajectory written to {}\n", dense_csv.string());
   }
   return 0;
@@ -131,10 +176,12 @@ extern const CliCommand kValidateCommand{
     "      Euler and RK4 against CVODE for dt 0.2, 0.1, 0.05, 0.02 s and each actuator model, on\n"
     "      the scenario's nominal task (every actuator model, or the one given): errors,\n"
     "      observed orders, inter-sample violations\n"
-    "    validate options: --actuator zoh|lag|second-order (zoh), --tau S (0.1),\n"
-    "      --omega RAD/S (10), --zeta Z (0.8), --accel-max RAD/S2 (8), --method bdf|adams (bdf),\n"
-    "      --rtol (1e-10; sweep 1e-12), --atol (1e-12; sweep 1e-14), --dense-points N per\n"
-    "      sample (20; sweep 10)\n",
+    "    validate options (default; allowed range): --actuator zoh|lag|second-order (zoh),\n"
+    "      --tau S (0.1; [0.001, 10]) of the lag, --omega RAD/S (10; [0.1, 1000]),\n"
+    "      --zeta Z (0.8; [0.01, 10]) and --accel-max RAD/S2 (8; [0.01, 1e4]) of second-order,\n"
+    "      --method bdf|adams (bdf), --rtol (1e-10, sweep 1e-12; [1e-12, 0.1]),\n"
+    "      --atol (1e-12, sweep 1e-14; [1e-15, 1]), --dense-points N per sample\n"
+    "      (20, sweep 10; [1, 10000], at most 2e7 in a run)\n",
     validate};
 
 }  // namespace rmpc::cli

@@ -2,16 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <stdexcept>
-#include <system_error>
 
 namespace rmpc::report {
 namespace {
@@ -79,27 +72,6 @@ std::string html_report(const ReportAssets& a, std::string_view title, std::stri
                  base64(a.three_module), base64(a.orbit_controls), inline_text(json, "script"),
                  inline_text(a.report_js, "script"));
   return html;
-}
-
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
-  const std::filesystem::path tmp =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), ::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr)
-    throw std::runtime_error(
-        fmt::format("{}: cannot open for writing: {}", tmp.string(), std::strerror(errno)));
-  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  if (std::fclose(f) != 0 || !written) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("{}: cannot write the report", path.string()));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(
-        fmt::format("{}: cannot write the report: {}", path.string(), ec.message()));
-  }
 }
 
 }  // namespace rmpc::report

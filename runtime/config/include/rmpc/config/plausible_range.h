@@ -51,6 +51,21 @@ inline constexpr PlausibleRange kWeight{0.0, 1e6, false, ""};
 // A dimensionless factor in [0, 1].
 inline constexpr PlausibleRange kFraction{0.0, 1.0, false, ""};
 
+// rmpc validate's continuous actuator models: the lag's time constant, the second-order rate
+// loop's natural frequency, damping ratio and acceleration limit.
+inline constexpr PlausibleRange kActuatorTimeConstant{1e-3, 10.0, false, "s"};
+inline constexpr PlausibleRange kNaturalFrequency{0.1, 1e3, false, "rad/s"};
+inline constexpr PlausibleRange kDampingRatio{0.01, 10.0, false, ""};
+inline constexpr PlausibleRange kAcceleration{0.01, 1e4, false, "rad/s^2"};
+// CVODE's tolerances: tighter than the rounding of doubles allows, or looser than a tenth, they
+// give no truth to compare with.
+inline constexpr PlausibleRange kRelativeTolerance{1e-12, 0.1, false, ""};
+inline constexpr PlausibleRange kAbsoluteTolerance{1e-15, 1.0, false, ""};
+// rmpc validate's dense points per sample, and in one run (samples times points per sample),
+// all of which it keeps in memory.
+inline constexpr int kMaxDensePoints = 10000;
+inline constexpr std::int64_t kMaxDensePointsPerRun = 20'000'000;
+
 inline constexpr int kMaxHorizon = 1000;       // prediction horizon N
 inline constexpr int kMaxObjects = 10000;      // objects in one scenario
 inline constexpr int kMaxCycles = 10000;       // pick-and-place cycles in one task

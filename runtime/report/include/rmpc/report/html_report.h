@@ -3,7 +3,6 @@
 // OrbitControls are ES modules; they reach report.js through an import map of data: URLs.
 #pragma once
 
-#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -12,9 +11,5 @@
 namespace rmpc::report {
 
 std::string html_report(const ReportAssets& assets, std::string_view title, std::string_view json);
-
-// Writes `content` to a temporary file beside `path`, then renames it over `path`, so a failed
-// write leaves no half-written report. Throws std::runtime_error naming the file.
-void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace rmpc::report

@@ -1,0 +1,234 @@
+// The command lines of rmpc and rmpc-codegen: every numeric flag within its named range (exit
+// code 2, the flag and the range in the message), configuration files that are not regular files
+// refused, and outputs written all or nothing (a failed command leaves the older files
+// byte-identical and no temporary).
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const fs::path kSource(RMPC_SOURCE_DIR);
+const fs::path kShort = kSource / "examples" / "scenarios" / "short.toml";
+const fs::path kArm = kSource / "examples" / "arms" / "default-arm.toml";
+
+fs::path work_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "rmpc_cli_test" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+// The names in dir, to tell that nothing was added (no temporary either).
+std::set<std::string> names(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
+  return out;
+}
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+// Runs a program with a time limit, so that a hang fails the test instead of stalling it.
+Result run(const std::string& program, const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / "rmpc_cli_test" / "stderr.txt";
+  fs::create_directories(log.parent_path());
+  const int status = std::system(
+      ("timeout 120 " + program + " " + args + " >/dev/null 2>" + log.string()).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log)};
+}
+Result rmpc(const std::string& args) {
+  return run(RMPC_BINARY, args);
+}
+Result codegen(const std::string& args) {
+  return run(RMPC_CODEGEN_BINARY, args);
+}
+
+// A run of the short scenario by the baseline (no solver package needed), made once.
+const fs::path& short_run() {
+  static const fs::path csv = [] {
+    const fs::path dir = work_dir("short_run");
+    const Result r = rmpc("simulate --scenario " + kShort.string() + " --controller ssm --csv " +
+                          (dir / "run.csv").string());
+    REQUIRE(r.code == 0);
+    return dir / "run.csv";
+  }();
+  return csv;
+}
+
+}  // namespace
+
+TEST_CASE("--seed is an unsigned 64-bit integer: a negative one is refused, not 'no seed'") {
+  const std::string simulate = "simulate --scenario " + kShort.string() + " --controller ssm";
+  for (const char* bad : {"-1", "-0", "18446744073709551616", "1.5", "x"}) {
+    const Result r = rmpc(simulate + " --seed " + bad);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err,
+               Contains(std::string("--seed needs an integer in [0, 18446744073709551615], got '") +
+                        bad + "'"));
+  }
+  const Result r = rmpc("compare --scenario " + kShort.string() + " --seed 3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--seed needs --batch"));
+}
+
+TEST_CASE("--batch is in [1, kMaxBatch]: 0 runs nothing, a huge one does not hang") {
+  const std::string compare = "compare --scenario " + kShort.string() + " --batch ";
+  for (const char* bad : {"0", "-3", "100001", "9223372036854775807"}) {
+    const Result r = rmpc(compare + bad);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains(std::string("--batch ") + bad +
+                               " is outside the allowed range [1, 100000]"));
+  }
+  const Result r = rmpc(compare + "99999999999999999999");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err,
+             Contains("--batch needs an integer in [1, 100000], got '99999999999999999999'"));
+  // The seeds of a batch fit 64 bits.
+  const fs::path random = kSource / "examples" / "scenarios" / "random.toml";
+  const Result last =
+      rmpc("compare --scenario " + random.string() + " --batch 3 --seed 18446744073709551614");
+  CHECK(last.code == 2);
+  CHECK_THAT(last.err, Contains("give --seed in [0, 18446744073709551613]"));
+}
+
+TEST_CASE("validate's actuator parameters and tolerances have physical ranges") {
+  const std::string sweep = "validate --scenario " + kShort.string() + " --sweep ";
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{"--tau 1e-300", "--tau 1e-300 is outside the allowed range [0.001, 10] s"},
+           Case{"--tau 0", "--tau 0 is outside the allowed range [0.001, 10] s"},
+           Case{"--omega 1e6", "--omega 1000000 is outside the allowed range [0.1, 1000] rad/s"},
+           Case{"--zeta -1", "--zeta -1 is outside the allowed range [0.01, 10]"},
+           Case{"--accel-max 1e300", "--accel-max 1e+300 is outside the allowed range"},
+           Case{"--rtol 1e-300", "--rtol 1e-300 is outside the allowed range [1e-12, 0.1]"},
+           Case{"--atol 1e300", "--atol 1e+300 is outside the allowed range [1e-15, 1]"},
+           Case{"--dense-points 0", "--dense-points 0 is outside the allowed range [1, 10000]"},
+           Case{"--tau nan", "--tau needs a number, got 'nan'"},
+       }) {
+    const Result r = rmpc(sweep + c.args);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains(c.message));
+  }
+  // A parameter of another actuator model would silently change nothing.
+  const Result r = rmpc("validate --scenario " + kShort.string() + " --run " +
+                        short_run().string() + " --tau 0.2");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--tau is a parameter of --actuator lag, not of zoh"));
+}
+
+TEST_CASE("report --at is within [0, the run's length]") {
+  const fs::path dir = work_dir("report_at");
+  const std::string report = "report --scenario " + kShort.string() + " --run " +
+                             short_run().string() + " --out " + (dir / "r.html").string();
+  Result r = rmpc(report + " --at -5");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--at -5 is outside the allowed range [0, 86400] s"));
+  r = rmpc(report + " --at 500");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--at 500 is outside the run's length [0, "));
+  CHECK_THAT(r.err, Contains(short_run().string()));
+  CHECK(names(dir).empty());
+  REQUIRE(rmpc(report + " --at 1").code == 0);
+  CHECK(names(dir) == std::set<std::string>{"r.html"});
+}
+
+TEST_CASE("simulate --csv writes the run and its plans both or neither") {
+  const fs::path dir = work_dir("simulate_csv");
+  const std::string simulate = "simulate --scenario " + kShort.string() +
+                               " --controller ssm --csv " + (dir / "run.csv").string();
+  write(dir / "run.csv", "an older run");
+  fs::create_directories(dir / "run.plan.csv" / "inside");  // the plans cannot be written
+  const Result r = rmpc(simulate);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains((dir / "run.plan.csv").string()));
+  CHECK(read(dir / "run.csv") == "an older run");
+  CHECK(names(dir) == std::set<std::string>{"run.csv", "run.plan.csv"});
+  fs::remove_all(dir / "run.plan.csv");
+  REQUIRE(rmpc(simulate).code == 0);
+  CHECK(read(dir / "run.csv") != "an older run");
+  CHECK(names(dir) == std::set<std::string>{"run.csv", "run.plan.csv"});
+}
+
+TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
+  const fs::path dir = work_dir("compare_csv");
+  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"}) write(dir / f, "older");
+  fs::create_directories(dir / "ssm.plan.csv" / "inside");  // the baseline's plans cannot go
+  const std::string compare =
+      "compare --scenario " + kShort.string() + " --csv-dir " + dir.string();
+  const Result r = rmpc(compare);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains((dir / "ssm.plan.csv").string() + ": cannot write the file"));
+  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"}) CHECK(read(dir / f) == "older");
+  CHECK(names(dir) ==
+        std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
+  // Into directories it makes.
+  REQUIRE(rmpc(compare + "/fresh/deeper").code == 0);
+  CHECK(names(dir / "fresh" / "deeper") ==
+        std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
+}
+
+TEST_CASE("rmpc-codegen: --horizon in [1, kMaxHorizon], --config a regular file") {
+  const fs::path dir = work_dir("codegen_flags");
+  const std::string base = "--config " + kArm.string() + " --out " + (dir / "out").string();
+  for (const char* bad : {"0", "100000", "-1"}) {
+    const Result r = codegen(base + " --horizon " + bad);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains(std::string("--horizon ") + bad +
+                               " is outside the allowed range [1, 1000]"));
+  }
+  Result r = codegen(base + " --horizon 1e3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("--horizon needs an integer in [1, 1000], got '1e3'"));
+  // /dev/zero would be read forever.
+  r = codegen("--config /dev/zero --out " + (dir / "out").string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains("/dev/zero") && Contains("not a regular file"));
+  r = codegen("--config " + dir.string() + " --out " + (dir / "out").string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains("is a directory"));
+  CHECK(names(dir).empty());  // no output directory either
+}
+
+TEST_CASE("rmpc-codegen writes the .c and the .h both or neither") {
+  const fs::path dir = work_dir("codegen_pair");
+  const std::string args =
+      "--config " + kArm.string() + " --horizon 1 --name pkg --out " + dir.string();
+  REQUIRE(codegen(args).code == 0);
+  const std::string old_h = read(dir / "pkg.h");
+  // Another package under the same name, whose .c cannot be written.
+  fs::remove(dir / "pkg.c");
+  fs::create_directories(dir / "pkg.c" / "inside");
+  const Result r = codegen(args + " --real float");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains((dir / "pkg.c").string()));
+  CHECK(read(dir / "pkg.h") == old_h);
+  CHECK(names(dir) == std::set<std::string>{"pkg.c", "pkg.h"});
+}
