@@ -14,6 +14,12 @@
 #include <sstream>
 #include <string>
 
+#if defined(__has_feature)
+#define RMPC_HAS_ASAN __has_feature(address_sanitizer)
+#else
+#define RMPC_HAS_ASAN 0
+#endif
+
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
@@ -53,12 +59,14 @@ struct Result {
   std::string err;
 };
 
-// Runs a program with a time limit, so that a hang fails the test instead of stalling it.
-Result run(const std::string& program, const std::string& args) {
+// Runs a program with a time limit, so that a hang fails the test instead of stalling it; the
+// shell runs `before` first.
+Result run(const std::string& program, const std::string& args, const std::string& before = "") {
   const fs::path log = fs::temp_directory_path() / "rmpc_cli_test" / "stderr.txt";
   fs::create_directories(log.parent_path());
-  const int status = std::system(
-      ("timeout 120 " + program + " " + args + " >/dev/null 2>" + log.string()).c_str());
+  const std::string command =
+      before + "timeout 120 " + program + " " + args + " >/dev/null 2>" + log.string();
+  const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log)};
 }
 Result rmpc(const std::string& args) {
@@ -142,6 +150,21 @@ TEST_CASE("validate's actuator parameters and tolerances have physical ranges") 
                         short_run().string() + " --tau 0.2");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("--tau is a parameter of --actuator lag, not of zoh"));
+}
+
+TEST_CASE(
+    "validate bounds its dense points before it starts; out of memory says what it was doing") {
+  const std::string validate =
+      "validate --scenario " + kShort.string() + " --run " + short_run().string();
+  // 290 samples x 10000 points fit the limit of dense points, not 150 MB of address space.
+#if defined(__SANITIZE_ADDRESS__) || RMPC_HAS_ASAN
+  WARN("skipped: the address sanitizer needs more address space than the limit set here");
+#else
+  const Result r = run(RMPC_BINARY, validate + " --dense-points 10000", "ulimit -v 150000; ");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err,
+             Contains("rmpc validate: out of memory while replaying 290 samples through CVODE"));
+#endif
 }
 
 TEST_CASE("report --at is within [0, the run's length]") {

@@ -181,7 +181,7 @@ extern const CliCommand kValidateCommand{
     "      --zeta Z (0.8; [0.01, 10]) and --accel-max RAD/S2 (8; [0.01, 1e4]) of second-order,\n"
     "      --method bdf|adams (bdf), --rtol (1e-10, sweep 1e-12; [1e-12, 0.1]),\n"
     "      --atol (1e-12, sweep 1e-14; [1e-15, 1]), --dense-points N per sample\n"
-    "      (20, sweep 10; [1, 10000], at most 2e7 in a run)\n",
+    "      (20, sweep 10; [1, 10000], at most 5e6 in a run)\n",
     validate};
 
 }  // namespace rmpc::cli

@@ -64,7 +64,7 @@ inline constexpr PlausibleRange kAbsoluteTolerance{1e-15, 1.0, false, ""};
 // rmpc validate's dense points per sample, and in one run (samples times points per sample),
 // all of which it keeps in memory.
 inline constexpr int kMaxDensePoints = 10000;
-inline constexpr std::int64_t kMaxDensePointsPerRun = 20'000'000;
+inline constexpr std::int64_t kMaxDensePointsPerRun = 5'000'000;
 
 inline constexpr int kMaxHorizon = 1000;       // prediction horizon N
 inline constexpr int kMaxObjects = 10000;      // objects in one scenario
