@@ -30,7 +30,7 @@ struct CliCommand {
 };
 
 // What the running command is doing, for rmpc's message when memory runs out ("rmpc simulate:
-// out of memory while running the closed loop with rmpc"); each command names the steps that
+// out of memory while running paper with rmpc"); each command names the steps that
 // may need much memory before it starts them.
 void set_activity(std::string what);
 const std::string& activity();

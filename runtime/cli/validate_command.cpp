@@ -53,13 +53,13 @@ void check_parameters_used(const std::vector<std::string_view>& given,
 }
 
 // The dense points a run's validation keeps, bounded before CVODE starts.
-void check_dense_points(const sim::RunResult& run, int per_sample, bool explicit_points) {
+void check_dense_points(const sim::RunResult& run, int per_sample) {
   const auto total = static_cast<std::int64_t>(run.samples.size()) * per_sample;
   if (total > config::limits::kMaxDensePointsPerRun)
     throw std::runtime_error(fmt::format(
-        "{} samples x {} dense points per sample = {} dense points, over the limit of {}{}",
-        run.samples.size(), per_sample, total, config::limits::kMaxDensePointsPerRun,
-        explicit_points ? ": give fewer --dense-points" : ": give --dense-points"));
+        "{} samples x {} dense points per sample = {} dense points, over the limit of {}: give "
+        "fewer --dense-points",
+        run.samples.size(), per_sample, total, config::limits::kMaxDensePointsPerRun));
 }
 
 int validate(const Arguments& args) {
@@ -146,7 +146,7 @@ int validate(const Arguments& args) {
   const sim::RunResult run =
       run_file.empty() ? run_scenario(controller, file_scenario) : sim::read_run_csv(run_file);
   const sim::Scenario sc = sim::scenario_of_run(file_scenario, run);  // a run's --seed
-  check_dense_points(run, o.dense_points, dense_points.has_value());
+  check_dense_points(run, o.dense_points);
   set_activity(fmt::format("replaying {} samples through CVODE", run.samples.size()));
   const validate::ValidationReport report = validate::validate_run(sc, run, o);
   fmt::print("scenario {}, arm {}, controller {}{}\n", sc.name, sc.arm.name, run.controller,

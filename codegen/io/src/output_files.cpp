@@ -4,13 +4,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <new>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 namespace rmpc::io {
@@ -133,12 +133,6 @@ void OutputFiles::commit() {
     dirs.insert(e.path.parent_path());
   }
   for (const fs::path& d : dirs) flush_directory(d);
-}
-
-std::vector<fs::path> OutputFiles::paths() const {
-  std::vector<fs::path> out;
-  for (const Entry& e : entries_) out.push_back(e.path);
-  return out;
 }
 
 fs::path OutputFiles::temporary_beside(const fs::path& path, std::string_view suffix) {

@@ -12,7 +12,6 @@
 
 #include <filesystem>
 #include <functional>
-#include <string>
 #include <string_view>
 #include <vector>
 
@@ -42,9 +41,6 @@ class OutputFiles {
   // place (a directory in the way, a failed rename), those already renamed are restored and
   // std::runtime_error names the file. Once committed, nothing more may be written.
   void commit();
-
-  // The paths written so far, in order.
-  std::vector<std::filesystem::path> paths() const;
 
  private:
   struct Entry {
