@@ -83,6 +83,10 @@ TEST_CASE("a writer's failure names the file, not the temporary, and leaves noth
   CHECK_THROWS_WITH(out.write(dir / "missing" / "r.html", "x"),
                     Contains((dir / "missing" / "r.html").string() + ": cannot open"));
   CHECK_THROWS_AS(out.write(dir / "first.txt", "again"), std::invalid_argument);
+  out.write(dir / "fourth.txt", "4");
+  CHECK_THROWS_AS(out.commit(), std::logic_error);  // an incomplete set is not put in place
+  CHECK_FALSE(fs::exists(dir / "first.txt"));
+  CHECK_FALSE(fs::exists(dir / "fourth.txt"));
 }
 
 TEST_CASE("a directory in the way of the last file: the earlier files stay as they were") {

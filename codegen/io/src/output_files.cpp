@@ -103,18 +103,24 @@ void OutputFiles::write_with(const fs::path& path, const Writer& write_to) {
   const fs::path& temporary = entries_.back().temporary;
   try {
     write_to(temporary);
+    std::error_code ec;
+    if (!fs::is_regular_file(temporary, ec))
+      throw std::runtime_error(fmt::format("{}: was not written", path.string()));
   } catch (const std::bad_alloc&) {
+    failed_ = true;
     throw;
   } catch (const std::exception& e) {
+    failed_ = true;
     throw std::runtime_error(naming(e.what(), temporary, path));
+  } catch (...) {
+    failed_ = true;
+    throw;
   }
-  std::error_code ec;
-  if (!fs::is_regular_file(temporary, ec))
-    throw std::runtime_error(fmt::format("{}: was not written", path.string()));
 }
 
 void OutputFiles::commit() {
   if (committed_) throw std::logic_error("OutputFiles: already committed");
+  if (failed_) throw std::logic_error("OutputFiles: a file failed to be written");
   try {
     for (const Entry& e : entries_) check_replaceable(e);
     for (const Entry& e : entries_) flush_to_disk(e.temporary, e.path);

@@ -39,7 +39,8 @@ class OutputFiles {
 
   // Flushes every temporary to the disk and renames it over its path; when one cannot be put in
   // place (a directory in the way, a failed rename), those already renamed are restored and
-  // std::runtime_error names the file. Once committed, nothing more may be written.
+  // std::runtime_error names the file. Once committed, nothing more may be written; after a
+  // failed write, commit() throws std::logic_error.
   void commit();
 
  private:
@@ -57,6 +58,7 @@ class OutputFiles {
   std::vector<std::filesystem::path> created_dirs_;  // outermost first
   unsigned serial_ = 0;
   bool committed_ = false;
+  bool failed_ = false;  // a write failed: the set is incomplete and cannot be committed
 };
 
 }  // namespace rmpc::io
