@@ -72,8 +72,8 @@ Result run(const std::string& program, const std::string& args, const std::strin
 Result rmpc(const std::string& args) {
   return run(RMPC_BINARY, args);
 }
-Result codegen(const std::string& args) {
-  return run(RMPC_CODEGEN_BINARY, args);
+Result codegen(const std::string& args, const std::string& before = "") {
+  return run(RMPC_CODEGEN_BINARY, args, before);
 }
 
 // A run of the short scenario by the baseline (no solver package needed), made once.
@@ -238,6 +238,21 @@ TEST_CASE("rmpc-codegen: --horizon in [1, kMaxHorizon], --config a regular file"
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains("is a directory"));
   CHECK(names(dir).empty());  // no output directory either
+}
+
+TEST_CASE("rmpc-codegen out of memory says what it was generating and writes nothing") {
+#if defined(__SANITIZE_ADDRESS__) || RMPC_HAS_ASAN
+  WARN("skipped: the address sanitizer needs more address space than the limit set here");
+#else
+  const fs::path dir = work_dir("codegen_memory");
+  const Result r =
+      codegen("--config " + kArm.string() + " --horizon 1000 --out " + (dir / "out").string(),
+              "ulimit -v 50000; ");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Contains("rmpc-codegen: out of memory while generating the 1000-stage "
+                             "problem default_arm_n1000"));
+  CHECK(names(dir).empty());
+#endif
 }
 
 TEST_CASE("rmpc-codegen writes the .c and the .h both or neither") {
