@@ -9,6 +9,7 @@ target_link_libraries(rmpc_catch_main PUBLIC Catch2::Catch2 PRIVATE rmpc::compil
 rmpc_add_test(expr_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(differentiation_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(function_test LIBS rmpc::codegen rmpc::test_support)
+rmpc_add_test(output_files_test LIBS rmpc::io)
 rmpc_add_test(arm_config_test LIBS rmpc::config)
 target_compile_definitions(arm_config_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(arm_config_test PRIVATE support)  # replace_line.h
@@ -106,6 +107,15 @@ set_tests_properties(rmpc_cli_batch_needs_random PROPERTIES
 set_tests_properties(rmpc_cli_batch PROPERTIES
   PASS_REGULAR_EXPRESSION "batch of 2 scenarios from 'random'.*collisions \\(arm moving\\) +0 in 0"
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache" TIMEOUT 600)
+
+# Both command lines' flags within their ranges, and their outputs all or nothing.
+rmpc_add_test(cli_test)
+target_compile_definitions(cli_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            RMPC_BINARY="$<TARGET_FILE:rmpc>"
+                                            RMPC_CODEGEN_BINARY="$<TARGET_FILE:rmpc-codegen>")
+add_dependencies(cli_test rmpc rmpc-codegen)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 300
+  ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
 
 # The Euler model against the continuous truth (CVODE, CVODES), and RK4 in the reference problem.
 rmpc_add_test(continuous_validation_test LIBS rmpc::validate rmpc::sim rmpc::config)
