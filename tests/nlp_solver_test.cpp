@@ -160,6 +160,44 @@ TEST_CASE("an iteration limit is a failure with Ipopt's status, not an exception
   CHECK(std::string(s.status_name) == "Maximum_Iterations_Exceeded");
 }
 
+TEST_CASE("an iteration limit counts a warm solve and its cold retry together") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
+  const auto p = rmpc::solver::reference_instance(0);
+  const auto free = solver.solve(p);
+  REQUIRE(free.success);
+  REQUIRE(free.iterations > 3);
+  // Exactly the iterations it needs: kept (the limit is checked before convergence).
+  solver.set_iteration_limit(free.iterations);
+  const auto exact = solver.solve(p);
+  CHECK(exact.success);
+  CHECK_FALSE(exact.out_of_iterations);
+  CHECK(exact.iterations == free.iterations);
+  // One fewer: stopped at the first iteration past it, as failed, and said so.
+  solver.set_iteration_limit(free.iterations - 1);
+  for (int i = 0; i < 2; ++i) {  // reused applications too
+    const auto cut = solver.solve(p);
+    CHECK_FALSE(cut.success);
+    CHECK(cut.out_of_iterations);
+    CHECK_FALSE(cut.out_of_time);
+    CHECK(std::string(cut.status_name) == "User_Requested_Stop");
+    CHECK(cut.iterations == free.iterations);
+  }
+  // A warm start that fails at the warm options' own max_iter leaves the cold retry only what
+  // is left of the budget.
+  NlpSolver capped(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned(),
+                   rmpc::solver::IpoptOptions::warm_start().set("max_iter", 1));
+  REQUIRE(capped.solve(p).success);
+  rmpc::solver::Solution far = capped.solution();
+  for (double& w : far.w) w += 1.0;  // a poor start, which one iteration does not fix
+  capped.set_iteration_limit(3);
+  const auto both = capped.solve(p, far);
+  CHECK_FALSE(both.success);
+  CHECK(both.fell_back);
+  CHECK(both.out_of_iterations);
+  CHECK(both.iterations <= 3 + 1);
+  CHECK_THROWS_WITH(solver.set_iteration_limit(-1), Catch::Contains("iteration limit"));
+}
+
 TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
   const auto p = rmpc::solver::reference_instance(0);
@@ -176,6 +214,8 @@ TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
     CHECK_FALSE(warm.success);
     CHECK_FALSE(warm.fell_back);
     CHECK(std::string(warm.status_name) == "User_Requested_Stop");
+    CHECK(warm.out_of_time);
+    CHECK_FALSE(warm.out_of_iterations);
   }
   // A limit counts from each solve's start: a generous one, after the expired ones, passes.
   solver.set_time_limit(1e4);

@@ -31,9 +31,8 @@ rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc,
                               const std::string& linear_solver = "rmpc_ldl") {
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
-  // No wall-clock budget here: the run must not depend on how loaded the machine is (the
-  // budget's fallback is tested on its own below).
-  settings.solve_budget_ms = 1e4;
+  // The default, machine-independent iteration budget: the run does not depend on how loaded
+  // the machine is (the budgets' fallbacks are tested on their own below).
   settings.linear_solver = linear_solver;
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                   RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
@@ -242,6 +241,7 @@ TEST_CASE("a solve over its budget falls back to the previous plan, then to a st
   auto sc = paper();
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
+  settings.budget = rmpc::control::SolveBudget::kWallClock;
   settings.solve_budget_ms = 1e-6;  // every solve is over budget
   rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                   RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
@@ -252,11 +252,49 @@ TEST_CASE("a solve over its budget falls back to the previous plan, then to a st
     solved += s.solved;
     fallback += s.fallback;
     if (s.fallback) CHECK(s.u.isZero());  // no plan was ever accepted: the safe action is a stop
+    if (s.fallback) CHECK(s.cause == rmpc::control::FallbackCause::kOverTime);
   }
   CHECK(solved > 0);
   CHECK(fallback == solved);
   CHECK(c.fallbacks() == fallback);
   CHECK(r.summary.fallbacks == fallback);
+  CHECK(r.summary.fallbacks_over_time == fallback);
+}
+
+TEST_CASE("a solve over its iteration budget falls back as one over its time budget does") {
+  auto sc = paper();
+  sc.max_time = 20.0;
+  rmpc::control::RmpcSettings settings;
+  settings.link_radius = sc.link_radius;
+  settings.solve_budget_iterations = 1;  // no solve of this problem converges in one iteration
+  rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                  RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+  const auto r = rmpc::sim::Simulator(sc).run(c);
+  int solved = 0, fallback = 0;
+  for (const auto& s : r.samples) {
+    solved += s.solved;
+    fallback += s.fallback;
+    if (s.fallback) CHECK(s.u.isZero());
+    if (s.fallback) CHECK(s.cause == rmpc::control::FallbackCause::kOverIterations);
+    if (s.solved) CHECK(s.iterations <= 2);  // stopped at the first iteration past the budget
+  }
+  CHECK(solved > 0);
+  CHECK(fallback == solved);
+  CHECK(r.summary.fallbacks_over_iterations == fallback);
+  CHECK(r.summary.fallbacks_over_time == 0);
+}
+
+TEST_CASE("the default iteration budget keeps the paper's case free of fallbacks") {
+  const auto sc = paper();
+  const auto r = run_rmpc(sc);
+  CHECK(r.summary.task_done);
+  CHECK(r.summary.fallbacks == 0);
+  CHECK(r.summary.iterations_max <= rmpc::control::kDefaultSolveBudgetIterations);
+  // Twice over, the same figures: nothing in the loop depends on the clock.
+  const auto again = run_rmpc(sc);
+  CHECK(again.summary.completion_time == r.summary.completion_time);
+  CHECK(again.summary.iterations_total == r.summary.iterations_total);
+  CHECK(again.summary.min_clearance == r.summary.min_clearance);
 }
 
 TEST_CASE("a controller made for another problem is refused") {
@@ -270,5 +308,11 @@ TEST_CASE("a controller made for another problem is refused") {
   CHECK_THROWS_WITH(
       rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), bad),
+      Catch::Contains("budget"));
+  rmpc::control::RmpcSettings no_iterations;
+  no_iterations.solve_budget_iterations = 0;
+  CHECK_THROWS_WITH(
+      rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                    RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), no_iterations),
       Catch::Contains("budget"));
 }

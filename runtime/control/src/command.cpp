@@ -18,6 +18,20 @@ const char* mode_name(Mode m) {
   return "unknown";
 }
 
+const char* fallback_cause_name(FallbackCause c) {
+  switch (c) {
+    case FallbackCause::kNone:
+      return "none";
+    case FallbackCause::kSolveFailed:
+      return "solve failed";
+    case FallbackCause::kOverTime:
+      return "over time budget";
+    case FallbackCause::kOverIterations:
+      return "over iteration budget";
+  }
+  return "unknown";
+}
+
 std::optional<Mode> mode_from_name(std::string_view name) {
   for (Mode m : {Mode::kNominal, Mode::kRmpc, Mode::kRejoin, Mode::kSlowed, Mode::kStopped})
     if (name == mode_name(m)) return m;

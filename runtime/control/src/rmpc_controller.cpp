@@ -63,11 +63,15 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   if (pkg.n_p() != 5 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 18)
     throw std::invalid_argument("RmpcController: package '" + pkg.name() +
                                 "' is not the whole-arm problem whole-arm-rmpc");
-  if (settings_.solve_budget_ms <= 0 || settings_.clear_samples < 1)
+  if (settings_.solve_budget_ms <= 0 || settings_.solve_budget_iterations < 1 ||
+      settings_.clear_samples < 1)
     throw std::invalid_argument(
         "RmpcController: the solve budget and clear samples must be positive");
-  // The budget also bounds Ipopt itself, so an overrun ends in time.
-  solver_.set_time_limit(settings_.solve_budget_ms);
+  // The budget also bounds Ipopt itself, so an overrun ends at it.
+  if (settings_.budget == SolveBudget::kWallClock)
+    solver_.set_time_limit(settings_.solve_budget_ms);
+  else
+    solver_.set_iteration_limit(settings_.solve_budget_iterations);
   const ArmEnvelope envelope = arm_envelope(arm_);
   lift_limit_ = envelope.lift_limit;
   retract_radius_ = envelope.retract_radius;
@@ -233,7 +237,10 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   cmd.solved = true;
   cmd.solve_ms = s.wall_ms;
   cmd.iterations = s.iterations;
-  if (s.success && s.wall_ms <= settings_.solve_budget_ms) {
+  const bool over = settings_.budget == SolveBudget::kWallClock
+                        ? s.out_of_time || s.wall_ms > settings_.solve_budget_ms
+                        : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations;
+  if (s.success && !over) {
     previous_ = solver_.solution();
     const auto& w = previous_.w;
     for (int k = 0; k < n; ++k) {
@@ -251,6 +258,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   } else {
     // The safe action: the previous plan's next input while it lasts, else a stop.
     cmd.fallback = true;
+    cmd.cause = !over                                         ? FallbackCause::kSolveFailed
+                : settings_.budget == SolveBudget::kWallClock ? FallbackCause::kOverTime
+                                                              : FallbackCause::kOverIterations;
     ++fallbacks_;
     if (have_plan_ && plan_age_ + 1 < n) {
       ++plan_age_;

@@ -108,6 +108,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     sample.u = cmd.u;
     sample.mode = cmd.mode;
     sample.fallback = cmd.fallback;
+    sample.cause = cmd.cause;
     sample.solved = cmd.solved;
     sample.solve_ms = cmd.solve_ms;
     sample.iterations = cmd.iterations;

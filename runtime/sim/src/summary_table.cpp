@@ -5,13 +5,16 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
+
+#include "rmpc/control/command.h"
 
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 21;
+constexpr std::size_t kRows = 25;
 
 struct Row {
   const char* figure;
@@ -20,6 +23,23 @@ struct Row {
 
 std::string seconds(double v) {
   return std::isnan(v) ? std::string("not done") : fmt::format("{:.2f} s", v);
+}
+
+// "0", or "3 (2 solve failed, 1 over iteration budget)".
+std::string fallbacks(const RunSummary& s) {
+  if (s.fallbacks == 0) return "0";
+  std::string causes;
+  const std::pair<int, control::FallbackCause> counts[] = {
+      {s.fallbacks_failed, control::FallbackCause::kSolveFailed},
+      {s.fallbacks_over_time, control::FallbackCause::kOverTime},
+      {s.fallbacks_over_iterations, control::FallbackCause::kOverIterations}};
+  for (const auto& [n, cause] : counts)
+    if (n > 0)
+      causes += fmt::format("{}{} {}", causes.empty() ? "" : ", ", n,
+                            control::fallback_cause_name(cause));
+  // A run read back from its CSV knows its fallbacks but not their causes.
+  return causes.empty() ? fmt::format("{}", s.fallbacks)
+                        : fmt::format("{} ({})", s.fallbacks, causes);
 }
 
 std::array<Row, kRows> rows(const RunSummary& s) {
@@ -36,12 +56,16 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"collisions (arm moving)", fmt::format("{}", s.collisions)},
       {"struck while stopped", fmt::format("{}", s.struck_while_stopped)},
       {"time stopped", seconds(s.time_stopped)},
+      {"stops", fmt::format("{}", s.stops)},
       {"time in RMPC mode", seconds(s.time_rmpc)},
       {"solves", fmt::format("{}", s.solves)},
-      {"solve time median", fmt::format("{:.3f} ms", s.solve_ms_median)},
-      {"solve time p99", fmt::format("{:.3f} ms", s.solve_ms_p99)},
-      {"solve time max", fmt::format("{:.3f} ms", s.solve_ms_max)},
-      {"fallbacks", fmt::format("{}", s.fallbacks)},
+      {"solve iterations median", fmt::format("{}", s.iterations_median)},
+      {"solve iterations p99", fmt::format("{}", s.iterations_p99)},
+      {"solve iterations max", fmt::format("{}", s.iterations_max)},
+      {"solve wall time median", fmt::format("{:.3f} ms", s.solve_ms_median)},
+      {"solve wall time p99", fmt::format("{:.3f} ms", s.solve_ms_p99)},
+      {"solve wall time max", fmt::format("{:.3f} ms", s.solve_ms_max)},
+      {"fallbacks", fallbacks(s)},
       {"joint-bound violations", fmt::format("{}", s.joint_bound_violations)},
       {"rate-bound violations", fmt::format("{}", s.rate_bound_violations)},
       {"RMS jerk of P4", fmt::format("{:.3f} m/s^3", s.rms_jerk)},

@@ -197,8 +197,12 @@ struct NlpSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
   double time_limit_ms = 0.0;
-  // Sets the time limit's deadline for the tnlp, from now: one per public solve() call.
+  int iteration_limit = 0;
+  int iterations_used = 0;  // by the public solve() call under way
+  // Sets the time limit's deadline for the tnlp, from now, and the iteration budget afresh: one
+  // per public solve() call.
   void start_clock() {
+    iterations_used = 0;
     using namespace std::chrono;
     tnlp->set_deadline(
         time_limit_ms > 0.0
@@ -231,6 +235,11 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   apply(*impl_->warm, impl_->warm_options);
   impl_->mumps_cold = impl_->mumps_warm = nullptr;  // remade with the new options if needed
   impl_->optimized.clear();                         // rebuild the algorithms with the new options
+}
+
+void NlpSolver::set_iteration_limit(int iterations) {
+  if (iterations < 0) throw std::invalid_argument("NlpSolver: the iteration limit must be >= 0");
+  impl_->iteration_limit = iterations;
 }
 
 void NlpSolver::set_time_limit(double ms) {
@@ -271,6 +280,9 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
 SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solution* start) {
   tnlp->set_start(start);
   tnlp->reset_timers();
+  tnlp->set_iteration_limit(iteration_limit > 0
+                                ? std::optional(std::max(0, iteration_limit - iterations_used))
+                                : std::nullopt);
   const double c0 = thread_cpu_ms();
   const auto t0 = std::chrono::steady_clock::now();
   // Once an application has built its algorithm for this problem, ReOptimizeTNLP reuses it
@@ -294,6 +306,9 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
   s.callback_ms = 1e3 * tnlp->callback_seconds();
   s.adapter_ms = 1e3 * tnlp->adapter_seconds();
   s.callback_calls = tnlp->callback_calls();
+  s.out_of_time = tnlp->stopped_by() == PackageTnlp::Stop::kDeadline;
+  s.out_of_iterations = tnlp->stopped_by() == PackageTnlp::Stop::kIterationLimit;
+  iterations_used += s.iterations;
   return s;
 }
 
@@ -306,7 +321,7 @@ SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& star
   impl_->start_clock();
   SolveSummary warm = impl_->run(p, &start);
   warm.warm_started = true;
-  if (warm.success || warm.status == Ipopt::User_Requested_Stop) return warm;  // or out of time
+  if (warm.success || warm.status == Ipopt::User_Requested_Stop) return warm;  // or out of budget
   SolveSummary cold = impl_->run(p, nullptr);
   cold.warm_started = cold.fell_back = true;
   add_costs(cold, warm);

@@ -55,17 +55,28 @@ PackageTnlp::PackageTnlp(const SolverPackage& package)
   solution_.lambda.resize(static_cast<std::size_t>(pkg_.n_g()));
 }
 
-bool PackageTnlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,
+bool PackageTnlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
                                         Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                                         Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
                                         const Ipopt::IpoptData*,
                                         Ipopt::IpoptCalculatedQuantities*) {
-  return !deadline_ || std::chrono::steady_clock::now() <= *deadline_;
+  // Called before Ipopt's convergence test of iteration `iter`: a solve that converges at the
+  // limit's last iteration is kept.
+  if (iteration_limit_ && iter > *iteration_limit_) {
+    stopped_by_ = Stop::kIterationLimit;
+    return false;
+  }
+  if (deadline_ && std::chrono::steady_clock::now() > *deadline_) {
+    stopped_by_ = Stop::kDeadline;
+    return false;
+  }
+  return true;
 }
 
 void PackageTnlp::reset_timers() {
   callback_s_ = adapter_s_ = 0.0;
   calls_ = 0;
+  stopped_by_ = Stop::kNone;
 }
 
 void PackageTnlp::call(const PackageFunction& fn, const double** arg, double* out) {

@@ -24,6 +24,11 @@ class PackageTnlp : public Ipopt::TNLP {
   void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
     deadline_ = deadline;
   }
+  // Ipopt stops at the first iteration past `limit` (User_Requested_Stop); none when unset.
+  void set_iteration_limit(std::optional<int> limit) { iteration_limit_ = limit; }
+  // Which of the two stopped the last solve, if one did.
+  enum class Stop { kNone, kDeadline, kIterationLimit };
+  Stop stopped_by() const { return stopped_by_; }
 
   const Solution& solution() const { return solution_; }
   double callback_seconds() const { return callback_s_; }
@@ -69,6 +74,8 @@ class PackageTnlp : public Ipopt::TNLP {
   const double* p_ = nullptr;
   const Solution* start_ = nullptr;
   std::optional<std::chrono::steady_clock::time_point> deadline_;
+  std::optional<int> iteration_limit_;
+  Stop stopped_by_ = Stop::kNone;
   std::vector<double> work_;
   std::vector<int> jac_row_, jac_col_, hess_row_, hess_col_;  // triplets of the CCS patterns
   Solution solution_;

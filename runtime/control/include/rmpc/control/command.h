@@ -17,7 +17,16 @@ enum class Mode {
   kStopped,  // the baseline's critical region, or a protective stop
 };
 
+// Why a solve's result was not used (Command::fallback).
+enum class FallbackCause {
+  kNone,
+  kSolveFailed,     // Ipopt failed (infeasible, restoration failed, its own max_iter, ...)
+  kOverTime,        // over the wall-clock budget (real time)
+  kOverIterations,  // over the iteration budget (simulation)
+};
+
 const char* mode_name(Mode m);
+const char* fallback_cause_name(FallbackCause c);  // "solve failed", "over time", ...
 // The mode mode_name() names, nullopt for any other name.
 std::optional<Mode> mode_from_name(std::string_view name);
 
@@ -25,7 +34,8 @@ struct Command {
   model::Joints<double> u = model::Joints<double>::Zero();  // joint rates (rad/s)
   Mode mode = Mode::kNominal;
   bool fallback = false;  // the solver failed or ran over its budget; a safe action was taken
-  bool solved = false;    // an optimisation ran this sample
+  FallbackCause cause = FallbackCause::kNone;  // why, when fallback
+  bool solved = false;                         // an optimisation ran this sample
   double solve_ms = 0.0;
   int iterations = 0;
   // The planned end-effector path over the horizon while the RMPC is active (for the report).

@@ -22,8 +22,11 @@
 // it at its nearest point ahead, converging to it rather than jumping.
 //
 // A solve that fails or runs over its budget falls back to the previous plan's next input, else
-// to a stop, and is counted. An object whose inner edge comes soon within the smallest radius the
-// arm can retract into (one walking into the base) makes a protective stop.
+// to a stop, and is counted with its cause. The budget is in Ipopt iterations by default, so a
+// simulated run depends only on its inputs (the same on any machine, under any load); real-time
+// use sets the wall-clock budget instead (SolveBudget::kWallClock). An object whose inner edge
+// comes soon within the smallest radius the arm can retract into (one walking into the base) makes
+// a protective stop.
 #pragma once
 
 #include <string>
@@ -37,13 +40,31 @@
 
 namespace rmpc::control {
 
+// The wall time of one Ipopt iteration of the tuned solver: bench/solver_benchmark's "ms/iter"
+// of its cold solves with the sparse LDL^T ("tuned (sparse LDL^T)", N = 20). The iteration budget
+// is the wall-clock budget divided by it: as many iterations as fit in that time on the machine
+// the benchmark ran on.
+inline constexpr double kBenchmarkMsPerIteration = 0.115;
+inline constexpr double kDefaultSolveBudgetMs = 80.0;
+inline constexpr int kDefaultSolveBudgetIterations =
+    static_cast<int>(kDefaultSolveBudgetMs / kBenchmarkMsPerIteration);
+
+enum class SolveBudget {
+  kIterations,  // solve_budget_iterations: simulation and campaigns, machine-independent
+  kWallClock,   // solve_budget_ms: real time
+};
+
 struct RmpcSettings {
-  double link_radius = 0.1;        // the arm's capsule radius (m)
-  double margin = 0.15;            // added to every object's radius for the footprint test (m)
-  double height_margin = 0.2;      // the raised floor clears h + delta_z by this (m)
-  double lift_reserve = 0.15;      // fly over only objects this far below lift_limit() (m)
-  double retract_speed = 0.8;      // the disks shrink no faster than this from the arm (m/s)
-  double solve_budget_ms = 80.0;   // a solve taking longer is not used (< dt)
+  double link_radius = 0.1;    // the arm's capsule radius (m)
+  double margin = 0.15;        // added to every object's radius for the footprint test (m)
+  double height_margin = 0.2;  // the raised floor clears h + delta_z by this (m)
+  double lift_reserve = 0.15;  // fly over only objects this far below lift_limit() (m)
+  double retract_speed = 0.8;  // the disks shrink no faster than this from the arm (m/s)
+  SolveBudget budget = SolveBudget::kIterations;
+  double solve_budget_ms = kDefaultSolveBudgetMs;  // kWallClock: a slower solve is not used (< dt)
+  // kIterations: a solve taking more Ipopt iterations (warm start and cold retry together) is
+  // not used.
+  int solve_budget_iterations = kDefaultSolveBudgetIterations;
   int clear_samples = 3;           // samples without threat before rejoining
   double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)

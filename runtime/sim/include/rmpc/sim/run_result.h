@@ -23,6 +23,7 @@ struct Sample {
   model::Joints<double> u = model::Joints<double>::Zero();
   control::Mode mode = control::Mode::kNominal;
   bool fallback = false;
+  control::FallbackCause cause = control::FallbackCause::kNone;  // why, when fallback
   bool solved = false;
   double solve_ms = 0.0;
   int iterations = 0;

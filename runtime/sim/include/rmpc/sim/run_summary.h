@@ -22,14 +22,21 @@ struct RunSummary {
   int struck_while_stopped = 0;
 
   double time_stopped = 0.0;  // (s) in Mode::kStopped
+  int stops = 0;              // episodes in Mode::kStopped (protective stops, the baseline's r3)
   double time_rmpc = 0.0;     // (s) in Mode::kRmpc or Mode::kRejoin
 
-  // Solver effort over the samples that solved (all 0 when none did).
+  // Solver effort over the samples that solved (all 0 when none did): Ipopt iterations (the
+  // same on any machine) and wall times (not).
   int solves = 0;
+  long iterations_total = 0;
+  int iterations_median = 0;
+  int iterations_p99 = 0;  // nearest rank
+  int iterations_max = 0;
   double solve_ms_median = 0.0;
   double solve_ms_p99 = 0.0;  // nearest rank
   double solve_ms_max = 0.0;
-  int fallbacks = 0;
+  int fallbacks = 0;  // and by cause (control::FallbackCause):
+  int fallbacks_failed = 0, fallbacks_over_time = 0, fallbacks_over_iterations = 0;
 
   int joint_bound_violations = 0;  // sampled states with a joint outside its bounds
   int rate_bound_violations = 0;   // commands with a rate outside its bounds (applied unclamped)

@@ -32,6 +32,8 @@ struct SolveSummary {
   bool warm_started = false;  // began from the given start
   bool fell_back = false;     // the warm solve failed and a cold solve followed (both counted)
   bool linear_solver_fallback = false;  // the sparse LDL^T failed; MUMPS solved (both counted)
+  bool out_of_time = false;             // stopped by the time limit (NlpSolver::set_time_limit)
+  bool out_of_iterations = false;       // stopped by the iteration limit (set_iteration_limit)
 };
 
 // MUMPS allocates and frees its work arrays at every factorization; with glibc's defaults the
@@ -60,6 +62,11 @@ class NlpSolver {
   // iteration of it, as failed (status User_Requested_Stop). Ipopt's own max_cpu_time does not
   // serve: it counts from the application's first solve once ReOptimizeTNLP reuses it.
   void set_time_limit(double ms);
+  // An iteration budget for each solve() call, warm start and any cold solve after it together
+  // (0: none): a solve is stopped, as failed (User_Requested_Stop), at the first Ipopt iteration
+  // past it, so one converging within it is kept. Unlike the time limit it does not depend on
+  // the machine or its load. Ipopt's max_iter still bounds each warm or cold solve on its own.
+  void set_iteration_limit(int iterations);
 
   // p has n_p() values (throws std::invalid_argument otherwise).
   SolveSummary solve(const std::vector<double>& p);
