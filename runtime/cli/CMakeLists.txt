@@ -1,6 +1,6 @@
 # rmpc: the closed loop's command line, one file per subcommand (see cli_command.h).
 add_executable(rmpc rmpc.cpp cli_command.cpp run_scenario.cpp simulate_command.cpp
-                    compare_command.cpp validate_command.cpp report_command.cpp)
-target_link_libraries(rmpc PRIVATE rmpc::sim rmpc::report rmpc::control rmpc::builder rmpc::solver
+                    compare_command.cpp validate_command.cpp report_command.cpp campaign_command.cpp)
+target_link_libraries(rmpc PRIVATE rmpc::campaign rmpc::sim rmpc::report rmpc::control rmpc::builder rmpc::solver
                                    rmpc::validate fmt::fmt rmpc::allocator
                                    rmpc::compile_options)

@@ -17,15 +17,16 @@ extern const CliCommand kSimulateCommand;
 extern const CliCommand kCompareCommand;
 extern const CliCommand kValidateCommand;
 extern const CliCommand kReportCommand;
+extern const CliCommand kCampaignCommand;
 }  // namespace rmpc::cli
 
 namespace {
 
 using rmpc::cli::CliCommand;
 
-const std::array<const CliCommand*, 4> kCommands = {
+const std::array<const CliCommand*, 5> kCommands = {
     &rmpc::cli::kSimulateCommand, &rmpc::cli::kCompareCommand, &rmpc::cli::kValidateCommand,
-    &rmpc::cli::kReportCommand};
+    &rmpc::cli::kReportCommand, &rmpc::cli::kCampaignCommand};
 
 std::string usage() {
   std::string text = "usage:\n";

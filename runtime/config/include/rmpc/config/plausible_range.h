@@ -46,6 +46,8 @@ inline constexpr PlausibleRange kVelocity{-20.0, 20.0, false, "m/s"};
 inline constexpr PlausibleRange kSampleTime{1e-3, 1.0, false, "s"};
 // Times within a run (object start and end, delays, dwell, the run's length): up to one day.
 inline constexpr PlausibleRange kDuration{0.0, 86400.0, false, "s"};
+// A time relative to another one (e.g. an object's arrival against the start of a task phase).
+inline constexpr PlausibleRange kTimeOffset{-86400.0, 86400.0, false, "s"};
 // Cost weights, the slack bound and gains: dimensionless.
 inline constexpr PlausibleRange kWeight{0.0, 1e6, false, ""};
 // A dimensionless factor in [0, 1].

@@ -22,4 +22,13 @@ class RandomStream {
   std::mt19937_64 engine_;
 };
 
+// A seed for stream number `stream` of `seed`: splitmix64's finaliser over the pair, so nearby
+// seeds and streams give unrelated sequences (e.g. a run's objects and its sensor errors).
+inline std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 }  // namespace rmpc::sim

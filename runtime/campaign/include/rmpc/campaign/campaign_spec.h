@@ -1,0 +1,51 @@
+// CampaignSpec: a Monte-Carlo campaign read from a TOML file (examples/campaigns/*.toml): a base
+// scenario (the arm, the task, the detection circle, the sensor, the baseline and the
+// simulation), the seeds and controllers, and the families of situations (sim::ObjectFamily,
+// with optional sensor settings). Every run is a pure function of (family, seed, controller)
+// and the base scenario's files. Errors name the file, line and key (config::ConfigError).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rmpc/model/interval.h"
+#include "rmpc/sim/object_family.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::campaign {
+
+struct Family {
+  std::string name;  // letters, digits, '-' and '_'
+  sim::ObjectFamily objects;
+  std::optional<model::Interval> sensor_delay;  // (s) replaces the base's delay range
+  std::optional<double> sensor_error_scale;     // replaces the base's error scale
+};
+
+struct CampaignSpec {
+  std::string name;
+  std::string text;                 // the spec file, as read (stored with the results)
+  std::filesystem::path base_file;  // resolved against the spec file's folder
+  std::string base_text;            // the base scenario file, as read
+  sim::Scenario base;               // its listed and [random] objects are not used
+  std::uint64_t first_seed = 1;
+  int seeds = 1;                         // seeds first_seed, first_seed + 1, ...
+  std::vector<std::string> controllers;  // "rmpc", "ssm"
+  std::vector<Family> families;
+  // The fastest object speed the base scenario is written for (its [random] speed range and
+  // its listed objects): runs with a faster object are flagged.
+  double assumed_max_speed = 0.0;
+};
+
+CampaignSpec load_campaign_spec(const std::filesystem::path& path);
+CampaignSpec parse_campaign_spec(std::string_view toml_text, std::string_view source_name,
+                                 const std::filesystem::path& base_dir);
+
+// The scenario of one run: the base with the family's objects drawn from the seed and the
+// sensor's errors from it too (and the family's sensor settings).
+sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed);
+
+}  // namespace rmpc::campaign

@@ -1,0 +1,64 @@
+// RunRecord: one run of a campaign, as stored (one row of the results' runs table): its key
+// (family, seed, controller), what was drawn, and every figure `rmpc simulate` prints. The wall
+// times are apart (RunColumn::wall): every other figure is the same on any machine and any
+// number of workers.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <variant>
+
+#include "rmpc/sim/run_result.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::campaign {
+
+struct RunRecord {
+  std::string family;
+  std::int64_t seed = 0;
+  std::string controller;
+  // What was drawn.
+  long objects = 0;
+  double fastest = 0.0;           // the fastest object (m/s)
+  long beyond_assumed_speed = 0;  // 1: faster than CampaignSpec::assumed_max_speed
+  // The run.
+  long done = 0;
+  double completion_time = 0.0;  // (s) NaN when not done
+  long cycles_done = 0;
+  double simulated_time = 0.0;
+  long samples = 0;
+  double min_clearance = 0.0;  // (m) +inf when no object was present
+  long collisions = 0;         // arm moving
+  long struck_while_stopped = 0;
+  double time_stopped = 0.0;
+  long stops = 0;
+  double time_rmpc = 0.0;
+  long solves = 0;
+  long iterations_total = 0, iterations_median = 0, iterations_p99 = 0, iterations_max = 0;
+  long fallbacks = 0, fallbacks_failed = 0, fallbacks_over_time = 0, fallbacks_over_iterations = 0;
+  long joint_bound_violations = 0, rate_bound_violations = 0;
+  double rms_jerk = 0.0;
+  long vertical_reversals = 0;
+  // Wall times: the machine's, not the run's.
+  double solve_ms_median = 0.0, solve_ms_p99 = 0.0, solve_ms_max = 0.0;
+  double wall_time = 0.0;  // (s) of the whole run
+};
+
+// A stored figure: its column name, its member, whether it is a wall time, and (for doubles)
+// what a missing value (SQL NULL, written for NaN and infinities) stands for.
+struct RunColumn {
+  const char* name;
+  std::variant<long RunRecord::*, double RunRecord::*> field;
+  bool wall = false;
+  double absent = 0.0;
+};
+
+// The figures after the key, in the table's order.
+std::span<const RunColumn> run_columns();
+
+// The record of a finished run; `assumed_max_speed` flags fast objects.
+RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResult& run,
+                      const sim::Scenario& scenario, double assumed_max_speed);
+
+}  // namespace rmpc::campaign

@@ -1,0 +1,102 @@
+#include "rmpc/campaign/campaign_statistics.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <tuple>
+
+#include "rmpc/campaign/clopper_pearson.h"
+#include "rmpc/sim/sorted_statistics.h"
+
+namespace rmpc::campaign {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kBaseline = "ssm";
+
+Spread spread(std::vector<double> v) {
+  Spread s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) {
+    s.median = s.p90 = s.worst = kNaN;
+    return s;
+  }
+  s.median = sim::median(v);
+  s.p90 = sim::nearest_rank(v, 0.9);
+  s.worst = v.back();  // sorted by the above
+  return s;
+}
+
+std::string number(double v, int digits) {
+  return std::isnan(v) ? std::string("-") : fmt::format("{:.{}f}", v, digits);
+}
+
+}  // namespace
+
+std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
+                                                  const std::vector<RunRecord>& records) {
+  std::map<std::pair<std::string, std::int64_t>, double> baseline;  // done baseline runs
+  for (const RunRecord& r : records)
+    if (r.controller == kBaseline && r.done) baseline[{r.family, r.seed}] = r.completion_time;
+  std::vector<FamilyStatistics> out;
+  for (const Family& f : spec.families)
+    for (const std::string& c : spec.controllers) {
+      FamilyStatistics s;
+      s.family = f.name;
+      s.controller = c;
+      s.least_clearance = std::numeric_limits<double>::infinity();
+      std::vector<double> completion, ratio;
+      for (const RunRecord& r : records) {
+        if (r.family != f.name || r.controller != c) continue;
+        ++s.runs;
+        s.collided += r.collisions > 0 ? 1 : 0;
+        s.struck += r.struck_while_stopped > 0 ? 1 : 0;
+        s.fallbacks += r.fallbacks;
+        s.stops += r.stops;
+        s.unfinished += r.done ? 0 : 1;
+        s.beyond_assumed_speed += r.beyond_assumed_speed ? 1 : 0;
+        s.least_clearance = std::min(s.least_clearance, r.min_clearance);
+        if (!r.done) continue;
+        completion.push_back(r.completion_time);
+        const auto b = baseline.find({r.family, r.seed});
+        if (c != kBaseline && b != baseline.end()) ratio.push_back(r.completion_time / b->second);
+      }
+      s.collision_upper = s.runs > 0 ? clopper_pearson_upper(s.collided, s.runs) : kNaN;
+      s.completion = spread(std::move(completion));
+      s.ratio = spread(std::move(ratio));
+      out.push_back(std::move(s));
+    }
+  return out;
+}
+
+void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows) {
+  std::size_t w = 6;
+  for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
+  fmt::print(out,
+             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>19} {:>6} {:>6} {:>6} {:>5} "
+             "{:>7}\n",
+             "", w, "", "", "collided", "p95 max", "struck", "completion (s)", "ratio to ssm",
+             "fall-", "", "not", "fast", "least");
+  fmt::print(out,
+             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
+             "{:>6} {:>5} {:>7}\n",
+             "family", w, "ctrl", "runs", "(moving)", "p/run", "stopped", "median", "p90", "worst",
+             "median", "p90", "worst", "backs", "stops", "done", "objs", "clear");
+  for (const FamilyStatistics& s : rows) {
+    const std::string clear =
+        std::isinf(s.least_clearance) ? std::string("-") : number(s.least_clearance, 3);
+    fmt::print(out,
+               "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} "
+               "{:>6} {:>6} {:>5} {:>7}\n",
+               s.family, w, s.controller, s.runs, s.collided, number(s.collision_upper, 4),
+               s.struck, number(s.completion.median, 2), number(s.completion.p90, 2),
+               number(s.completion.worst, 2), number(s.ratio.median, 3), number(s.ratio.p90, 3),
+               number(s.ratio.worst, 3), s.fallbacks, s.stops, s.unfinished, s.beyond_assumed_speed,
+               clear);
+  }
+}
+
+}  // namespace rmpc::campaign

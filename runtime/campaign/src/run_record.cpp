@@ -1,0 +1,97 @@
+#include "rmpc/campaign/run_record.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace rmpc::campaign {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using R = RunRecord;
+
+const std::array<RunColumn, 31> kColumns = {{
+    {"objects", &R::objects},
+    {"fastest", &R::fastest},
+    {"beyond_assumed_speed", &R::beyond_assumed_speed},
+    {"done", &R::done},
+    {"completion_time", &R::completion_time, false, kNaN},
+    {"cycles_done", &R::cycles_done},
+    {"simulated_time", &R::simulated_time},
+    {"samples", &R::samples},
+    {"min_clearance", &R::min_clearance, false, kInf},
+    {"collisions", &R::collisions},
+    {"struck_while_stopped", &R::struck_while_stopped},
+    {"time_stopped", &R::time_stopped},
+    {"stops", &R::stops},
+    {"time_rmpc", &R::time_rmpc},
+    {"solves", &R::solves},
+    {"iterations_total", &R::iterations_total},
+    {"iterations_median", &R::iterations_median},
+    {"iterations_p99", &R::iterations_p99},
+    {"iterations_max", &R::iterations_max},
+    {"fallbacks", &R::fallbacks},
+    {"fallbacks_failed", &R::fallbacks_failed},
+    {"fallbacks_over_time", &R::fallbacks_over_time},
+    {"fallbacks_over_iterations", &R::fallbacks_over_iterations},
+    {"joint_bound_violations", &R::joint_bound_violations},
+    {"rate_bound_violations", &R::rate_bound_violations},
+    {"rms_jerk", &R::rms_jerk},
+    {"vertical_reversals", &R::vertical_reversals},
+    {"solve_ms_median", &R::solve_ms_median, true},
+    {"solve_ms_p99", &R::solve_ms_p99, true},
+    {"solve_ms_max", &R::solve_ms_max, true},
+    {"wall_time", &R::wall_time, true},
+}};
+
+}  // namespace
+
+std::span<const RunColumn> run_columns() {
+  return kColumns;
+}
+
+RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResult& run,
+                      const sim::Scenario& sc, double assumed_max_speed) {
+  RunRecord r;
+  r.family = std::move(family);
+  r.seed = seed;
+  r.controller = run.controller;
+  r.objects = static_cast<long>(sc.objects.size());
+  for (const sim::Cylinder& c : sc.objects) r.fastest = std::max(r.fastest, c.v.norm());
+  r.beyond_assumed_speed = r.fastest > assumed_max_speed ? 1 : 0;
+  const sim::RunSummary& s = run.summary;
+  r.done = s.task_done ? 1 : 0;
+  r.completion_time = s.task_done ? s.completion_time : kNaN;
+  r.cycles_done = s.cycles_done;
+  r.simulated_time = s.simulated_time;
+  r.samples = s.samples;
+  r.min_clearance = s.min_clearance;
+  r.collisions = s.collisions;
+  r.struck_while_stopped = s.struck_while_stopped;
+  r.time_stopped = s.time_stopped;
+  r.stops = s.stops;
+  r.time_rmpc = s.time_rmpc;
+  r.solves = s.solves;
+  r.iterations_total = s.iterations_total;
+  r.iterations_median = s.iterations_median;
+  r.iterations_p99 = s.iterations_p99;
+  r.iterations_max = s.iterations_max;
+  r.fallbacks = s.fallbacks;
+  r.fallbacks_failed = s.fallbacks_failed;
+  r.fallbacks_over_time = s.fallbacks_over_time;
+  r.fallbacks_over_iterations = s.fallbacks_over_iterations;
+  r.joint_bound_violations = s.joint_bound_violations;
+  r.rate_bound_violations = s.rate_bound_violations;
+  r.rms_jerk = s.rms_jerk;
+  r.vertical_reversals = s.vertical_reversals;
+  r.solve_ms_median = s.solve_ms_median;
+  r.solve_ms_p99 = s.solve_ms_p99;
+  r.solve_ms_max = s.solve_ms_max;
+  r.wall_time = s.wall_time;
+  return r;
+}
+
+}  // namespace rmpc::campaign
