@@ -1,0 +1,363 @@
+// rmpc::campaign: the spec's located errors, the families' draws, the Clopper-Pearson bound,
+// runs identical on 1 and 2 workers, and a campaign killed (SIGKILL) and resumed.
+#include <fcntl.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rmpc/campaign/campaign_pool.h"
+#include "rmpc/campaign/campaign_runner.h"
+#include "rmpc/campaign/campaign_spec.h"
+#include "rmpc/campaign/campaign_statistics.h"
+#include "rmpc/campaign/clopper_pearson.h"
+#include "rmpc/campaign/result_store.h"
+#include "rmpc/config/config_error.h"
+#include "rmpc/control/arm_envelope.h"
+#include "rmpc/control/nominal_trajectory.h"
+
+namespace fs = std::filesystem;
+using namespace rmpc::campaign;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string kShort = RMPC_SOURCE_DIR "/examples/scenarios/short.toml";
+
+// A tiny campaign on short.toml (one cycle): two families, `seeds` seeds, both controllers.
+std::string tiny_spec(int seeds) {
+  return "name = \"tiny\"\nbase = \"" + kShort +
+         "\"\nfirst_seed = 3\nseeds = " + std::to_string(seeds) +
+         "\ncontrollers = [\"rmpc\", \"ssm\"]\n"
+         "\n[[families]]\nname = \"crossings\"\nkind = \"crossing\"\ncount = [1, 2]\n"
+         "start = [0.0, 8.0]\nradius = [0.2, 0.4]\nheight = [2.0, 4.5]\nspeed = [0.3, 1.0]\n"
+         "miss_distance = [2.6, 4.5]\nstation_clearance = 0.0\n"
+         "\n[[families]]\nname = \"late\"\nkind = \"late\"\ncount = [1, 1]\nstart = [0.0, 8.0]\n"
+         "radius = [0.3, 0.3]\nheight = [2.0, 2.5]\nspeed = [0.3, 0.6]\n"
+         "miss_distance = [1.0, 3.0]\nappear_radius = [4.0, 5.0]\nsensor_delay = [0.15, 0.15]\n";
+}
+
+CampaignSpec parse(const std::string& text) {
+  return parse_campaign_spec(text, "spec.toml", RMPC_SOURCE_DIR "/examples/campaigns");
+}
+
+// The ConfigError's what() for a spec text.
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const rmpc::config::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("rmpc_campaign_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The records without their wall-time columns, as text.
+std::vector<std::string> deterministic(const std::vector<RunRecord>& records) {
+  std::vector<std::string> out;
+  for (const RunRecord& r : records) {
+    std::string row = r.family + "," + std::to_string(r.seed) + "," + r.controller;
+    for (const RunColumn& c : run_columns()) {
+      if (c.wall) continue;
+      if (const auto* l = std::get_if<long RunRecord::*>(&c.field))
+        row += "," + std::to_string(r.**l);
+      else
+        row += "," + fmt::format("{:.17g}", r.*std::get<double RunRecord::*>(c.field));
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+CampaignIdentity identity_of(const CampaignSpec& spec) {
+  return {spec.name, spec.text, spec.base_text, "arm", "code"};
+}
+
+long rows_in(const fs::path& db) {
+  sqlite3* h = nullptr;
+  long n = -1;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(h, "SELECT count(*) FROM runs", -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW)
+      n = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(h);
+  return n;
+}
+
+// The deterministic columns of every stored run, as text, in key order.
+std::vector<std::string> stored_rows(const fs::path& db) {
+  std::string cols = "family, seed, controller";
+  for (const RunColumn& c : run_columns())
+    if (!c.wall) cols += std::string(", quote(") + c.name + ")";
+  sqlite3* h = nullptr;
+  std::vector<std::string> out;
+  REQUIRE(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  REQUIRE(sqlite3_prepare_v2(
+              h, ("SELECT " + cols + " FROM runs ORDER BY family, seed, controller").c_str(), -1,
+              &s, nullptr) == SQLITE_OK);
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    std::string row;
+    for (int i = 0; i < sqlite3_column_count(s); ++i)
+      row += std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, i))) + ",";
+    out.push_back(row);
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return out;
+}
+
+// rmpc campaign --spec spec --out db [--workers 1], its output to a log; the child's pid.
+pid_t start_campaign(const fs::path& spec, const fs::path& db, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execl(RMPC_BINARY, RMPC_BINARY, "campaign", "--spec", spec.c_str(), "--out", db.c_str(),
+          "--workers", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+}  // namespace
+
+TEST_CASE("a bad campaign spec is a located error") {
+  const std::string good = tiny_spec(2);
+  REQUIRE_NOTHROW(parse(good));
+  // An unknown key in a family, at its line.
+  CHECK_THAT(error_of(replaced(good, "station_clearance = 0.0", "station_clerance = 0.0")),
+             Contains("spec.toml:16: families[0].station_clerance: unknown key"));
+  // An empty range, and a range of no numbers.
+  CHECK_THAT(error_of(replaced(good, "speed = [0.3, 1.0]", "speed = [1.0, 0.3]")),
+             Contains("spec.toml:14: families[0].speed: min 1 is above max 0.3: the range is "
+                      "empty"));
+  CHECK_THAT(error_of(replaced(good, "speed = [0.3, 1.0]", "speed = []")),
+             Contains("spec.toml:14: families[0].speed: expected an array of 2 numbers"));
+  // Zero seeds.
+  CHECK_THAT(error_of(replaced(good, "seeds = 2", "seeds = 0")),
+             Contains("spec.toml:4: seeds: 0 is outside the allowed range [1, 100000]"));
+  // And the rest, each at its key.
+  CHECK_THAT(error_of(replaced(good, "kind = \"crossing\"", "kind = \"walk\"")),
+             Contains("spec.toml:9: families[0].kind: unknown kind 'walk'"));
+  CHECK_THAT(error_of(replaced(good, "[\"rmpc\", \"ssm\"]", "[\"rmpc\", \"mpc\"]")),
+             Contains("spec.toml:5: controllers[1]: expected \"rmpc\" or \"ssm\""));
+  CHECK_THAT(error_of(replaced(good, "count = [1, 2]", "count = [1, 2.5]")),
+             Contains("spec.toml:10: families[0].count: 2.5 is not a whole number"));
+  CHECK_THAT(error_of(replaced(good, "speed = [0.3, 1.0]", "speed = [0.3, 1e9]")),
+             Contains("families[0].speed[1]: max = 1000000000 is outside the plausible range"));
+  CHECK_THAT(error_of(replaced(good, "miss_distance = [2.6, 4.5]", "miss_distance = [2.6, 9]")),
+             Contains("families[0].miss_distance: max 9 is not below the base scenario's "
+                      "detection radius 8"));
+  CHECK_THAT(error_of(replaced(good, "appear_radius = [4.0, 5.0]", "appear_radius = [2.0, 5.0]")),
+             Contains("families[1].miss_distance: max 3 is not below appear_radius's min 2"));
+  CHECK_THAT(error_of(replaced(good, "name = \"late\"", "name = \"crossings\"")),
+             Contains("families[1].name: a family named 'crossings' is already defined"));
+  CHECK_THAT(error_of(replaced(good, "name = \"late\"", "name = \"late one\"")),
+             Contains("families[1].name: 'late one' may hold only letters"));
+  CHECK_THAT(error_of(replaced(good, "base = \"" + kShort, "base = \"" + kShort + ".missing")),
+             Contains("spec.toml:2: base: scenario file"));
+  CHECK_THAT(error_of(replaced(good, "first_seed = 3\n", "first_seed = 3\ncolour = 1\n")),
+             Contains("spec.toml:4: colour: unknown key"));
+  CHECK_THAT(error_of(replaced(good, "station_clearance = 0.0", "station_clearance = 50.0")),
+             Contains("spec.toml:7: families[0]: no path in the miss_distance range keeps 50 m"));
+}
+
+TEST_CASE("each family kind draws by its rule, the same for the same seed") {
+  const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/default.toml");
+  REQUIRE(spec.families.size() == 9);
+  const double r_detect = spec.base.detection_radius;
+  for (const Family& f : spec.families)
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto sc = run_scenario(spec, f, seed);
+      const auto again = run_scenario(spec, f, seed);
+      REQUIRE(sc.objects.size() == again.objects.size());
+      CHECK(static_cast<int>(sc.objects.size()) >= f.objects.count_min);
+      CHECK(static_cast<int>(sc.objects.size()) <= f.objects.count_max);
+      for (std::size_t i = 0; i < sc.objects.size(); ++i) {
+        const auto& c = sc.objects[i];
+        CHECK(c.p0 == again.objects[i].p0);
+        CHECK(c.v == again.objects[i].v);
+        CHECK(c.t_end > c.t_start);
+        using rmpc::sim::FamilyKind;
+        switch (f.objects.kind) {
+          case FamilyKind::kTall:
+            CHECK(c.height > rmpc::sim::tall_threshold(spec.base.arm));
+            break;
+          case FamilyKind::kLate:
+            CHECK(c.p0.norm() <= f.objects.appear_radius.upper + 1e-9);
+            CHECK(c.p0.norm() < r_detect);
+            break;
+          case FamilyKind::kStanding:
+            CHECK(c.v.isZero());
+            break;
+          case FamilyKind::kCrowd:
+            CHECK(c.v == sc.objects[0].v);  // walking together
+            break;
+          default:
+            break;
+        }
+      }
+    }
+  // Another seed, other objects; the sensor seeded from it too.
+  const auto a = run_scenario(spec, spec.families[0], 1),
+             b = run_scenario(spec, spec.families[0], 2);
+  CHECK(a.sensor.seed != b.sensor.seed);
+  CHECK(a.objects[0].p0 != b.objects[0].p0);
+  // The sensor at its bounds.
+  CHECK(run_scenario(spec, spec.families[7], 1).sensor.delay_min == 0.15);
+}
+
+TEST_CASE("a phased object passes closest to the base at its phase's time") {
+  const CampaignSpec spec =
+      parse(replaced(replaced(replaced(tiny_spec(1), "kind = \"crossing\"", "kind = \"phased\""),
+                              "start = [0.0, 8.0]\nradius = [0.2, 0.4]",
+                              "phase = \"transfer\"\noffset = [0.0, 0.0]\nradius = [0.2, 0.4]"),
+                     "station_clearance = 0.0\n", ""));
+  const rmpc::control::NominalTrajectory nominal(spec.base.arm, spec.base.task);
+  std::vector<double> starts;  // of the transfers
+  for (double t = 0.0, before = -1.0; t <= nominal.duration(); t += spec.base.arm.dt) {
+    if (nominal.phase(t) == rmpc::control::Phase::kTransfer && before < 0.0) starts.push_back(t);
+    before = nominal.phase(t) == rmpc::control::Phase::kTransfer ? t : -1.0;
+  }
+  REQUIRE_FALSE(starts.empty());
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    for (const auto& c : run_scenario(spec, spec.families[0], seed).objects) {
+      const double closest = c.t_start - c.p0.dot(c.v) / c.v.squaredNorm();
+      const double miss = (c.p0 + c.v * (closest - c.t_start)).norm();
+      CHECK(std::abs(closest - starts[0]) < 1e-9);  // one cycle: one transfer
+      CHECK(miss >= 2.6 - 1e-9);
+      CHECK(miss <= 4.5 + 1e-9);
+    }
+}
+
+TEST_CASE("Clopper-Pearson upper bounds match the exact binomial values") {
+  CHECK(regularized_beta(0.5, 2.0, 3.0) == Approx(11.0 / 16.0).margin(1e-12));
+  CHECK(regularized_beta(0.3, 1.0, 1.0) == Approx(0.3).margin(1e-12));
+  CHECK(beta_quantile(0.6875, 2.0, 3.0) == Approx(0.5).margin(1e-9));
+  // 0 in n: 1 - 0.05^(1/n), about 3/n.
+  CHECK(clopper_pearson_upper(0, 10) == Approx(0.25887).margin(1e-5));
+  CHECK(clopper_pearson_upper(0, 100) == Approx(0.029513).margin(1e-6));
+  CHECK(clopper_pearson_upper(0, 1000) * 1000 == Approx(2.9911).margin(1e-3));
+  // Tabulated exact one-sided 95% bounds.
+  CHECK(clopper_pearson_upper(1, 10) == Approx(0.39416).margin(1e-5));
+  CHECK(clopper_pearson_upper(5, 10) == Approx(0.77756).margin(1e-5));
+  CHECK(clopper_pearson_upper(10, 10) == 1.0);
+  // The defining property: P(X <= k | n, p_upper) = 0.05.
+  for (const auto& [k, n] : {std::pair{2, 50}, std::pair{7, 400}, std::pair{1, 3}}) {
+    const double p = clopper_pearson_upper(k, n);
+    double cdf = 0.0;
+    for (int i = 0; i <= k; ++i)
+      cdf += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                      i * std::log(p) + (n - i) * std::log1p(-p));
+    CHECK(cdf == Approx(0.05).margin(1e-9));
+  }
+  CHECK_THROWS(clopper_pearson_upper(3, 2));
+  CHECK_THROWS(clopper_pearson_upper(0, 0));
+}
+
+TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside") {
+  const CampaignSpec spec = parse(tiny_spec(2));
+  const CampaignRunner runner(spec);
+  const fs::path dir = temp_dir("workers");
+  std::vector<std::vector<std::string>> rows;
+  for (const int workers : {1, 2}) {
+    ResultStore store(dir / fmt::format("w{}.sqlite", workers), identity_of(spec));
+    CHECK(run_campaign(spec, runner, store, workers) == campaign_keys(spec).size());
+    CHECK(run_campaign(spec, runner, store, workers) == 0);  // nothing missing
+    rows.push_back(deterministic(store.records()));
+  }
+  CHECK(rows[0].size() == 8);
+  CHECK(rows[0] == rows[1]);
+  // The statistics of the table: per family and controller, the ratio paired with ssm.
+  ResultStore store(dir / "w1.sqlite", identity_of(spec));
+  const auto stats = campaign_statistics(spec, store.records());
+  REQUIRE(stats.size() == 4);
+  CHECK(stats[0].family == "crossings");
+  CHECK(stats[0].controller == "rmpc");
+  CHECK(stats[0].runs == 2);
+  CHECK(stats[0].collision_upper == Approx(clopper_pearson_upper(stats[0].collided, 2)));
+  CHECK(stats[1].ratio.n == 0);  // the baseline has no ratio to itself
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a results file of another campaign is refused") {
+  const CampaignSpec spec = parse(tiny_spec(2));
+  const fs::path dir = temp_dir("refuse");
+  { ResultStore store(dir / "r.sqlite", identity_of(spec)); }
+  CampaignIdentity other = identity_of(spec);
+  other.spec_text += "# changed\n";
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other),
+                    Contains("another campaign spec") && Contains("refusing to resume"));
+  other = identity_of(spec);
+  other.arm_fingerprint = "x";
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other), Contains("another arm"));
+  std::ofstream(dir / "not.sqlite") << "not a database, but long enough to be read as one....";
+  CHECK_THROWS_WITH(ResultStore(dir / "not.sqlite", identity_of(spec)), Contains("not.sqlite"));
+  CHECK_THROWS_WITH(ResultStore(dir, identity_of(spec)), Contains("not a regular file"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a campaign killed mid-run and started again runs only what is missing") {
+  const fs::path dir = temp_dir("resume");
+  const fs::path spec = dir / "spec.toml";
+  std::ofstream(spec) << tiny_spec(5);  // 20 runs
+  // Uninterrupted.
+  REQUIRE(wait_for(start_campaign(spec, dir / "whole.sqlite", dir / "whole.log")) == 0);
+  REQUIRE(rows_in(dir / "whole.sqlite") == 20);
+  // Killed once some runs are stored, before the last.
+  const pid_t pid = start_campaign(spec, dir / "cut.sqlite", dir / "cut.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (rows_in(dir / "cut.sqlite") < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  const int status = wait_for(pid);
+  REQUIRE(WIFSIGNALED(status));
+  const long kept = rows_in(dir / "cut.sqlite");
+  CHECK(kept >= 4);
+  CHECK(kept < 20);
+  // Started again: the rest, and the same rows as the uninterrupted run.
+  REQUIRE(wait_for(start_campaign(spec, dir / "cut.sqlite", dir / "again.log")) == 0);
+  std::ifstream log(dir / "again.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Contains(fmt::format("{} already in", kept)));
+  CHECK_THAT(text, Contains(fmt::format("ran {} runs", 20 - kept)));
+  const std::vector<std::string> whole = stored_rows(dir / "whole.sqlite");
+  CHECK(whole.size() == 20);
+  CHECK(stored_rows(dir / "cut.sqlite") == whole);  // none lost, none twice, the same figures
+  fs::remove_all(dir);
+}
