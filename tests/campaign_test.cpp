@@ -101,6 +101,7 @@ long rows_in(const fs::path& db) {
   sqlite3* h = nullptr;
   long n = -1;
   if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(h, 5000);  // the campaign may be committing a run
     sqlite3_stmt* s = nullptr;
     if (sqlite3_prepare_v2(h, "SELECT count(*) FROM runs", -1, &s, nullptr) == SQLITE_OK &&
         sqlite3_step(s) == SQLITE_ROW)
@@ -191,6 +192,8 @@ TEST_CASE("a bad campaign spec is a located error") {
              Contains("families[1].name: 'late one' may hold only letters"));
   CHECK_THAT(error_of(replaced(good, "base = \"" + kShort, "base = \"" + kShort + ".missing")),
              Contains("spec.toml:2: base: scenario file"));
+  CHECK_THAT(error_of(replaced(good, "first_seed = 3", "first_seed = 9223372036854775807")),
+             Contains("spec.toml:3: first_seed: 9223372036854775807 leaves no room for 2 seeds"));
   CHECK_THAT(error_of(replaced(good, "first_seed = 3\n", "first_seed = 3\ncolour = 1\n")),
              Contains("spec.toml:4: colour: unknown key"));
   CHECK_THAT(error_of(replaced(good, "station_clearance = 0.0", "station_clearance = 50.0")),
@@ -346,6 +349,7 @@ TEST_CASE("a campaign killed mid-run and started again runs only what is missing
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   kill(pid, SIGKILL);
   const int status = wait_for(pid);
+  INFO("runs stored when killed: " << rows_in(dir / "cut.sqlite"));
   REQUIRE(WIFSIGNALED(status));
   const long kept = rows_in(dir / "cut.sqlite");
   CHECK(kept >= 4);

@@ -82,8 +82,10 @@ int campaign_main(const Arguments& args) {
   const std::vector<campaign::RunRecord> records = store.records();
   campaign::print_campaign_table(stdout, campaign::campaign_statistics(spec, records));
   fmt::print(
-      "fast objs: runs with an object faster than the base scenario's {:.2f} m/s; p95 max "
-      "p/run: the 95% Clopper-Pearson upper bound on a run's collision probability\n",
+      "runs with collision: of the moving arm; p(coll) <= 95%: the exact (Clopper-Pearson) 95% "
+      "upper bound on a run's probability of one; struck stopped: runs in which an object walked "
+      "into the standing arm; fast objs: runs with an object faster than the base scenario's "
+      "{:.2f} m/s; least clear: the least whole-arm clearance (m)\n",
       spec.assumed_max_speed);
   fmt::print("ran {} runs in {:.1f} s ({:.2f} runs/s on {} worker{}); {:.1f} s in all\n", ran,
              run_s, run_s > 0 ? static_cast<double>(ran) / run_s : 0.0, workers,

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -261,6 +262,11 @@ CampaignSpec read(const Reader& r, const toml::table& root, const std::filesyste
   read_base(r, top, base_dir, spec);
   spec.first_seed = r.unsigned_integer(top, "first_seed");
   spec.seeds = r.integer_in(top, "seeds", 1, static_cast<int>(limits::kMaxBatch));
+  // Seeds are stored as SQLite's signed 64-bit integers.
+  if (spec.first_seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) -
+                            static_cast<std::uint64_t>(spec.seeds))
+    r.fail(Reader::line(top, "first_seed"), "first_seed",
+           fmt::format("{} leaves no room for {} seeds below 2^63", spec.first_seed, spec.seeds));
   spec.controllers = read_controllers(r, top);
   const auto families = r.tables(top, "families");
   if (families.empty()) r.fail(Reader::line(top, "families"), "families", "no family is defined");

@@ -83,8 +83,8 @@ void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& r
   fmt::print(out,
              "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
              "{:>6} {:>5} {:>7}\n",
-             "family", w, "ctrl", "runs", "(moving)", "p/run", "stopped", "median", "p90", "worst",
-             "median", "p90", "worst", "backs", "stops", "done", "objs", "clear");
+             "family", w, "ctrl", "runs", "collision", "<= 95%", "stopped", "median", "p90",
+             "worst", "median", "p90", "worst", "backs", "stops", "done", "objs", "clear");
   for (const FamilyStatistics& s : rows) {
     const std::string clear =
         std::isinf(s.least_clearance) ? std::string("-") : number(s.least_clearance, 3);

@@ -156,6 +156,8 @@ ResultStore::ResultStore(const std::filesystem::path& path, const CampaignIdenti
   try {
     // A killed process loses nothing committed; only a crash of the machine itself could.
     impl_->exec("PRAGMA synchronous = NORMAL");
+    // Another program reading the file (sqlite3, a report) holds it briefly: wait for it.
+    sqlite3_busy_timeout(impl_->db, 10000);
     if (impl_->has_campaign())
       impl_->check(identity);
     else
