@@ -76,9 +76,9 @@ void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& r
   std::size_t w = 6;
   for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
   fmt::print(out,
-             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>19} {:>6} {:>6} {:>6} {:>5} "
+             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>6} {:>6} {:>6} {:>5} "
              "{:>7}\n",
-             "", w, "", "", "collided", "p95 max", "struck", "completion (s)", "ratio to ssm",
+             "", w, "", "", "runs with", "p(coll)", "struck", "completion (s)", "ratio to ssm",
              "fall-", "", "not", "fast", "least");
   fmt::print(out,
              "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
