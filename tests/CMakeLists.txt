@@ -137,6 +137,9 @@ set_tests_properties(validate_cli_bad_actuator PROPERTIES
 set_tests_properties(validate_cli_two_sources PROPERTIES
   PASS_REGULAR_EXPRESSION "exactly one of --run FILE, --controller")
 
+# The fuzzers of every parser (tests/fuzz, label fuzz).
+add_subdirectory(fuzz)
+
 # The report: runs read back and checked, the page, and `rmpc report`'s bad-input errors.
 rmpc_add_test(report_test LIBS rmpc::report rmpc::sim)
 target_include_directories(report_test PRIVATE support)  # replace_line.h
