@@ -15,6 +15,15 @@ set(fuzz_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
 set(fuzz_corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)  # the runs made by the fuzz_corpus tests
 file(MAKE_DIRECTORY ${fuzz_corpus})
 set(fuzz_cache "RMPC_CACHE_DIR=${PROJECT_BINARY_DIR}/tests/package_cache")
+# Under AddressSanitizer an allocation too large fails as in a release build (std::bad_alloc, an
+# error the fuzzers report) rather than by aborting the fuzzer; a sanitizer report aborts, so
+# that the fuzzer names the case.
+set(fuzz_env ${fuzz_cache})
+if(RMPC_SANITIZERS MATCHES "address")
+  list(APPEND fuzz_env
+       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1"
+       "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1")
+endif()
 
 # The run and plan files of examples/scenarios/short.toml for both controllers, made by the real
 # rmpc before the fuzzers that read them.
@@ -37,7 +46,7 @@ function(rmpc_add_fuzzer parser)
   add_test(NAME ${name}
            COMMAND ${name} --regressions ${fuzz_regressions}/${parser}
                    --findings ${CMAKE_CURRENT_BINARY_DIR}/findings ${ARG_ARGS})
-  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${fuzz_env}")
 endfunction()
 
 rmpc_add_fuzzer(arm_config LIBS rmpc::config
@@ -55,15 +64,35 @@ rmpc_add_fuzzer(plan_csv LIBS rmpc::sim
                      --corpus ${fuzz_corpus}/ssm.plan.csv)
 set_tests_properties(fuzz_run_csv fuzz_plan_csv PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
 
-# The command lines of the real programs, each case a process with its own time limit (longer
-# under the sanitizers, whose processes are slower).
-set(fuzz_timeout 10)
+# The command lines of the real programs, each case a process with its own time limit (a
+# regression file's is shorter: once fixed, it is refused up front), longer under the
+# sanitizers, whose processes are slower; and fewer cases there.
+set(fuzz_cli_limits --timeout 10 --regression-timeout 5 --cases 400)
 if(RMPC_SANITIZERS)
-  set(fuzz_timeout 40)
+  set(fuzz_cli_limits --timeout 20 --regression-timeout 10 --cases 60)
 endif()
 rmpc_add_fuzzer(cli ARGS --rmpc $<TARGET_FILE:rmpc> --codegen $<TARGET_FILE:rmpc-codegen>
                          --scenario ${fuzz_examples}/scenarios/short.toml
                          --arm ${fuzz_examples}/arms/default-arm.toml --run ${fuzz_corpus}/rmpc.csv
-                         --timeout ${fuzz_timeout})
+                         ${fuzz_cli_limits})
 add_dependencies(fuzz_cli rmpc rmpc-codegen)
-set_tests_properties(fuzz_cli PROPERTIES FIXTURES_REQUIRED fuzz_corpus ENVIRONMENT "${fuzz_cache}")
+set_tests_properties(fuzz_cli PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
+
+# libFuzzer targets of the in-process parsers (libfuzz_<parser>), for long runs by hand; Clang
+# only. The whole project is then built with libFuzzer's coverage, the parsers being in the
+# libraries. The same check of each input as the fuzz tests; an input that fails aborts, which
+# libFuzzer reports with the input saved.
+option(RMPC_LIBFUZZER "Build the libFuzzer targets libfuzz_<parser> (needs Clang)" OFF)
+if(RMPC_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RMPC_LIBFUZZER needs Clang: configure with CC=clang CXX=clang++")
+  endif()
+  target_compile_options(rmpc_compile_options INTERFACE -fsanitize=fuzzer-no-link)
+  foreach(parser arm_config scenario run_csv plan_csv)
+    add_executable(libfuzz_${parser} fuzz_${parser}.cpp)
+    target_compile_definitions(libfuzz_${parser} PRIVATE RMPC_LIBFUZZER_TARGET)
+    target_link_libraries(libfuzz_${parser} PRIVATE rmpc_fuzz_driver rmpc::sim rmpc::config
+                                                     rmpc::compile_options)
+    target_link_options(libfuzz_${parser} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

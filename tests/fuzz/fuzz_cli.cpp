@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <csignal>
@@ -266,6 +267,7 @@ class CommandRunner {
         rmpc_(d.extra("--rmpc")),
         codegen_(d.extra("--codegen")),
         timeout_s_(std::stod(d.extra("--timeout"))),
+        regression_timeout_s_(std::stod(d.extra("--regression-timeout"))),
         environment_(child_environment()) {
     const fs::path inputs = scratch_.path() / "inputs";
     fs::create_directories(inputs);
@@ -292,7 +294,11 @@ class CommandRunner {
   }
 
   fs::path out_dir() const { return scratch_.path() / "out"; }
-  double timeout_s() const { return timeout_s_; }
+  double regression_timeout_s() const { return regression_timeout_s_; }
+  // A regression file must be refused up front, so it has a shorter limit than a case.
+  double timeout_s() const {
+    return rmpc::fuzz::replaying_regression() ? regression_timeout_s_ : timeout_s_;
+  }
 
   Args resolve(const Args& a) const {
     Args r;
@@ -354,7 +360,7 @@ class CommandRunner {
 
   Exit wait_for(pid_t pid) const {
     const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s());
     int status = 0;
     for (;;) {
       const pid_t done = ::waitpid(pid, &status, WNOHANG);
@@ -391,7 +397,7 @@ class CommandRunner {
 
   rmpc::fuzz::ScratchDirectory scratch_;
   std::string rmpc_, codegen_;
-  double timeout_s_;
+  double timeout_s_, regression_timeout_s_;
   std::vector<std::string> environment_;
   std::vector<std::pair<std::string_view, std::string>> places_;
 };
@@ -438,7 +444,7 @@ rmpc::fuzz::FuzzTarget make_target(const rmpc::fuzz::FuzzDriver& driver) {
   auto runner = std::make_shared<const CommandRunner>(driver);
   auto bytes = std::make_shared<const Mutator>(std::vector<std::string>{
       "--scenario examples/scenarios/short.toml 0.25 1e-3 rmpc ssm lag zoh", "x.csv"});
-  const double hang_s = runner->timeout_s() + 15.0;
+  const double hang_s = std::max(runner->timeout_s(), runner->regression_timeout_s()) + 15.0;
   return {"cli", 20.0,
           [bytes](std::mt19937_64& rng) {
             if (pick(rng, 10) == 0) return serialize(garbage(*bytes, rng));
@@ -458,7 +464,8 @@ rmpc::fuzz::FuzzTarget make_target(const rmpc::fuzz::FuzzDriver& driver) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rmpc::fuzz::fuzz_main(argc, argv,
-                               {"--rmpc", "--codegen", "--scenario", "--arm", "--run", "--timeout"},
-                               make_target);
+  return rmpc::fuzz::fuzz_main(
+      argc, argv,
+      {"--rmpc", "--codegen", "--scenario", "--arm", "--run", "--timeout", "--regression-timeout"},
+      make_target);
 }

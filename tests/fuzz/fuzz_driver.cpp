@@ -48,6 +48,7 @@ struct CurrentCase {
   std::atomic<std::int64_t> started_ns{0};
 };
 CurrentCase g_case;
+bool g_replaying_regression = false;
 
 void write_all(int fd, const char* data, std::size_t n) {
   while (n > 0) {
@@ -235,6 +236,10 @@ struct Tally {
 
 }  // namespace
 
+bool replaying_regression() {
+  return g_replaying_regression;
+}
+
 std::mt19937_64 case_rng(std::uint64_t seed, std::uint64_t index) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32)};
@@ -348,9 +353,11 @@ int FuzzDriver::run(const FuzzTarget& target) {
   // reporting it.
   const auto run_one = [&](Tally& tally, const std::string& input, const std::string& label,
                            const std::filesystem::path& save_as, bool must_refuse) {
-    std::snprintf(g_case.banner, sizeof g_case.banner, "  %s: %s\n  input saved as %s\n",
-                  tag.c_str(), label.c_str(), save_as.c_str());
-    std::snprintf(g_case.dump_path, sizeof g_case.dump_path, "%s", save_as.c_str());
+    std::snprintf(g_case.banner, sizeof g_case.banner, "  %s: %s\n  input %s %s\n", tag.c_str(),
+                  label.c_str(), must_refuse ? "in" : "saved as", save_as.c_str());
+    // A regression file is where it is; only a generated case is saved.
+    std::snprintf(g_case.dump_path, sizeof g_case.dump_path, "%s",
+                  must_refuse ? "" : save_as.c_str());
     g_case.input = input.data();
     g_case.input_size = input.size();
     g_case.started_ns = now_ns();
@@ -359,7 +366,9 @@ int FuzzDriver::run(const FuzzTarget& target) {
     Verdict verdict = Verdict::kRefused;
     if (must_refuse) {
       g_case.active = false;  // the child has its own alarm
+      g_replaying_regression = true;
       Isolated r = run_isolated(target, input, hang_s);
+      g_replaying_regression = false;
       failure = r.failure;
       if (r.verdict == Verdict::kAccepted)
         failure = "accepted, but a regression input must be refused";
@@ -434,6 +443,7 @@ int FuzzDriver::run(const FuzzTarget& target) {
       run_one(replayed, read_bytes(f), "regression " + f.string(), f, true);
   }
 
+  symptoms.clear();  // the regressions' are all printed above
   const double budget = o.budget_s.value_or(target.default_budget_s);
   const auto start = Clock::now();
   for (std::uint64_t k = 0; k < o.cases; ++k) {

@@ -79,6 +79,10 @@ class FuzzDriver {
   std::string program_;
 };
 
+// Whether the input being run is a regression file (a target may give those a shorter time
+// limit: once fixed, each is refused up front).
+bool replaying_regression();
+
 // Throws FuzzFailure unless `message` locates the problem: starts with "<file>:" and says more.
 void require_located(std::string_view message, std::string_view file);
 
