@@ -335,54 +335,120 @@ int run_libfuzzer_input(const FuzzTarget& target, const std::uint8_t* data, std:
   std::abort();
 }
 
-int FuzzDriver::run(const FuzzTarget& target) {
-  const FuzzOptions& o = options_;
-  const std::string tag = "fuzz_" + target.name;
-  install_crash_reporting();
-  std::error_code ec;
-  std::filesystem::create_directories(o.findings, ec);
-  const double hang_s = std::max(o.hang_s, target.min_hang_s);
-  Watchdog watchdog(hang_s);
-  Tally cases, replayed;
-  std::map<std::string, Symptom> symptoms;
-  if (!o.only_case && !o.input)
-    std::printf("%s: replay one case with: %s --case K --dump FILE\n", tag.c_str(),
-                program_.c_str());
+namespace {
 
-  // Runs one input under the watchdog and counts it in `tally`; returns whether it failed, after
-  // reporting it.
-  const auto run_one = [&](Tally& tally, const std::string& input, const std::string& label,
-                           const std::filesystem::path& save_as, bool must_refuse) {
-    std::snprintf(g_case.banner, sizeof g_case.banner, "  %s: %s\n  input %s %s\n", tag.c_str(),
-                  label.c_str(), must_refuse ? "in" : "saved as", save_as.c_str());
+// One run of a fuzz program: its target, counts and the symptoms seen.
+class Session {
+ public:
+  Session(const FuzzOptions& o, const FuzzTarget& target, std::string program)
+      : o_(o),
+        target_(target),
+        tag_("fuzz_" + target.name),
+        program_(std::move(program)),
+        hang_s_(std::max(o.hang_s, target.min_hang_s)),
+        watchdog_(hang_s_) {
+    install_crash_reporting();
+    std::error_code ec;
+    std::filesystem::create_directories(o.findings, ec);
+  }
+
+  int replay_input(const std::filesystem::path& file) {
+    const bool failed = run_one(cases_, read_bytes(file), file.string(), file, true);
+    std::printf("%s: %s: %s\n", tag_.c_str(), file.c_str(), verdict_of(cases_));
+    return failed ? 1 : 0;
+  }
+
+  int replay_case(std::uint64_t k) {
+    std::mt19937_64 rng = case_rng(o_.seed, k);
+    const std::string input = target_.generate(rng);
+    if (!o_.dump.empty()) write_bytes(o_.dump, input);
+    const bool failed = run_one(cases_, input, case_label(k), case_file(k), false);
+    std::printf("%s: %s (%zu bytes%s%s): %s\n", tag_.c_str(), case_label(k).c_str(), input.size(),
+                o_.dump.empty() ? "" : ", written to ", o_.dump.c_str(), verdict_of(cases_));
+    return failed ? 1 : 0;
+  }
+
+  // The regression files, then the generated cases within the budget.
+  int run_all() {
+    std::printf("%s: replay one case with: %s --case K --dump FILE\n", tag_.c_str(),
+                program_.c_str());
+    for (const auto& dir : o_.regressions)
+      for (const auto& f : regression_files(dir))
+        run_one(replayed_, read_bytes(f), "regression " + f.string(), f, true);
+    symptoms_.clear();  // the regressions' are all printed above
+    const double budget = o_.budget_s.value_or(target_.default_budget_s);
+    const auto start = Clock::now();
+    for (std::uint64_t k = 0; k < o_.cases; ++k) {
+      if (std::chrono::duration<double>(Clock::now() - start).count() > budget) break;
+      std::mt19937_64 rng = case_rng(o_.seed, k);
+      run_one(cases_, target_.generate(rng), case_label(k), case_file(k), false);
+    }
+    print_summary(std::chrono::duration<double>(Clock::now() - start).count(), budget);
+    return cases_.failed + replayed_.failed == 0 ? 0 : 1;
+  }
+
+ private:
+  static std::vector<std::filesystem::path> regression_files(const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      if (entry.is_regular_file() && entry.path().filename().string()[0] != '.')
+        files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    return files;
+  }
+
+  std::string case_label(std::uint64_t k) const {
+    return "seed " + std::to_string(o_.seed) + " case " + std::to_string(k);
+  }
+  std::filesystem::path case_file(std::uint64_t k) const {
+    return o_.findings / (tag_ + "-seed" + std::to_string(o_.seed) + "-case" + std::to_string(k));
+  }
+  static const char* verdict_of(const Tally& t) {
+    return t.failed ? "FAILED" : t.refused ? "refused cleanly" : "accepted";
+  }
+
+  // Names the case for the crash handler and the watchdog.
+  void announce(const std::string& input, const std::string& label,
+                const std::filesystem::path& save_as, bool regression) {
+    std::snprintf(g_case.banner, sizeof g_case.banner, "  %s: %s\n  input %s %s\n", tag_.c_str(),
+                  label.c_str(), regression ? "in" : "saved as", save_as.c_str());
     // A regression file is where it is; only a generated case is saved.
     std::snprintf(g_case.dump_path, sizeof g_case.dump_path, "%s",
-                  must_refuse ? "" : save_as.c_str());
+                  regression ? "" : save_as.c_str());
     g_case.input = input.data();
     g_case.input_size = input.size();
     g_case.started_ns = now_ns();
-    g_case.active = true;
-    std::string failure;
-    Verdict verdict = Verdict::kRefused;
-    if (must_refuse) {
-      g_case.active = false;  // the child has its own alarm
+    g_case.active = !regression;  // a regression's child process has its own alarm
+  }
+
+  // The failure of one input, empty when there is none.
+  std::string execute(const std::string& input, bool regression, Verdict& verdict) const {
+    if (regression) {
       g_replaying_regression = true;
-      Isolated r = run_isolated(target, input, hang_s);
+      const Isolated r = run_isolated(target_, input, hang_s_);
       g_replaying_regression = false;
-      failure = r.failure;
       if (r.verdict == Verdict::kAccepted)
-        failure = "accepted, but a regression input must be refused";
-    } else {
-      try {
-        verdict = target.run(input);
-      } catch (const FuzzFailure& e) {
-        failure = e.what();
-      } catch (const std::exception& e) {
-        failure = std::string("an undocumented exception escaped: ") + e.what();
-      } catch (...) {
-        failure = "a non-std exception escaped";
-      }
+        return "accepted, but a regression input must be refused";
+      return r.failure;
     }
+    try {
+      verdict = target_.run(input);
+      return "";
+    } catch (const FuzzFailure& e) {
+      return e.what();
+    } catch (const std::exception& e) {
+      return std::string("an undocumented exception escaped: ") + e.what();
+    } catch (...) {
+      return "a non-std exception escaped";
+    }
+  }
+
+  // Runs one input and counts it in `tally`; returns whether it failed, after reporting it.
+  bool run_one(Tally& tally, const std::string& input, const std::string& label,
+               const std::filesystem::path& save_as, bool regression) {
+    announce(input, label, save_as, regression);
+    Verdict verdict = Verdict::kRefused;
+    const std::string failure = execute(input, regression, verdict);
     g_case.active = false;
     g_case.input = nullptr;
     ++tally.tried;
@@ -391,77 +457,48 @@ int FuzzDriver::run(const FuzzTarget& target) {
       return false;
     }
     ++tally.failed;
-    // The first case of each symptom is printed and saved; the rest are counted.
-    auto [it, first] = symptoms.try_emplace(symptom_of(failure), Symptom{label, 0});
+    // Every failing regression and the first case of each symptom are printed; the rest counted.
+    auto [it, first] = symptoms_.try_emplace(symptom_of(failure), Symptom{label, 0});
     ++it->second.count;
-    if ((first && symptoms.size() <= 40) || must_refuse) {
-      std::printf("FAIL %s: %s\n  %s\n", tag.c_str(), label.c_str(), failure.c_str());
-      if (!must_refuse) {
+    if ((first && symptoms_.size() <= 40) || regression) {
+      std::printf("FAIL %s: %s\n  %s\n", tag_.c_str(), label.c_str(), failure.c_str());
+      if (!regression) {
         write_bytes(save_as, input);
         std::printf("  input saved as %s\n", save_as.c_str());
       }
     }
     std::fflush(stdout);
     return true;
-  };
-  const auto case_label = [&](std::uint64_t k) {
-    return "seed " + std::to_string(o.seed) + " case " + std::to_string(k);
-  };
-  const auto case_file = [&](std::uint64_t k) {
-    return o.findings / (tag + "-seed" + std::to_string(o.seed) + "-case" + std::to_string(k));
-  };
-  const auto verdict_of = [](const Tally& t) {
-    return t.failed ? "FAILED" : t.refused ? "refused cleanly" : "accepted";
-  };
-
-  if (o.input) {
-    const bool failed = run_one(cases, read_bytes(*o.input), o.input->string(), *o.input, true);
-    std::printf("%s: %s: %s\n", tag.c_str(), o.input->c_str(), verdict_of(cases));
-    return failed ? 1 : 0;
-  }
-  if (o.only_case) {
-    std::mt19937_64 rng = case_rng(o.seed, *o.only_case);
-    const std::string input = target.generate(rng);
-    if (!o.dump.empty()) write_bytes(o.dump, input);
-    const bool failed =
-        run_one(cases, input, case_label(*o.only_case), case_file(*o.only_case), false);
-    std::printf("%s: seed %llu case %llu (%zu bytes%s%s): %s\n", tag.c_str(),
-                static_cast<unsigned long long>(o.seed),
-                static_cast<unsigned long long>(*o.only_case), input.size(),
-                o.dump.empty() ? "" : ", written to ", o.dump.c_str(), verdict_of(cases));
-    return failed ? 1 : 0;
   }
 
-  // Regressions first: each file must be refused cleanly.
-  for (const auto& dir : o.regressions) {
-    std::vector<std::filesystem::path> files;
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
-      if (entry.is_regular_file() && entry.path().filename().string()[0] != '.')
-        files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files)
-      run_one(replayed, read_bytes(f), "regression " + f.string(), f, true);
+  void print_summary(double elapsed, double budget) const {
+    const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
+    std::printf(
+        "%s: %llu regression files, %llu failed; seed %llu: %llu mutated inputs in %.1f s "
+        "(budget %.0f s, at most %llu): %llu refused cleanly, %llu accepted, %llu failed\n",
+        tag_.c_str(), u(replayed_.tried), u(replayed_.failed), u(o_.seed), u(cases_.tried), elapsed,
+        budget, u(o_.cases), u(cases_.refused), u(cases_.accepted), u(cases_.failed));
+    for (const auto& [symptom, seen] : symptoms_)
+      std::printf("  %6llu x %s (first: %s)\n", u(seen.count), symptom.c_str(),
+                  seen.first_case.c_str());
   }
 
-  symptoms.clear();  // the regressions' are all printed above
-  const double budget = o.budget_s.value_or(target.default_budget_s);
-  const auto start = Clock::now();
-  for (std::uint64_t k = 0; k < o.cases; ++k) {
-    if (std::chrono::duration<double>(Clock::now() - start).count() > budget) break;
-    std::mt19937_64 rng = case_rng(o.seed, k);
-    run_one(cases, target.generate(rng), case_label(k), case_file(k), false);
-  }
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
-  std::printf(
-      "%s: %llu regression files, %llu failed; seed %llu: %llu mutated inputs in %.1f s (budget "
-      "%.0f s, at most %llu): %llu refused cleanly, %llu accepted, %llu failed\n",
-      tag.c_str(), u(replayed.tried), u(replayed.failed), u(o.seed), u(cases.tried), elapsed,
-      budget, u(o.cases), u(cases.refused), u(cases.accepted), u(cases.failed));
-  for (const auto& [symptom, seen] : symptoms)
-    std::printf("  %6llu x %s (first: %s)\n", u(seen.count), symptom.c_str(),
-                seen.first_case.c_str());
-  return cases.failed + replayed.failed == 0 ? 0 : 1;
+  const FuzzOptions& o_;
+  const FuzzTarget& target_;
+  std::string tag_, program_;
+  double hang_s_;
+  Watchdog watchdog_;
+  Tally cases_, replayed_;
+  std::map<std::string, Symptom> symptoms_;
+};
+
+}  // namespace
+
+int FuzzDriver::run(const FuzzTarget& target) {
+  Session session(options_, target, program_);
+  if (options_.input) return session.replay_input(*options_.input);
+  if (options_.only_case) return session.replay_case(*options_.only_case);
+  return session.run_all();
 }
 
 int fuzz_main(int argc, char** argv, const std::vector<std::string_view>& extra_flags,

@@ -7,7 +7,8 @@
 // alone: `fuzz_x --seed S --case K --dump FILE`.
 //
 // Options: --seed S, --cases N, --budget SECONDS (or $RMPC_FUZZ_BUDGET), --hang SECONDS,
-// --case K, --dump FILE, --input FILE (run one file), --regressions DIR, --corpus FILE,
+// --case K, --dump FILE, --input FILE (run one file, which must be refused like a regression),
+// --regressions DIR, --corpus FILE,
 // --findings DIR (failing inputs are written there), and the target's own --flag VALUE pairs.
 #pragma once
 
