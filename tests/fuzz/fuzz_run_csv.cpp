@@ -28,6 +28,10 @@ void require_real_column(const std::string& message) {
     std::set<std::string, std::less<>> names;
     std::stringstream header(rmpc::sim::run_csv_header(0));
     for (std::string name; std::getline(header, name, ',');) names.insert(name);
+    // The first line's keys, which its errors call columns too.
+    for (const char* key : {"dt", "link_radius", "seed", "done", "cycles", "min_clearance",
+                            "collisions", "struck_while_stopped"})
+      names.insert(key);
     return names;
   }();
   const auto object_column = [](std::string_view name) {  // obj<i>_x, _y, _h, _present
@@ -45,7 +49,7 @@ void require_real_column(const std::string& message) {
         std::string_view(message).substr(begin, message.find_first_of(": ", begin) - begin);
     const bool number = !name.empty() && name.find_first_not_of("0123456789") == name.npos;
     if (!number && !columns.contains(name) && !object_column(name))
-      throw rmpc::fuzz::FuzzFailure("the error names a column that the file does not have: " +
+      throw rmpc::fuzz::FuzzFailure("the error names a column that the file does not have\n  " +
                                     message);
   }
 }
