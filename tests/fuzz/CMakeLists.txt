@@ -69,7 +69,7 @@ set_tests_properties(fuzz_run_csv fuzz_plan_csv PROPERTIES FIXTURES_REQUIRED fuz
 # sanitizers, whose processes are slower; and fewer cases there.
 set(fuzz_cli_limits --timeout 10 --regression-timeout 5 --cases 400)
 if(RMPC_SANITIZERS)
-  set(fuzz_cli_limits --timeout 20 --regression-timeout 8 --cases 40 --budget 15)
+  set(fuzz_cli_limits --timeout 20 --regression-timeout 8 --cases 40 --default-budget 15)
 endif()
 rmpc_add_fuzzer(cli ARGS --rmpc $<TARGET_FILE:rmpc> --codegen $<TARGET_FILE:rmpc-codegen>
                          --scenario ${fuzz_examples}/scenarios/short.toml

@@ -273,6 +273,8 @@ FuzzDriver::FuzzDriver(int argc, char** argv, const std::vector<std::string_view
       o.cases = parse_u64(flag, v);
     else if (flag == "--budget")
       o.budget_s = parse_seconds(flag, v);
+    else if (flag == "--default-budget")
+      o.default_budget_s = parse_seconds(flag, v);
     else if (flag == "--hang")
       o.hang_s = parse_seconds(flag, v);
     else if (flag == "--case")
@@ -376,7 +378,8 @@ class Session {
       for (const auto& f : regression_files(dir))
         run_one(replayed_, read_bytes(f), "regression " + f.string(), f, true);
     symptoms_.clear();  // the regressions' are all printed above
-    const double budget = o_.budget_s.value_or(target_.default_budget_s);
+    const double budget =
+        o_.budget_s.value_or(o_.default_budget_s.value_or(target_.default_budget_s));
     const auto start = Clock::now();
     for (std::uint64_t k = 0; k < o_.cases; ++k) {
       if (std::chrono::duration<double>(Clock::now() - start).count() > budget) break;

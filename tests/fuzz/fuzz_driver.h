@@ -6,10 +6,10 @@
 // the case is named first. Case K of seed S is the same input everywhere and can be replayed
 // alone: `fuzz_x --seed S --case K --dump FILE`.
 //
-// Options: --seed S, --cases N, --budget SECONDS (or $RMPC_FUZZ_BUDGET), --hang SECONDS,
-// --case K, --dump FILE, --input FILE (run one file, which must be refused like a regression),
-// --regressions DIR, --corpus FILE,
-// --findings DIR (failing inputs are written there), and the target's own --flag VALUE pairs.
+// Options: --seed S, --cases N, --budget SECONDS (else $RMPC_FUZZ_BUDGET, else --default-budget,
+// else the target's), --hang SECONDS, --case K, --dump FILE, --input FILE (run one file, which
+// must be refused like a regression), --regressions DIR, --corpus FILE, --findings DIR (failing
+// inputs are written there), and the target's own --flag VALUE pairs.
 #pragma once
 
 #include <cstddef>
@@ -36,7 +36,8 @@ struct FuzzFailure : std::runtime_error {
 struct FuzzOptions {
   std::uint64_t seed = 13;
   std::uint64_t cases = 1000000;
-  std::optional<double> budget_s;  // the target's default when not given
+  std::optional<double> budget_s;          // --budget, else $RMPC_FUZZ_BUDGET
+  std::optional<double> default_budget_s;  // when neither is given; else the target's
   double hang_s = 5.0;
   std::optional<std::uint64_t> only_case;
   std::filesystem::path dump;
