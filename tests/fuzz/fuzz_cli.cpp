@@ -31,6 +31,7 @@
 
 #include "fuzz_driver.h"
 #include "mutator.h"
+#include "rmpc/config/plausible_range.h"
 #include "scratch_directory.h"
 
 namespace {
@@ -230,6 +231,20 @@ Args garbage(const Mutator& bytes, std::mt19937_64& rng) {
   return a;
 }
 
+// A batch within the limit is real work (two runs per scenario), which a time limit per case
+// cannot tell from a hang: the fuzzer makes such batches 2 and leaves those beyond the limit
+// (which must be refused up front) as they are.
+void keep_batches_small(Args& a) {
+  for (std::size_t i = 0; i + 1 < a.size(); ++i) {
+    if (a[i] != "--batch") continue;
+    char* end = nullptr;
+    const double k = std::strtod(a[i + 1].c_str(), &end);
+    if (end != a[i + 1].c_str() && *end == '\0' && k > 3 &&
+        k <= static_cast<double>(rmpc::config::limits::kMaxBatch))
+      a[i + 1] = "2";
+  }
+}
+
 std::string serialize(const Args& a) {
   std::string s;
   for (const std::string& x : a) s += x + "\n";
@@ -418,10 +433,14 @@ std::string fmt_seconds(double s) {
 Verdict judge(const CommandRunner& runner, const Args& resolved) {
   std::string err;
   const Exit e = runner.run(resolved, err);
-  std::string command;
+  std::string command, shape = resolved[0];
   for (const std::string& x : resolved) command += " '" + x + "'";
+  // The program and its flags without their values: one symptom per kind of command.
+  for (std::size_t i = 1; i < resolved.size(); ++i)
+    if (i == 1 || resolved[i].starts_with("--")) shape += " " + resolved[i];
   const auto fail = [&](const std::string& what) {
-    throw FuzzFailure(what + "\n  command:" + command + "\n  stderr: " + err.substr(0, 600));
+    throw FuzzFailure(what + " (" + shape.substr(0, 120) + ")\n  command:" + command +
+                      "\n  stderr: " + err.substr(0, 600));
   };
   if (e.timed_out)
     fail("still running after " + fmt_seconds(runner.timeout_s()) + " s (killed): a hang");
@@ -447,10 +466,15 @@ rmpc::fuzz::FuzzTarget make_target(const rmpc::fuzz::FuzzDriver& driver) {
   const double hang_s = std::max(runner->timeout_s(), runner->regression_timeout_s()) + 15.0;
   return {"cli", 20.0,
           [bytes](std::mt19937_64& rng) {
-            if (pick(rng, 10) == 0) return serialize(garbage(*bytes, rng));
-            Args a = templates()[pick(rng, templates().size())];
-            for (std::size_t n = pick(rng, 2) == 0 ? 1 : 2 + pick(rng, 2); n > 0; --n)
-              mutate_command(a, *bytes, rng);
+            Args a;
+            if (pick(rng, 10) == 0) {
+              a = garbage(*bytes, rng);
+            } else {
+              a = templates()[pick(rng, templates().size())];
+              for (std::size_t n = pick(rng, 2) == 0 ? 1 : 2 + pick(rng, 2); n > 0; --n)
+                mutate_command(a, *bytes, rng);
+            }
+            keep_batches_small(a);
             return serialize(a);
           },
           [runner](const std::string& input) {
