@@ -265,7 +265,7 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_meta("scenario", ""), "key scenario: empty");
   refused(with_meta("scenario", "sh\x01ort"),
           "key scenario: 'sh\\x01ort' holds a control character");
-  refused(with_meta("samples", "0"), "key samples: '0' is not an integer in [1, 86400000]");
+  refused(with_meta("samples", "0"), "key samples: '0' is not an integer in [1, 1000000]");
   refused(with_meta("colour", "red"), "unknown key 'colour' in the first line");
   refused(with_line(1, good().lines[0] + "; done=1"), "key done appears twice in the first line");
   refused(with_meta("arm", "", true), "the first line has no arm");

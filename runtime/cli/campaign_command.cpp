@@ -12,12 +12,14 @@
 #include <thread>
 
 #include "cli_command.h"
+#include "output_check.h"
 #include "rmpc/campaign/campaign_pool.h"
 #include "rmpc/campaign/campaign_runner.h"
 #include "rmpc/campaign/campaign_spec.h"
 #include "rmpc/campaign/campaign_statistics.h"
 #include "rmpc/campaign/result_store.h"
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/io/output_files.h"
 
 namespace rmpc::cli {
 namespace {
@@ -57,9 +59,11 @@ int campaign_main(const Arguments& args) {
   }
   if (spec_file.empty()) throw UsageError("--spec is required");
   if (out.empty()) throw UsageError("--out is required");
+  if (!csv.empty()) check_output("--csv", csv);
 
   const auto t0 = std::chrono::steady_clock::now();
   const campaign::CampaignSpec spec = campaign::load_campaign_spec(spec_file);
+  for (const std::string& w : spec.base.warnings) fmt::print(stderr, "{}\n", w);
   const campaign::CampaignIdentity identity{spec.name, spec.text, spec.base_text,
                                             config::arm_fingerprint(spec.base.arm),
                                             campaign::code_fingerprint()};
@@ -91,7 +95,9 @@ int campaign_main(const Arguments& args) {
              run_s, run_s > 0 ? static_cast<double>(ran) / run_s : 0.0, workers,
              workers == 1 ? "" : "s", std::chrono::duration<double>(t1 - t0).count());
   if (!csv.empty()) {
-    campaign::write_runs_csv(csv, records);
+    io::OutputFiles files;
+    files.write(csv, campaign::runs_csv(records));
+    files.commit();
     fmt::print("{} runs written to {}\n", records.size(), csv.string());
   }
   return 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -27,7 +28,9 @@ namespace {
 // The scenario file's warnings, on stderr before its first run: once per process, as a batch
 // runs variants of the same file many times.
 void print_warnings(const sim::Scenario& sc) {
+  static std::mutex mutex;  // runs may be made on several threads
   static std::set<std::string> printed;
+  const std::lock_guard lock(mutex);
   for (const std::string& w : sc.warnings)
     if (printed.insert(w).second) fmt::print(stderr, "{}\n", w);
 }
@@ -47,6 +50,9 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   builder::PackageBuildOptions build;
   build.formulation = nlp::Formulation::kWholeArmRmpc;
   const builder::BuiltPackage package = builder::build_package(sc.arm, build);
+  if (!package.rebuilt_because.empty())
+    fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",
+               package.rebuilt_because);
   control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
   control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(), settings);

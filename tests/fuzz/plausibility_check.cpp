@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "fuzz_driver.h"
+#include "rmpc/sim/run_cell_ranges.h"
 
 namespace rmpc::fuzz {
 namespace {
@@ -94,7 +95,7 @@ void PlausibilityCheck::scenario(const sim::Scenario& s) {
   c.in("sensor.delay_min", s.sensor.delay_min, limits::kDuration);
   c.in("sensor.delay_max", s.sensor.delay_max, limits::kDuration);
   c.in("sensor.error_scale", s.sensor.error_scale, limits::kFraction);
-  c.in("safety.link_radius", s.link_radius, limits::kNonNegativeLength);
+  c.in("safety.link_radius", s.link_radius, limits::kLength);
   for (double r : {s.ssm.r2, s.ssm.r3}) c.in("ssm.r2/r3", r, limits::kLength);
   c.in("simulation.max_time", s.max_time, limits::kDuration);
   c.at_most("simulation.substeps", s.substeps, limits::kMaxSubsteps);
@@ -107,7 +108,7 @@ void PlausibilityCheck::run(const sim::RunResult& r) {
   if (r.controller != "rmpc" && r.controller != "ssm")
     c.fail("controller", "'" + r.controller + "'", "rmpc or ssm");
   c.in("dt", r.dt, limits::kSampleTime);
-  c.in("link_radius", r.link_radius, limits::kNonNegativeLength);
+  c.in("link_radius", r.link_radius, limits::kLength);
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const sim::Sample& s = r.samples[k];
     c.what_ = "a run (sample " + std::to_string(k) + ")";
@@ -123,7 +124,7 @@ void PlausibilityCheck::run(const sim::RunResult& r) {
   }
   c.what_ = "a run";
   for (const sim::ObjectState& o : r.objects) {
-    for (double x : o.position) c.in("object position", x, limits::kCoordinate);
+    for (double x : o.position) c.in("object position", x, sim::kObjectCoordinate);
     c.in("object height", o.height, limits::kLength);
   }
 }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,12 @@
 
 namespace rmpc::io {
 namespace {
+
+// Unique within the process (across sets and threads), as the process id is across processes.
+unsigned next_serial() {
+  static std::atomic<unsigned> serial{0};
+  return serial.fetch_add(1, std::memory_order_relaxed);
+}
 
 namespace fs = std::filesystem;
 
@@ -145,7 +152,7 @@ fs::path OutputFiles::temporary_beside(const fs::path& path, std::string_view su
   // Hidden, and unique to this process and file, so that two commands writing the same output
   // at once each rename a whole file.
   return path.parent_path() /
-         fmt::format(".{}.{}-{}{}", path.filename().string(), ::getpid(), serial_++, suffix);
+         fmt::format(".{}.{}-{}{}", path.filename().string(), ::getpid(), next_serial(), suffix);
 }
 
 void OutputFiles::check_replaceable(const Entry& e) const {

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "rmpc/config/config_error.h"
+#include "rmpc/config/fnv1a.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/config/toml_reader.h"
 #include "rmpc/sim/random_stream.h"
@@ -183,10 +184,11 @@ void read_kind_keys(const Reader& r, const Table& tb, const sim::Scenario& base,
 }
 
 bool valid_name(std::string_view name) {
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-           c == '_';
-  });
+  return !name.empty() && name.size() <= limits::kMaxNameLength &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                  c == '-' || c == '_';
+         });
 }
 
 Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
@@ -207,10 +209,13 @@ Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
     f.sensor_delay = range_in(r, tb, "sensor_delay", limits::kDuration);
   if (tb.t.get("sensor_error_scale") != nullptr)
     f.sensor_error_scale = r.number_in(tb, "sensor_error_scale", limits::kFraction);
-  // A drawing the ranges do not allow (a station clearance no path keeps) is found here, at the
-  // family, rather than in a run.
+  // A drawing the ranges do not allow (a station clearance no path keeps), or a run beyond the
+  // limits with the most objects the family may draw, is found here, at the family, rather than
+  // in a run of some later seed.
   try {
-    (void)run_scenario(spec, f, spec.first_seed);
+    sim::Scenario most = run_scenario(spec, f, spec.first_seed);
+    most.objects.resize(static_cast<std::size_t>(f.objects.count_max));
+    if (const auto excess = sim::run_limit_excess(most)) r.fail(line_of(tb.t), tb.path, *excess);
   } catch (const std::invalid_argument& e) {
     r.fail(line_of(tb.t), tb.path, e.what());
   }
@@ -274,18 +279,11 @@ CampaignSpec read(const Reader& r, const toml::table& root, const std::filesyste
   return spec;
 }
 
-// FNV-1a of a family's name: its runs' seeds differ from every other family's.
-std::uint64_t name_hash(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-  return h;
-}
-
 }  // namespace
 
 sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed) {
   sim::Scenario sc = spec.base;
-  const std::uint64_t run_seed = sim::derived_seed(name_hash(family.name), seed);
+  const std::uint64_t run_seed = sim::derived_seed(config::fnv1a(family.name), seed);
   sc.name = fmt::format("{}/{}/{}", spec.base.name, family.name, seed);
   sc.objects = sim::draw_family(family.objects, sc, sim::derived_seed(run_seed, 0));
   sc.listed_objects = sc.objects.size();

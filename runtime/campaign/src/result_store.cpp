@@ -9,6 +9,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include "rmpc/config/fnv1a.h"
+
 namespace rmpc::campaign {
 namespace {
 
@@ -79,14 +81,13 @@ std::string what_differs(std::size_t column) {
 std::string code_fingerprint() {
   std::ifstream in("/proc/self/exe", std::ios::binary);
   if (!in) throw std::runtime_error("cannot read the running program for its code fingerprint");
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a over the executable's bytes
+  config::Fnv1a h;  // over the executable's bytes
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i)
-      h = (h ^ static_cast<unsigned char>(buf[i])) * 0x100000001b3ULL;
+    h.update(std::string_view(buf, static_cast<std::size_t>(in.gcount())));
     if (!in) break;
   }
-  return fmt::format("{:016x}", h);
+  return fmt::format("{:016x}", h.value());
 }
 
 struct ResultStore::Impl {
@@ -186,7 +187,7 @@ void ResultStore::insert(const RunRecord& r) {
     names += fmt::format(", {}", c.name);
     marks += ", ?";
   }
-  Statement s(impl_->db, fmt::format("INSERT INTO runs ({}) VALUES ({})", names, marks),
+  Statement s(impl_->db, fmt::format("INSERT OR IGNORE INTO runs ({}) VALUES ({})", names, marks),
               impl_->file);
   s.text(1, r.family);
   sqlite3_bind_int64(s.get(), 2, r.seed);
@@ -233,39 +234,23 @@ std::vector<RunRecord> ResultStore::records() const {
   return out;
 }
 
-void write_runs_csv(const std::filesystem::path& path, const std::vector<RunRecord>& records) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp.string()));
-    out << "family,seed,controller";
-    for (const RunColumn& c : run_columns()) out << ',' << c.name;
-    out << '\n';
-    for (const RunRecord& r : records) {
-      out << fmt::format("{},{},{}", r.family, r.seed, r.controller);
-      for (const RunColumn& c : run_columns()) {
-        if (const auto* l = std::get_if<long RunRecord::*>(&c.field)) {
-          out << ',' << r.**l;
-        } else {
-          const double v = r.*std::get<double RunRecord::*>(c.field);
-          out << (std::isfinite(v) ? fmt::format(",{:.17g}", v) : std::string(","));
-        }
+std::string runs_csv(const std::vector<RunRecord>& records) {
+  std::string out = "family,seed,controller";
+  for (const RunColumn& c : run_columns()) out += fmt::format(",{}", c.name);
+  out += '\n';
+  for (const RunRecord& r : records) {
+    out += fmt::format("{},{},{}", r.family, r.seed, r.controller);
+    for (const RunColumn& c : run_columns()) {
+      if (const auto* l = std::get_if<long RunRecord::*>(&c.field)) {
+        out += fmt::format(",{}", r.**l);
+      } else {
+        const double v = r.*std::get<double RunRecord::*>(c.field);
+        out += std::isfinite(v) ? fmt::format(",{:.17g}", v) : std::string(",");
       }
-      out << '\n';
     }
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("{}: cannot write the file", tmp.string()));
-    }
+    out += '\n';
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
-  }
+  return out;
 }
 
 }  // namespace rmpc::campaign

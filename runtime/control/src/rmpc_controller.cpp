@@ -63,7 +63,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   if (pkg.n_p() != 5 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 18)
     throw std::invalid_argument("RmpcController: package '" + pkg.name() +
                                 "' is not the whole-arm problem whole-arm-rmpc");
-  if (settings_.solve_budget_ms <= 0 || settings_.solve_budget_iterations < 1 ||
+  if (!(settings_.solve_budget_ms > 0) || settings_.solve_budget_iterations < 1 ||
       settings_.clear_samples < 1)
     throw std::invalid_argument(
         "RmpcController: the solve budget and clear samples must be positive");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -146,7 +147,9 @@ void print_validation(std::FILE* out, const ValidationReport& r) {
 }
 
 void write_dense_csv(const std::filesystem::path& path, const ValidationReport& r) {
-  std::FILE* out = std::fopen(path.c_str(), "w");
+  // Owned, so that a print that throws does not leak it.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "w"), &std::fclose);
+  std::FILE* out = file.get();
   if (!out) throw std::runtime_error("cannot write the dense trajectory '" + path.string() + "'");
   const int n = model::actuator_states(r.actuator);
   static const char* groups[3] = {"q", "r", "a"};
@@ -159,7 +162,7 @@ void write_dense_csv(const std::filesystem::path& path, const ValidationReport& 
     fmt::print(out, ",{},{},{},{}\n", d.p4[0], d.p4[1], d.p4[2], d.clearance);
   }
   const bool failed = std::ferror(out) != 0;
-  if (std::fclose(out) != 0 || failed)
+  if (std::fclose(file.release()) != 0 || failed)
     throw std::runtime_error("cannot write the dense trajectory '" + path.string() + "'");
 }
 

@@ -56,7 +56,6 @@ class OutputFiles {
 
   std::vector<Entry> entries_;
   std::vector<std::filesystem::path> created_dirs_;  // outermost first
-  unsigned serial_ = 0;
   bool committed_ = false;
   bool failed_ = false;  // a write failed: the set is incomplete and cannot be committed
 };

@@ -52,9 +52,7 @@ class ResultStore {
   std::unique_ptr<Impl> impl_;
 };
 
-// The runs as CSV: the key, then run_columns() in order (empty for a missing value). Throws
-// std::runtime_error naming the file when it cannot be written; written to a temporary beside
-// it and renamed, so a failure leaves no half-written file.
-void write_runs_csv(const std::filesystem::path& path, const std::vector<RunRecord>& records);
+// The runs as CSV text: the key, then run_columns() in order (empty for a missing value).
+std::string runs_csv(const std::vector<RunRecord>& records);
 
 }  // namespace rmpc::campaign

@@ -40,14 +40,12 @@
 
 namespace rmpc::control {
 
-// The wall time of one Ipopt iteration of the tuned solver: bench/solver_benchmark's "ms/iter"
-// of its cold solves with the sparse LDL^T ("tuned (sparse LDL^T)", N = 20). The iteration budget
-// is the wall-clock budget divided by it: as many iterations as fit in that time on the machine
-// the benchmark ran on.
-inline constexpr double kBenchmarkMsPerIteration = 0.115;
-inline constexpr double kDefaultSolveBudgetMs = 80.0;
-inline constexpr int kDefaultSolveBudgetIterations =
-    static_cast<int>(kDefaultSolveBudgetMs / kBenchmarkMsPerIteration);
+inline constexpr double kDefaultSolveBudgetMs = 80.0;  // below the sample time
+// Ipopt iterations for a warm solve and its cold retry together. Below a single solve's max_iter
+// (IpoptOptions::tuned()), so that this budget, not Ipopt's own limit, decides which solves are
+// used; at the per-iteration cost bench/solver_benchmark prints ("ms/iter") it takes well under
+// kDefaultSolveBudgetMs, so on such a machine the two budgets refuse the same solves.
+inline constexpr int kDefaultSolveBudgetIterations = 150;
 
 enum class SolveBudget {
   kIterations,  // solve_budget_iterations: simulation and campaigns, machine-independent

@@ -20,8 +20,7 @@ inline constexpr config::PlausibleRange kObjectCoordinate{-kObjectReach, kObject
 // farthest object (+inf, where none is present, is allowed by the reader).
 inline constexpr config::PlausibleRange kClearance{-2.0 * config::limits::kLength.upper,
                                                    2.0 * kObjectReach, false, "m"};
-// Samples in one run: the longest run at the shortest sample time.
-inline constexpr std::int64_t kMaxRunSamples = static_cast<std::int64_t>(
-    config::limits::kDuration.upper / config::limits::kSampleTime.lower + 0.5);
+// Samples in one run: the most the simulator runs.
+inline constexpr std::int64_t kMaxRunSamples = config::limits::kMaxSamplesPerRun;
 
 }  // namespace rmpc::sim
