@@ -166,9 +166,12 @@ void draw_crowd(const ObjectFamily& f, const Scenario& sc, std::uint64_t seed, i
 std::vector<Eigen::Vector2d> transfer_path(const Scenario& sc) {
   const control::NominalTrajectory nominal(sc.arm, sc.task);
   std::vector<Eigen::Vector2d> path;
-  for (double t = 0.0; t < nominal.cycle_duration(); t += sc.arm.dt)
+  // t = k dt, not a running sum: every point is at a sample, however many there are.
+  for (long k = 0; static_cast<double>(k) * sc.arm.dt < nominal.cycle_duration(); ++k) {
+    const double t = static_cast<double>(k) * sc.arm.dt;
     if (nominal.phase(t) == control::Phase::kTransfer)
       path.push_back(model::end_effector(sc.arm.links, nominal.x(t)).head<2>());
+  }
   if (path.empty()) path.push_back(sc.task.pick.head<2>());
   return path;
 }
@@ -230,7 +233,8 @@ std::vector<double> phase_starts(const Scenario& sc, control::Phase phase) {
   const control::NominalTrajectory nominal(sc.arm, sc.task);
   std::vector<double> starts;
   bool in = false;
-  for (double t = 0.0; t <= nominal.duration(); t += sc.arm.dt) {
+  for (long k = 0; static_cast<double>(k) * sc.arm.dt <= nominal.duration(); ++k) {
+    const double t = static_cast<double>(k) * sc.arm.dt;  // at a sample, as the run's times are
     const bool now = nominal.phase(t) == phase;
     if (now && !in) starts.push_back(t);
     in = now;
