@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "extreme_numbers.h"
 #include "replace_line.h"
 
 #include <cstddef>
@@ -465,38 +466,13 @@ TEST_CASE("removing any one line or truncating the file never crashes") {
 TEST_CASE("any number replaced by an extreme value is read or refused with a ConfigError") {
   // Every other outcome (std::bad_alloc, std::invalid_argument from deeper down, a hang) is a
   // value whose range or cross-check is missing.
-  const char* extremes[] = {"1e300",
-                            "-1e300",
-                            "0",
-                            "-0.0",
-                            "5e-324",
-                            "-1",
-                            "1e6",
-                            "nan",
-                            "2147483648",
-                            "inf",
-                            "9223372036854775807"};
-  const std::regex number(R"([0-9]+(\.[0-9]+)?(e-?[0-9]+)?)");
-  const std::string valid(kValid);
-  std::istringstream in(valid);
-  std::string line;
-  int tried = 0;
-  for (int i = 1; std::getline(in, line); ++i) {
-    for (auto m = std::sregex_iterator(line.begin(), line.end(), number);
-         m != std::sregex_iterator(); ++m) {
-      for (const char* value : extremes) {
-        const std::string mutated =
-            line.substr(0, static_cast<std::size_t>(m->position())) + value +
-            line.substr(static_cast<std::size_t>(m->position() + m->length()));
-        const std::string text = rmpc::testing::replace_line(valid, i, mutated);
-        INFO("line " << i << ": " << mutated);
-        ++tried;
+  const int tried = rmpc::testing::for_each_extreme_number(
+      std::string(kValid), [](const std::string& text, int line, const std::string& mutated) {
+        INFO("line " << line << ": " << mutated);
         try {
           (void)parse_arm_config(text, "m.toml");
         } catch (const ConfigError&) {
         }
-      }
-    }
-  }
+      });
   CHECK(tried > 300);
 }

@@ -148,12 +148,7 @@ ArmConfig read(const Reader& r, const toml::table& root) {
 
 ArmConfig parse_arm_config(std::string_view toml_text, std::string_view source_name) {
   const Reader r{std::string(source_name)};
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    r.fail(line_of(e.source()), "", fmt::format("TOML syntax error: {}", e.description()));
-  }
+  const toml::table root = r.parse(toml_text);
   return read(r, root);
 }
 

@@ -362,12 +362,7 @@ Scenario reseeded(const Scenario& scenario, std::uint64_t seed) {
 Scenario parse_scenario(std::string_view toml_text, std::string_view source_name,
                         const std::filesystem::path& base_dir) {
   const Reader r{std::string(source_name)};
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    r.fail(line_of(e.source()), "", fmt::format("TOML syntax error: {}", e.description()));
-  }
+  const toml::table root = r.parse(toml_text);
   return read(r, root, base_dir);
 }
 

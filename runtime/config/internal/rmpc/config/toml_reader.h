@@ -85,6 +85,15 @@ class Reader {
     throw ConfigError(file_, line, std::move(key), std::move(message));
   }
 
+  // The text parsed as TOML; a syntax error is reported at its line.
+  toml::table parse(std::string_view text) const {
+    try {
+      return toml::parse(text, file_);
+    } catch (const toml::parse_error& e) {
+      fail(line_of(e.source()), "", fmt::format("TOML syntax error: {}", e.description()));
+    }
+  }
+
   // A table must hold exactly the expected keys; the first unknown key in the file is reported
   // (most likely a typo of an expected one, which is then also missing).
   void expect_keys(const Table& tb, std::initializer_list<std::string_view> keys) const {
@@ -283,8 +292,8 @@ class Reader {
   // An array of numbers, each within the plausible range (reported at its element).
   template <std::size_t N>
   std::array<double, N> numbers_in(const Table& tb, std::string_view key,
-                                    const std::array<std::string_view, N>& names,
-                                    const PlausibleRange& range) const {
+                                   const std::array<std::string_view, N>& names,
+                                   const PlausibleRange& range) const {
     const std::array<double, N> v = numbers<N>(tb, key, names);
     const toml::array& a = *tb.t.get(key)->as_array();
     for (std::size_t i = 0; i < N; ++i)
@@ -340,9 +349,9 @@ inline std::string read_file(const std::filesystem::path& path,
   if (in.bad()) throw ConfigError(name, 0, "", "cannot read the file");
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > max_bytes)
-    throw ConfigError(name, 0, "",
-                      fmt::format("larger than the limit of {} bytes for this kind of file",
-                                  max_bytes));
+    throw ConfigError(
+        name, 0, "",
+        fmt::format("larger than the limit of {} bytes for this kind of file", max_bytes));
   return text;
 }
 
