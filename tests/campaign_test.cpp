@@ -304,17 +304,37 @@ TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside")
     CHECK(run_campaign(spec, runner, store, workers) == 0);  // nothing missing
     rows.push_back(deterministic(store.records()));
   }
-  CHECK(rows[0].size() == 8);
+  CHECK(rows[0].size() == 10);  // 2 families x 2 seeds x 2 controllers, 2 reference runs
   CHECK(rows[0] == rows[1]);
   // The statistics of the table: per family and controller, the ratio paired with ssm.
   ResultStore store(dir / "w1.sqlite", identity_of(spec));
-  const auto stats = campaign_statistics(spec, store.records());
-  REQUIRE(stats.size() == 4);
-  CHECK(stats[0].family == "crossings");
-  CHECK(stats[0].controller == "rmpc");
-  CHECK(stats[0].runs == 2);
-  CHECK(stats[0].collision_upper == Approx(clopper_pearson_upper(stats[0].collided, 2)));
-  CHECK(stats[1].ratio.n == 0);  // the baseline has no ratio to itself
+  const std::vector<RunRecord> records = store.records();
+  const auto stats = campaign_statistics(spec, records);
+  REQUIRE(stats.size() == 6);
+  CHECK(stats[0].family == kReferenceFamily);
+  CHECK(stats[0].runs == 1);
+  CHECK(stats[0].lost.worst == 0.0);
+  CHECK(stats[2].family == "crossings");
+  CHECK(stats[2].controller == "rmpc");
+  CHECK(stats[2].runs == 2);
+  CHECK(stats[2].collision_upper == Approx(clopper_pearson_upper(stats[2].collided, 2)));
+  CHECK(stats[3].ratio.n == 0);  // the baseline has no ratio to itself
+  // The time lost: against the same controller's run with no objects.
+  for (const RunRecord& r : records)
+    if (r.family == kReferenceFamily) {
+      CHECK(r.objects == 0);
+      REQUIRE(r.done);
+    }
+  const auto reference = [&](const std::string& controller) {
+    for (const RunRecord& r : records)
+      if (r.family == kReferenceFamily && r.controller == controller) return r.completion_time;
+    return std::nan("");
+  };
+  for (const FamilyStatistics& s : stats) {
+    if (s.completion.n == 0) continue;
+    CHECK(s.lost.n == s.completion.n);
+    CHECK(s.lost.worst == Approx(s.completion.worst - reference(s.controller)).margin(1e-12));
+  }
   fs::remove_all(dir);
 }
 
@@ -338,10 +358,10 @@ TEST_CASE("a results file of another campaign is refused") {
 TEST_CASE("a campaign killed mid-run and started again runs only what is missing") {
   const fs::path dir = temp_dir("resume");
   const fs::path spec = dir / "spec.toml";
-  std::ofstream(spec) << tiny_spec(5);  // 20 runs
+  std::ofstream(spec) << tiny_spec(5);  // 20 runs and 2 reference runs
   // Uninterrupted.
   REQUIRE(wait_for(start_campaign(spec, dir / "whole.sqlite", dir / "whole.log")) == 0);
-  REQUIRE(rows_in(dir / "whole.sqlite") == 20);
+  REQUIRE(rows_in(dir / "whole.sqlite") == 22);
   // Killed once some runs are stored, before the last.
   const pid_t pid = start_campaign(spec, dir / "cut.sqlite", dir / "cut.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -353,15 +373,15 @@ TEST_CASE("a campaign killed mid-run and started again runs only what is missing
   REQUIRE(WIFSIGNALED(status));
   const long kept = rows_in(dir / "cut.sqlite");
   CHECK(kept >= 4);
-  CHECK(kept < 20);
+  CHECK(kept < 22);
   // Started again: the rest, and the same rows as the uninterrupted run.
   REQUIRE(wait_for(start_campaign(spec, dir / "cut.sqlite", dir / "again.log")) == 0);
   std::ifstream log(dir / "again.log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Contains(fmt::format("{} already in", kept)));
-  CHECK_THAT(text, Contains(fmt::format("ran {} runs", 20 - kept)));
+  CHECK_THAT(text, Contains(fmt::format("ran {} runs", 22 - kept)));
   const std::vector<std::string> whole = stored_rows(dir / "whole.sqlite");
-  CHECK(whole.size() == 20);
+  CHECK(whole.size() == 22);
   CHECK(stored_rows(dir / "cut.sqlite") == whole);  // none lost, none twice, the same figures
   fs::remove_all(dir);
 }

@@ -71,10 +71,11 @@ int campaign_main(const Arguments& args) {
   const std::size_t total = campaign::campaign_keys(spec).size();
   const std::size_t stored = store.finished().size();
   fmt::print(
-      "campaign '{}' on {}: {} families x {} seeds x {} controllers = {} runs; {} already "
-      "in {}, {} to run on {} worker{}\n",
+      "campaign '{}' on {}: {} families x {} seeds x {} controllers and {} reference runs with "
+      "no objects = {} runs; {} already in {}, {} to run on {} worker{}\n",
       spec.name, spec.base_file.string(), spec.families.size(), spec.seeds, spec.controllers.size(),
-      total, stored, out.string(), total - stored, workers, workers == 1 ? "" : "s");
+      spec.controllers.size(), total, stored, out.string(), total - stored, workers,
+      workers == 1 ? "" : "s");
   std::fflush(stdout);
   const campaign::CampaignRunner runner(spec);
   const auto t_runs = std::chrono::steady_clock::now();
@@ -87,7 +88,8 @@ int campaign_main(const Arguments& args) {
   campaign::print_campaign_table(stdout, campaign::campaign_statistics(spec, records));
   fmt::print(
       "runs with collision: of the moving arm; p(coll) <= 95%: the exact (Clopper-Pearson) 95% "
-      "upper bound on a run's probability of one; struck stopped: runs in which an object walked "
+      "upper bound on a run's probability of one; time lost: against the same controller's run "
+      "with no objects; struck stopped: runs in which an object walked "
       "into the standing arm; fast objs: runs with an object faster than the base scenario's "
       "{:.2f} m/s; least clear: the least whole-arm clearance (m)\n",
       spec.assumed_max_speed);

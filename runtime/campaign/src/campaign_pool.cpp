@@ -11,8 +11,20 @@
 
 namespace rmpc::campaign {
 
+namespace {
+
+const Family& family_of(const CampaignSpec& spec, const std::string& name) {
+  if (name == kReferenceFamily) return reference_family();
+  return *std::find_if(spec.families.begin(), spec.families.end(),
+                       [&](const Family& f) { return f.name == name; });
+}
+
+}  // namespace
+
 std::vector<RunKey> campaign_keys(const CampaignSpec& spec) {
   std::vector<RunKey> keys;
+  for (const std::string& c : spec.controllers)
+    keys.emplace_back(kReferenceFamily, static_cast<std::int64_t>(spec.first_seed), c);
   for (const Family& f : spec.families)
     for (int i = 0; i < spec.seeds; ++i)
       for (const std::string& c : spec.controllers)
@@ -40,9 +52,8 @@ std::size_t run_campaign(const CampaignSpec& spec, const CampaignRunner& runner,
     for (std::size_t i; !stop && (i = next.fetch_add(1)) < to_do.size();) {
       const auto& [family_name, seed, controller] = to_do[i];
       try {
-        const auto family = std::find_if(spec.families.begin(), spec.families.end(),
-                                         [&](const Family& f) { return f.name == family_name; });
-        const RunRecord r = runner.run(*family, static_cast<std::uint64_t>(seed), controller);
+        const RunRecord r =
+            runner.run(family_of(spec, family_name), static_cast<std::uint64_t>(seed), controller);
         const std::lock_guard<std::mutex> lock(mutex);
         store.insert(r);
         ++done;

@@ -281,11 +281,23 @@ CampaignSpec read(const Reader& r, const toml::table& root, const std::filesyste
 
 }  // namespace
 
+const Family& reference_family() {
+  static const Family reference = [] {
+    Family f;
+    f.name = kReferenceFamily;
+    f.objects.count_min = f.objects.count_max = 0;
+    return f;
+  }();
+  return reference;
+}
+
 sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed) {
   sim::Scenario sc = spec.base;
   const std::uint64_t run_seed = sim::derived_seed(config::fnv1a(family.name), seed);
   sc.name = fmt::format("{}/{}/{}", spec.base.name, family.name, seed);
-  sc.objects = sim::draw_family(family.objects, sc, sim::derived_seed(run_seed, 0));
+  sc.objects = family.name == kReferenceFamily
+                   ? std::vector<sim::Cylinder>{}
+                   : sim::draw_family(family.objects, sc, sim::derived_seed(run_seed, 0));
   sc.listed_objects = sc.objects.size();
   sc.random.count = 0;
   sc.random.seed = seed;

@@ -39,18 +39,24 @@ std::string number(double v, int digits) {
 std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
                                                   const std::vector<RunRecord>& records) {
   std::map<std::pair<std::string, std::int64_t>, double> baseline;  // done baseline runs
-  for (const RunRecord& r : records)
+  std::map<std::string, double> reference;                          // per controller, if done
+  for (const RunRecord& r : records) {
     if (r.controller == kBaseline && r.done) baseline[{r.family, r.seed}] = r.completion_time;
+    if (r.family == kReferenceFamily && r.done) reference[r.controller] = r.completion_time;
+  }
+  std::vector<const Family*> families{&reference_family()};
+  for (const Family& f : spec.families) families.push_back(&f);
   std::vector<FamilyStatistics> out;
-  for (const Family& f : spec.families)
+  for (const Family* f : families)
     for (const std::string& c : spec.controllers) {
       FamilyStatistics s;
-      s.family = f.name;
+      s.family = f->name;
       s.controller = c;
       s.least_clearance = std::numeric_limits<double>::infinity();
-      std::vector<double> completion, ratio;
+      const auto t_ref = reference.find(c);
+      std::vector<double> completion, ratio, lost;
       for (const RunRecord& r : records) {
-        if (r.family != f.name || r.controller != c) continue;
+        if (r.family != f->name || r.controller != c) continue;
         ++s.runs;
         s.collided += r.collisions > 0 ? 1 : 0;
         s.struck += r.struck_while_stopped > 0 ? 1 : 0;
@@ -61,12 +67,14 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
         s.least_clearance = std::min(s.least_clearance, r.min_clearance);
         if (!r.done) continue;
         completion.push_back(r.completion_time);
+        if (t_ref != reference.end()) lost.push_back(r.completion_time - t_ref->second);
         const auto b = baseline.find({r.family, r.seed});
         if (c != kBaseline && b != baseline.end()) ratio.push_back(r.completion_time / b->second);
       }
       s.collision_upper = s.runs > 0 ? clopper_pearson_upper(s.collided, s.runs) : kNaN;
       s.completion = spread(std::move(completion));
       s.ratio = spread(std::move(ratio));
+      s.lost = spread(std::move(lost));
       out.push_back(std::move(s));
     }
   return out;
@@ -76,25 +84,27 @@ void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& r
   std::size_t w = 6;
   for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
   fmt::print(out,
-             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>6} {:>6} {:>6} {:>5} "
-             "{:>7}\n",
+             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>20} {:>6} {:>6} {:>6} "
+             "{:>5} {:>7}\n",
              "", w, "", "", "runs with", "p(coll)", "struck", "completion (s)", "ratio to ssm",
-             "fall-", "", "not", "fast", "least");
+             "time lost (s)", "fall-", "", "not", "fast", "least");
   fmt::print(out,
              "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
-             "{:>6} {:>5} {:>7}\n",
+             "{:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
              "family", w, "ctrl", "runs", "collision", "<= 95%", "stopped", "median", "p90",
-             "worst", "median", "p90", "worst", "backs", "stops", "done", "objs", "clear");
+             "worst", "median", "p90", "worst", "median", "p90", "worst", "backs", "stops", "done",
+             "objs", "clear");
   for (const FamilyStatistics& s : rows) {
     const std::string clear =
         std::isinf(s.least_clearance) ? std::string("-") : number(s.least_clearance, 3);
     fmt::print(out,
                "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} "
-               "{:>6} {:>6} {:>5} {:>7}\n",
+               "{:>6} {:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
                s.family, w, s.controller, s.runs, s.collided, number(s.collision_upper, 4),
                s.struck, number(s.completion.median, 2), number(s.completion.p90, 2),
                number(s.completion.worst, 2), number(s.ratio.median, 3), number(s.ratio.p90, 3),
-               number(s.ratio.worst, 3), s.fallbacks, s.stops, s.unfinished, s.beyond_assumed_speed,
+               number(s.ratio.worst, 3), number(s.lost.median, 2), number(s.lost.p90, 2),
+               number(s.lost.worst, 2), s.fallbacks, s.stops, s.unfinished, s.beyond_assumed_speed,
                clear);
   }
 }

@@ -1,8 +1,7 @@
 // run_campaign: the runs of a campaign not yet in its store, on a pool of worker threads. Work
-// is handed out one run at a time in the spec's order (families, then seeds, then
-// controllers); each finished run is inserted at once, in its own transaction. Since every run
-// is a pure function of its key, the rows do not depend on the number of workers or on which
-// worker ran what.
+// is handed out one run at a time in campaign_keys' order; each finished run is inserted at once,
+// in its own transaction. Since every run is a pure function of its key, the rows do not depend on
+// the number of workers or on which worker ran what.
 #pragma once
 
 #include <cstddef>
@@ -15,7 +14,7 @@
 
 namespace rmpc::campaign {
 
-// Every run of the spec, in its order.
+// Every run of the spec: the reference runs (one per controller), then the spec's order.
 std::vector<RunKey> campaign_keys(const CampaignSpec& spec);
 
 struct CampaignProgress {

@@ -44,6 +44,12 @@ CampaignSpec load_campaign_spec(const std::filesystem::path& path);
 CampaignSpec parse_campaign_spec(std::string_view toml_text, std::string_view source_name,
                                  const std::filesystem::path& base_dir);
 
+// The reference runs' family: the base task with no objects, run once per controller (at the
+// first seed), against which the time each run loses to its objects is measured. Its name
+// cannot be a family's (names hold only letters, digits, '-' and '_').
+inline constexpr const char* kReferenceFamily = "(no objects)";
+const Family& reference_family();
+
 // The scenario of one run: the base with the family's objects drawn from the seed and the
 // sensor's errors from it too (and the family's sensor settings).
 sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed);
