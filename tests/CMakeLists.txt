@@ -167,12 +167,16 @@ add_test(NAME report_browser_test
 set_tests_properties(report_browser_test PROPERTIES TIMEOUT 120
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
 
-# Campaigns: the spec's errors, the families, the statistics, 1 against 2 workers, and a run of
-# the real program killed and resumed.
+# Campaigns: the spec's errors, the families, the statistics, 1 against 2 workers, a run of the
+# real program killed and resumed, and the same rows on 2 MPI ranks (when MPI is found) and
+# under a competing load.
 find_package(SQLite3 REQUIRED)
 rmpc_add_test(campaign_test LIBS rmpc::campaign rmpc::sim rmpc::control SQLite::SQLite3 fmt::fmt)
 target_compile_definitions(campaign_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  RMPC_BINARY="$<TARGET_FILE:rmpc>")
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(campaign_test PRIVATE RMPC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(campaign_test rmpc)
 set_tests_properties(campaign_test PROPERTIES TIMEOUT 300
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -135,18 +136,30 @@ std::vector<std::string> stored_rows(const fs::path& db) {
   return out;
 }
 
-// rmpc campaign --spec spec --out db [--workers 1], its output to a log; the child's pid.
-pid_t start_campaign(const fs::path& spec, const fs::path& db, const fs::path& log) {
+// A program (argv[0] its path) with its output to a log; the child's pid.
+pid_t start(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
-    execl(RMPC_BINARY, RMPC_BINARY, "campaign", "--spec", spec.c_str(), "--out", db.c_str(),
-          "--workers", "1", static_cast<char*>(nullptr));
+    execv(args[0], args.data());
     _exit(127);
   }
   return pid;
+}
+
+std::vector<std::string> campaign_command(const fs::path& spec, const fs::path& db, int workers) {
+  return {RMPC_BINARY, "campaign",  "--spec",    spec.string(),
+          "--out",     db.string(), "--workers", std::to_string(workers)};
+}
+
+// rmpc campaign --spec spec --out db --workers 1, its output to a log; the child's pid.
+pid_t start_campaign(const fs::path& spec, const fs::path& db, const fs::path& log) {
+  return start(campaign_command(spec, db, 1), log);
 }
 
 int wait_for(pid_t pid) {
@@ -383,5 +396,59 @@ TEST_CASE("a campaign killed mid-run and started again runs only what is missing
   const std::vector<std::string> whole = stored_rows(dir / "whole.sqlite");
   CHECK(whole.size() == 22);
   CHECK(stored_rows(dir / "cut.sqlite") == whole);  // none lost, none twice, the same figures
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Processes that keep both cores busy until killed.
+std::vector<pid_t> start_load(int processes) {
+  std::vector<pid_t> pids;
+  for (int i = 0; i < processes; ++i) {
+    const pid_t pid = fork();
+    if (pid == 0)
+      for (std::atomic<unsigned long> x{0};;) x.fetch_add(1, std::memory_order_relaxed);
+    pids.push_back(pid);
+  }
+  return pids;
+}
+
+}  // namespace
+
+TEST_CASE("a campaign stores the same rows on 2 threads, 2 MPI ranks and under a load") {
+  const fs::path dir = temp_dir("ranks");
+  const fs::path spec = dir / "spec.toml";
+  std::ofstream(spec) << tiny_spec(3);  // 14 runs
+  REQUIRE(wait_for(start(campaign_command(spec, dir / "threads.sqlite", 2), dir / "t.log")) == 0);
+  const std::vector<std::string> rows = stored_rows(dir / "threads.sqlite");
+  REQUIRE(rows.size() == 14);
+  {
+    // Two more processes than cores, spinning: the runs take longer, their rows stay the same.
+    const std::vector<pid_t> load =
+        start_load(static_cast<int>(std::thread::hardware_concurrency()) + 2);
+    const int status =
+        wait_for(start(campaign_command(spec, dir / "load.sqlite", 2), dir / "l.log"));
+    for (const pid_t p : load) kill(p, SIGKILL);
+    for (const pid_t p : load) wait_for(p);
+    REQUIRE(status == 0);
+    CHECK(stored_rows(dir / "load.sqlite") == rows);
+  }
+#ifdef RMPC_MPIEXEC
+  std::vector<std::string> mpi = {RMPC_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+                                  "2"};
+  for (const std::string& a : campaign_command(spec, dir / "ranks.sqlite", 1)) mpi.push_back(a);
+  const int status = wait_for(start(mpi, dir / "m.log"));
+  std::ifstream log(dir / "m.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  INFO(text);
+  REQUIRE(status == 0);
+  CHECK_THAT(text, Contains("on 2 MPI ranks x 1 worker per rank"));
+  CHECK(stored_rows(dir / "ranks.sqlite") == rows);
+  // Started again, the ranks find nothing to do.
+  REQUIRE(wait_for(start(mpi, dir / "m2.log")) == 0);
+  std::ifstream again(dir / "m2.log");
+  CHECK_THAT(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()),
+             Contains("ran 0 runs"));
+#endif
   fs::remove_all(dir);
 }

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 namespace rmpc::campaign {
@@ -47,10 +50,67 @@ const std::array<RunColumn, 31> kColumns = {{
     {"wall_time", &R::wall_time, true},
 }};
 
+// Fixed-size values in the host's byte order: both ends are the same program.
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+template <class T>
+T take(std::string_view& in) {
+  if (in.size() < sizeof(T)) throw std::invalid_argument("decode_record: the record is cut short");
+  T v;
+  std::memcpy(&v, in.data(), sizeof v);
+  in.remove_prefix(sizeof v);
+  return v;
+}
+
+void put_text(std::string& out, const std::string& s) {
+  put(out, static_cast<std::uint64_t>(s.size()));
+  out += s;
+}
+
+std::string take_text(std::string_view& in) {
+  const auto n = take<std::uint64_t>(in);
+  if (n > in.size()) throw std::invalid_argument("decode_record: the record is cut short");
+  std::string s(in.substr(0, n));
+  in.remove_prefix(n);
+  return s;
+}
+
 }  // namespace
 
 std::span<const RunColumn> run_columns() {
   return kColumns;
+}
+
+std::string encode_record(const RunRecord& r) {
+  std::string out;
+  put_text(out, r.family);
+  put(out, r.seed);
+  put_text(out, r.controller);
+  for (const RunColumn& c : kColumns) {
+    if (const auto* l = std::get_if<long RunRecord::*>(&c.field))
+      put(out, static_cast<std::int64_t>(r.**l));
+    else
+      put(out, r.*std::get<double RunRecord::*>(c.field));
+  }
+  return out;
+}
+
+RunRecord decode_record(std::string_view in) {
+  RunRecord r;
+  r.family = take_text(in);
+  r.seed = take<std::int64_t>(in);
+  r.controller = take_text(in);
+  for (const RunColumn& c : kColumns) {
+    if (const auto* l = std::get_if<long RunRecord::*>(&c.field))
+      r.** l = static_cast<long>(take<std::int64_t>(in));
+    else
+      r.*std::get<double RunRecord::*>(c.field) = take<double>(in);
+  }
+  if (!in.empty()) throw std::invalid_argument("decode_record: bytes after the record");
+  return r;
 }
 
 RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResult& run,

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include "rmpc/sim/run_result.h"
@@ -56,6 +57,11 @@ struct RunColumn {
 
 // The figures after the key, in the table's order.
 std::span<const RunColumn> run_columns();
+
+// A record as bytes and back, exactly (doubles bit for bit), to send it between processes.
+// decode_record throws std::invalid_argument on bytes that are not an encoded record.
+std::string encode_record(const RunRecord& record);
+RunRecord decode_record(std::string_view bytes);
 
 // The record of a finished run; `assumed_max_speed` flags fast objects.
 RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResult& run,
