@@ -6,6 +6,7 @@ packages=(
   g++ gcc clang make cmake pkg-config ccache git
   libeigen3-dev libfmt-dev catch2 libtomlplusplus-dev libgoogle-perftools-dev
   coinor-libipopt-dev libsundials-dev libsuitesparse-dev liblapack-dev libsqlite3-dev
+  libopenmpi-dev openmpi-bin  # campaigns across MPI ranks (optional at build time)
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
   chromium  # the report's browser test (tests/report_browser_test.mjs)
 )

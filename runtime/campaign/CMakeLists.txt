@@ -14,6 +14,7 @@ add_library(rmpc_campaign
   src/campaign_spec.cpp
   src/campaign_statistics.cpp
   src/clopper_pearson.cpp
+  src/closed_loop_run.cpp
   src/mpi_launch.cpp
   src/result_store.cpp
   src/run_queue.cpp
@@ -23,7 +24,7 @@ target_include_directories(rmpc_campaign
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(rmpc_campaign PUBLIC cxx_std_20)
 target_link_libraries(rmpc_campaign
-  PUBLIC rmpc::sim rmpc::control rmpc::config
+  PUBLIC rmpc::sim rmpc::control rmpc::solver rmpc::config
   PRIVATE rmpc::builder rmpc::config_toml_reader SQLite::SQLite3 Threads::Threads
           tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)
 if(MPI_C_FOUND)

@@ -14,13 +14,12 @@
 #include <utility>
 
 #include "rmpc/builder/package_builder.h"
+#include "rmpc/campaign/closed_loop_run.h"
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/robust_invariant_set.h"
-#include "rmpc/control/ssm_controller.h"
-#include "rmpc/sim/simulator.h"
 
 namespace rmpc::cli {
 namespace {
@@ -39,24 +38,14 @@ void print_warnings(const sim::Scenario& sc) {
 
 sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc) {
   print_warnings(sc);
-  control::NominalTrajectory trajectory(sc.arm, sc.task);
-  if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
-    return sim::Simulator(sc).run(ssm);
-  }
-  if (controller != "rmpc")
-    throw std::invalid_argument(fmt::format("unknown controller '{}'", controller));
-  // The package outlives the controller that calls into it.
+  if (controller != "rmpc") return campaign::closed_loop_run(controller, sc, nullptr);
   builder::PackageBuildOptions build;
   build.formulation = nlp::Formulation::kWholeArmRmpc;
   const builder::BuiltPackage package = builder::build_package(sc.arm, build);
   if (!package.rebuilt_because.empty())
     fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",
                package.rebuilt_because);
-  control::RmpcSettings settings;
-  settings.link_radius = sc.link_radius;
-  control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(), settings);
-  return sim::Simulator(sc).run(rmpc);
+  return campaign::closed_loop_run(controller, sc, &package.library.package());
 }
 
 void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {

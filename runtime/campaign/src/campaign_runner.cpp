@@ -5,13 +5,9 @@
 #include <algorithm>
 #include <optional>
 #include <stdexcept>
-#include <utility>
 
 #include "rmpc/builder/package_builder.h"
-#include "rmpc/control/nominal_trajectory.h"
-#include "rmpc/control/rmpc_controller.h"
-#include "rmpc/control/ssm_controller.h"
-#include "rmpc/sim/simulator.h"
+#include "rmpc/campaign/closed_loop_run.h"
 
 namespace rmpc::campaign {
 
@@ -33,23 +29,11 @@ CampaignRunner::~CampaignRunner() = default;
 RunRecord CampaignRunner::run(const Family& family, std::uint64_t seed,
                               const std::string& controller) const {
   const sim::Scenario sc = run_scenario(spec_, family, seed);
-  control::NominalTrajectory trajectory(sc.arm, sc.task);
-  const auto record = [&](const sim::RunResult& r) {
-    return make_record(family.name, static_cast<std::int64_t>(seed), r, sc,
-                       spec_.assumed_max_speed);
-  };
-  if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
-    return record(sim::Simulator(sc).run(ssm));
-  }
-  if (controller != "rmpc" || !impl_->package)
+  if (controller == "rmpc" && !impl_->package)
     throw std::invalid_argument(fmt::format("controller '{}' is not in the campaign", controller));
-  // The default settings: the iteration budget, so the run does not depend on the machine.
-  control::RmpcSettings settings;
-  settings.link_radius = sc.link_radius;
-  control::RmpcController rmpc(sc.arm, std::move(trajectory), impl_->package->library.package(),
-                               settings);
-  return record(sim::Simulator(sc).run(rmpc));
+  const sim::RunResult r = closed_loop_run(
+      controller, sc, impl_->package ? &impl_->package->library.package() : nullptr);
+  return make_record(family.name, static_cast<std::int64_t>(seed), r, sc, spec_.assumed_max_speed);
 }
 
 }  // namespace rmpc::campaign

@@ -1,0 +1,33 @@
+#include "rmpc/campaign/closed_loop_run.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <utility>
+
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/simulator.h"
+
+namespace rmpc::campaign {
+
+sim::RunResult closed_loop_run(std::string_view controller, const sim::Scenario& sc,
+                               const solver::SolverPackage* rmpc_package) {
+  control::NominalTrajectory trajectory(sc.arm, sc.task);
+  if (controller == "ssm") {
+    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
+    return sim::Simulator(sc).run(ssm);
+  }
+  if (controller != "rmpc")
+    throw std::invalid_argument(fmt::format("unknown controller '{}'", controller));
+  if (rmpc_package == nullptr)
+    throw std::invalid_argument("closed_loop_run: the rmpc controller needs its solver package");
+  // The default settings: the iteration budget, so the run does not depend on the machine.
+  control::RmpcSettings settings;
+  settings.link_radius = sc.link_radius;
+  control::RmpcController rmpc(sc.arm, std::move(trajectory), *rmpc_package, settings);
+  return sim::Simulator(sc).run(rmpc);
+}
+
+}  // namespace rmpc::campaign
