@@ -180,3 +180,9 @@ endif()
 add_dependencies(campaign_test rmpc)
 set_tests_properties(campaign_test PROPERTIES TIMEOUT 300
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
+
+# The tests that write files take their folders from support/scratch_dir.h.
+foreach(t output_files_test arm_config_test cli_test continuous_validation_test report_test
+          campaign_test scenario_test simulator_test run_csv_test)
+  target_include_directories(${t} PRIVATE support)
+endforeach()

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "rmpc/config/config_error.h"
+#include "scratch_dir.h"
 
 using rmpc::config::ArmConfig;
 using rmpc::config::ConfigError;
@@ -418,8 +419,7 @@ TEST_CASE("a file that cannot be read") {
 }
 
 TEST_CASE("errors from a file name that file") {
-  const auto dir = std::filesystem::temp_directory_path() / "rmpc_arm_config_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = rmpc_test::scratch_dir("arm_config_test");
   const auto path = dir / "typo.toml";
   {
     std::ofstream out(path);

@@ -27,6 +27,7 @@
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 using namespace rmpc::campaign;
@@ -70,11 +71,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("rmpc_campaign_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return rmpc_test::scratch_dir("campaign_test", name);
 }
 
 // The records without their wall-time columns, as text.

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include "scratch_dir.h"
 
 #if defined(__has_feature)
 #define RMPC_HAS_ASAN __has_feature(address_sanitizer)
@@ -30,10 +31,7 @@ const fs::path kShort = kSource / "examples" / "scenarios" / "short.toml";
 const fs::path kArm = kSource / "examples" / "arms" / "default-arm.toml";
 
 fs::path work_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "rmpc_cli_test" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return rmpc_test::scratch_dir("cli_test", name);
 }
 
 std::string read(const fs::path& p) {
@@ -62,8 +60,7 @@ struct Result {
 // Runs a program with a time limit, so that a hang fails the test instead of stalling it; the
 // shell runs `before` first.
 Result run(const std::string& program, const std::string& args, const std::string& before = "") {
-  const fs::path log = fs::temp_directory_path() / "rmpc_cli_test" / "stderr.txt";
-  fs::create_directories(log.parent_path());
+  static const fs::path log = rmpc_test::scratch_dir("cli_test", "log") / "stderr.txt";
   const std::string command =
       before + "timeout 120 " + program + " " + args + " >/dev/null 2>" + log.string();
   const int status = std::system(command.c_str());

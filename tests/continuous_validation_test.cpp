@@ -13,6 +13,7 @@
 #include "rmpc/sim/scenario.h"
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"
+#include "scratch_dir.h"
 
 using rmpc::model::ActuatorModel;
 using rmpc::model::Integrator;
@@ -193,7 +194,7 @@ TEST_CASE("Bad input is refused with what is wrong") {
   SECTION("a run of another arm, by its fingerprint") {
     auto run = run_of(sc, {sc.x0}, {Joints::Zero()});
     run.arm_fingerprint = "0123456789abcdef";
-    const auto csv = std::filesystem::temp_directory_path() / "rmpc_validate_other_arm.csv";
+    const auto csv = rmpc_test::scratch_dir("validate_test") / "other_arm.csv";
     rmpc::sim::write_run_csv(csv, run);
     const auto back = rmpc::sim::read_run_csv(csv);
     std::filesystem::remove(csv);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -17,10 +18,7 @@ using rmpc::io::OutputFiles;
 namespace {
 
 fs::path work_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "rmpc_output_files_test" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return rmpc_test::scratch_dir("output_files_test", name);
 }
 
 std::string read(const fs::path& p) {

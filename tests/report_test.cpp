@@ -19,6 +19,7 @@
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
 #include "rmpc/sim/run_csv.h"
+#include "scratch_dir.h"
 
 using Catch::Matchers::Contains;
 using rmpc::report::load_report_run;
@@ -31,11 +32,7 @@ const std::filesystem::path kSource(RMPC_SOURCE_DIR);
 const std::filesystem::path kScenarioFile = kSource / "examples" / "scenarios" / "short.toml";
 
 std::filesystem::path work_dir(const std::string& name) {
-  const std::filesystem::path d =
-      std::filesystem::temp_directory_path() / "rmpc_report_test" / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return rmpc_test::scratch_dir("report_test", name);
 }
 
 std::string read(const std::filesystem::path& p) {

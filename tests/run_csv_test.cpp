@@ -20,6 +20,7 @@
 #include "rmpc/sim/run_cell_ranges.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/simulator.h"
+#include "scratch_dir.h"
 
 using Catch::Matchers::Contains;
 using rmpc::sim::RunResult;
@@ -29,12 +30,7 @@ namespace {
 const std::filesystem::path kSource(RMPC_SOURCE_DIR);
 
 const std::filesystem::path& work_dir() {
-  static const std::filesystem::path d = [] {
-    const auto p = std::filesystem::temp_directory_path() / "rmpc_run_csv_test";
-    std::filesystem::remove_all(p);
-    std::filesystem::create_directories(p);
-    return p;
-  }();
+  static const std::filesystem::path d = rmpc_test::scratch_dir("run_csv_test");
   return d;
 }
 

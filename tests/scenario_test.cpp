@@ -20,6 +20,7 @@
 #include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/simulator.h"
+#include "scratch_dir.h"
 
 using rmpc::config::ConfigError;
 using rmpc::sim::Cylinder;
@@ -385,8 +386,7 @@ TEST_CASE("a bad arm path is reported at the arm key") {
 }
 
 TEST_CASE("errors in the arm file name the arm file") {
-  const auto dir = std::filesystem::temp_directory_path() / "rmpc_scenario_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = rmpc_test::scratch_dir("scenario_test", "arm");
   std::ifstream in(kSource / "examples" / "arms" / "default-arm.toml");
   std::stringstream arm;
   arm << in.rdbuf();
@@ -515,8 +515,7 @@ TEST_CASE("a string with an embedded NUL is refused, not cut") {
 }
 
 TEST_CASE("a sample time that would make a run too long is refused at the run's length") {
-  const auto dir = std::filesystem::temp_directory_path() / "rmpc_scenario_test_dt";
-  std::filesystem::create_directories(dir);
+  const auto dir = rmpc_test::scratch_dir("scenario_test", "dt");
   std::ifstream in(kSource / "examples" / "arms" / "default-arm.toml");
   std::stringstream arm;
   arm << in.rdbuf();

@@ -20,6 +20,7 @@
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_summary.h"
 #include "rmpc/sim/summary_table.h"
+#include "scratch_dir.h"
 
 using rmpc::control::Command;
 using rmpc::control::Measurement;
@@ -270,7 +271,7 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
   ConstantRates c(Joints(0.1, 0.0, 0.0, 0.1));
   RunResult r = Simulator(s).run(c);
   r.controller = "ssm";  // the reader knows rmpc's controllers only
-  const auto path = std::filesystem::temp_directory_path() / "rmpc_simulator_test.csv";
+  const auto path = rmpc_test::scratch_dir("simulator_test", "csv") / "run.csv";
   rmpc::sim::write_run_csv(path, r);
   std::ifstream in(path);
   std::string line;
@@ -332,14 +333,14 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
     }
   }
   SECTION("bad files are named with their line") {
-    const auto bad = std::filesystem::temp_directory_path() / "rmpc_simulator_test_bad.csv";
+    const auto bad = rmpc_test::scratch_dir("simulator_test", "bad") / "bad.csv";
     const auto write = [&](const std::vector<std::string>& ls) {
       std::ofstream o(bad);
       for (const auto& l : ls) o << l << "\n";
     };
     write({lines[1], lines[2]});
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad),
-                      Catch::Contains("rmpc_simulator_test_bad.csv:1: the first line must"));
+                      Catch::Contains("bad.csv:1: the first line must"));
     write({lines[0]});
     CHECK_THROWS_WITH(rmpc::sim::read_run_csv(bad), Catch::Contains("truncated: no header"));
     write({lines[0], lines[1]});
