@@ -791,8 +791,9 @@ TEST_CASE("the header's macros and the query functions describe the Function") {
       for (const Function& f : c->package.functions) {
         const std::string n = prefix + f.name();
         INFO("compiler " << lib.compiler << ", function " << n);
-        // SZ_W is at least 1, since C has no arrays of length zero.
-        const int sz_w = std::max(1, f.work_size());
+        // An emitted function keeps its slots in locals and needs no work array; SZ_W is still
+        // 1, since C has no arrays of length zero.
+        const int sz_w = 1;
         std::vector<int> expected{sz_w, f.n_in(), f.n_out()};
         for (int i = 0; i < f.n_in(); ++i) expected.push_back(f.nnz_in(i));
         for (int j = 0; j < f.n_out(); ++j) expected.push_back(f.nnz_out(j));
@@ -995,10 +996,12 @@ int g_f(const g_real_t** arg, g_real_t** res, g_real_t* w) {
   const g_real_t* a0 = arg[0];
   const g_real_t* a1 = arg[1];
   g_real_t* r0 = res[0];
-  w[0] = sin(a0[0]);
-  w[0] = w[0] * a1[0];
-  w[0] = w[0] + 2.0;
-  if (r0) r0[0] = w[0];
+  (void)w;
+  g_real_t t0;
+  t0 = sin(a0[0]);
+  t0 = t0 * a1[0];
+  t0 = t0 + 2.0;
+  if (r0) r0[0] = t0;
   return 0;
 }
 

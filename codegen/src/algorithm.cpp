@@ -27,6 +27,31 @@ namespace {
                               " is not an input");
 }
 
+// For each sin (cos) node, the position of the later cos (sin) node of the same operand, or -1;
+// the later one has -1.
+std::vector<int> sin_cos_partners(const TopologicalOrder& order,
+                                  const std::vector<std::array<int, 2>>& dep_pos) {
+  const std::size_t n = order.nodes.size();
+  std::vector<int> partner(n, -1);
+  std::unordered_map<int, int> sin_of, cos_of;  // operand position -> first sin (cos) on it
+  for (std::size_t p = 0; p < n; ++p) {
+    const Op op = order.nodes[p].op();
+    if (op != Op::kSin && op != Op::kCos) continue;
+    auto& mine = op == Op::kSin ? sin_of : cos_of;
+    auto& other = op == Op::kSin ? cos_of : sin_of;
+    const int x = dep_pos[p][0];
+    const auto o = other.find(x);
+    if (o != other.end() && o->second >= 0) {
+      partner[static_cast<std::size_t>(o->second)] = static_cast<int>(p);
+      o->second = -1;  // paired
+      mine.emplace(x, -1);
+    } else {
+      mine.emplace(x, static_cast<int>(p));
+    }
+  }
+  return partner;
+}
+
 }  // namespace
 
 // Everything below works on positions in the topological order, so each operand costs one hash
@@ -116,15 +141,25 @@ Algorithm Algorithm::build(const std::vector<std::vector<Expr>>& inputs,
   value_of.reserve(n + write_list.size());
   for (std::size_t p = 0; p < n; ++p)
     if (is_leaf[p]) add_writes(p);
-  for (std::size_t p = 0; p < n; ++p) {
-    if (is_leaf[p]) continue;
+  auto add_compute = [&](std::size_t p) {
     Instruction ins;
     ins.op = order.nodes[p].op();
     computed_at[p] = static_cast<int>(alg.instructions.size());
     alg.instructions.push_back(ins);
     value_of.push_back(static_cast<int>(p));
     ++alg.n_operations;
+  };
+  const std::vector<int> partner = sin_cos_partners(order, dep_pos);
+  for (std::size_t p = 0; p < n; ++p) {
+    if (is_leaf[p] || computed_at[p] >= 0) continue;
+    add_compute(p);
+    // The cosine of the same angle right after the sine (or the reverse), before either's
+    // outputs: with no branch between them a C compiler computes both with one sincos call.
+    // The later one moves up, which keeps the order topological: its operand comes before both.
+    const int q = partner[p];
+    if (q >= 0) add_compute(static_cast<std::size_t>(q));
     add_writes(p);
+    if (q >= 0) add_writes(static_cast<std::size_t>(q));
   }
 
   // Liveness: the last instruction reading each computed node.

@@ -115,6 +115,8 @@ std::string literal(double v, bool single) {
   return std::signbit(v) ? "(" + s + ")" : s;
 }
 
+constexpr int kSlotsPerLine = 16;
+
 class FunctionWriter {
  public:
   FunctionWriter(const Function& f, const CodeGenOptions& o, std::string real)
@@ -126,7 +128,7 @@ class FunctionWriter {
   std::string operand(const Operand& a) const {
     switch (a.kind) {
       case Operand::Kind::kWork:
-        return fmt::format("w[{}]", a.index);
+        return fmt::format("t{}", a.index);
       case Operand::Kind::kInput:
         return fmt::format("a{}[{}]", a.index, a.element);
       case Operand::Kind::kConstant:
@@ -193,13 +195,21 @@ class FunctionWriter {
       }
     if (!any_in) fmt::format_to(out_it, "  (void)arg;\n");
     if (!any_out) fmt::format_to(out_it, "  (void)res;\n");
-    if (alg.work_size == 0) fmt::format_to(out_it, "  (void)w;\n");
+    // The slots are locals, not the work array: a store through an output pointer could alias
+    // w, so the compiler would have to reload every slot after it; locals stay in registers.
+    fmt::format_to(out_it, "  (void)w;\n");
+    for (int k = 0; k < alg.work_size; k += kSlotsPerLine) {
+      fmt::format_to(out_it, "  {} ", real_);
+      for (int j = k; j < std::min(alg.work_size, k + kSlotsPerLine); ++j)
+        fmt::format_to(out_it, "{}t{}", j > k ? ", " : "", j);
+      fmt::format_to(out_it, ";\n");
+    }
     for (const Instruction& ins : alg.instructions) {
       if (ins.kind == Instruction::Kind::kOutput)
         fmt::format_to(out_it, "  if (r{}) r{}[{}] = {};\n", ins.dest, ins.dest, ins.element,
                        operand(ins.arg[0]));
       else
-        fmt::format_to(out_it, "  w[{}] = {};\n", ins.dest, expression(ins));
+        fmt::format_to(out_it, "  t{} = {};\n", ins.dest, expression(ins));
     }
     fmt::format_to(out_it, "  return 0;\n}}\n\n");
   }
@@ -282,7 +292,7 @@ void CodeGenerator::add(const Function& f) {
   for (const auto& d : data_)
     if (mine.count(prefix + d.name)) fail(prefix + d.name, "which data of the package defines too");
   functions_.push_back(f);
-  custom_.push_back({f.work_size(), ""});
+  custom_.push_back({0, ""});  // emitted functions keep their slots in locals
 }
 
 void CodeGenerator::add_custom(const Function& signature, int work_size, std::string definition) {

@@ -12,7 +12,7 @@ extern "C" {
 typedef double default_arm_n20_real_t;
 
 /* default_arm_n20_f: w[240], p[26] -> f[1x1, nnz 1] */
-#define DEFAULT_ARM_N20_F_SZ_W 12
+#define DEFAULT_ARM_N20_F_SZ_W 1
 #define DEFAULT_ARM_N20_F_N_IN 2
 #define DEFAULT_ARM_N20_F_N_OUT 1
 #define DEFAULT_ARM_N20_F_NNZ_IN_0 240
@@ -44,7 +44,7 @@ const int* default_arm_n20_grad_f_sparsity_in(int i);
 const int* default_arm_n20_grad_f_sparsity_out(int i);
 
 /* default_arm_n20_g: w[240], p[26] -> g[260x1, nnz 260] */
-#define DEFAULT_ARM_N20_G_SZ_W 7
+#define DEFAULT_ARM_N20_G_SZ_W 1
 #define DEFAULT_ARM_N20_G_N_IN 2
 #define DEFAULT_ARM_N20_G_N_OUT 1
 #define DEFAULT_ARM_N20_G_NNZ_IN_0 240
@@ -60,7 +60,7 @@ const int* default_arm_n20_g_sparsity_in(int i);
 const int* default_arm_n20_g_sparsity_out(int i);
 
 /* default_arm_n20_jac_g: w[240], p[26] -> jac_g[260x240, nnz 696] */
-#define DEFAULT_ARM_N20_JAC_G_SZ_W 12
+#define DEFAULT_ARM_N20_JAC_G_SZ_W 1
 #define DEFAULT_ARM_N20_JAC_G_N_IN 2
 #define DEFAULT_ARM_N20_JAC_G_N_OUT 1
 #define DEFAULT_ARM_N20_JAC_G_NNZ_IN_0 240
@@ -76,7 +76,7 @@ const int* default_arm_n20_jac_g_sparsity_in(int i);
 const int* default_arm_n20_jac_g_sparsity_out(int i);
 
 /* default_arm_n20_hess_l: w[240], p[26], sigma[1], lambda[260] -> hess_l[240x240, nnz 200] */
-#define DEFAULT_ARM_N20_HESS_L_SZ_W 25
+#define DEFAULT_ARM_N20_HESS_L_SZ_W 1
 #define DEFAULT_ARM_N20_HESS_L_N_IN 4
 #define DEFAULT_ARM_N20_HESS_L_N_OUT 1
 #define DEFAULT_ARM_N20_HESS_L_NNZ_IN_0 240
