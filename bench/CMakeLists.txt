@@ -1,7 +1,9 @@
 # codegen_benchmark: scaling of differentiation and emission with the MPC horizon.
 add_executable(codegen_benchmark codegen_benchmark.cpp)
 target_link_libraries(codegen_benchmark
-  PRIVATE rmpc::codegen rmpc::test_support fmt::fmt rmpc::compile_options)
+  PRIVATE rmpc::codegen rmpc::nlp rmpc::config rmpc::test_support fmt::fmt rmpc::compile_options)
+target_compile_definitions(codegen_benchmark
+  PRIVATE RMPC_DEFAULT_ARM="${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml")
 
 # solver_benchmark: the reference problem over the generated packages, N = 10, 20, 40, 80, 160.
 # N = 20 is the checked-in package; the others are generated at build time from the same arm.

@@ -19,6 +19,9 @@
 #include "rmpc/codegen/code_generator.h"
 #include "rmpc/codegen/differentiation.h"
 #include "rmpc/codegen/function.h"
+#include "rmpc/config/arm_config.h"
+#include "rmpc/nlp/formulation.h"
+#include "rmpc/nlp/solver_package.h"
 
 namespace {
 
@@ -119,6 +122,33 @@ std::string us(double s) {
 
 }  // namespace
 
+// The reference problem paper-rmpc for the default arm at N = 20: the operations emitted per
+// function beside the instruction counts of CasADi 3.7.2's SX CodeGenerator for the same NLP
+// (a reference from outside: CasADi is not a dependency, so they are constants here).
+void print_reference_problem_operations() {
+  struct Reference {
+    const char* name;
+    int casadi;
+  };
+  constexpr Reference kCasadi[] = {
+      {"f", 325}, {"grad_f", 327}, {"g", 1770}, {"jac_g", 2362}, {"hess_l", 5305}};
+  const auto arm = rmpc::config::load_arm_config(RMPC_DEFAULT_ARM);
+  const auto package = rmpc::nlp::solver_package(
+      rmpc::nlp::make_nlp(rmpc::nlp::Formulation::kPaperRmpc, arm, 20), "ops", {});
+  fmt::print(
+      "\npaper-rmpc, default arm, N = 20: what is emitted per function against CasADi 3.7.2's SX "
+      "instructions for the same NLP (target: no more). CasADi counts its input, output and "
+      "constant instructions too; 'with writes' adds the output stores to the operations.\n\n"
+      "| function | operations | with writes | CasADi | ratio |\n|---|---:|---:|---:|---:|\n");
+  for (const Reference& r : kCasadi)
+    for (const Function& f : package.functions())
+      if (f.name() == r.name) {
+        const auto with_writes = static_cast<int>(f.algorithm().instructions.size());
+        fmt::print("| {} | {} | {} | {} | {:.2f} |\n", r.name, f.n_operations(), with_writes,
+                   r.casadi, static_cast<double>(with_writes) / r.casadi);
+      }
+}
+
 int main(int argc, char** argv) {
   std::vector<int> horizons;
   for (int i = 1; i < argc; ++i) horizons.push_back(std::atoi(argv[i]));
@@ -155,6 +185,7 @@ int main(int argc, char** argv) {
                us(r.t_hess / n), us(r.t_function / n), us(r.t_emit / n), r.work / n, r.nnz_jac / n,
                r.nnz_hess / n);
   }
+  print_reference_problem_operations();
   fmt::print("\nTotal benchmark time: {:.1f} s\n", seconds_since(t0));
   return 0;
 }

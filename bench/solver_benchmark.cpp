@@ -387,13 +387,26 @@ int main(int argc, char** argv) {
   const auto p0 = rmpc::solver::reference_instance(0);
   const double sigma = 1.0;
   const double* arg[4] = {sol.w.data(), p0.data(), &sigma, sol.lambda.data()};
-  fmt::print("\nGenerated callbacks at instance 0 (ns per call)\n");
-  fmt::print("  f       {:>8.0f}\n", ns_per_call(pkg.f(), arg, 1));
-  fmt::print("  grad_f  {:>8.0f}\n", ns_per_call(pkg.grad_f(), arg, pkg.n_w()));
-  fmt::print("  g       {:>8.0f}\n", ns_per_call(pkg.g(), arg, pkg.n_g()));
-  fmt::print("  jac_g   {:>8.0f}   nnz {}\n", ns_per_call(pkg.jac_g(), arg, pkg.jac_g().nnz()),
-             pkg.jac_g().nnz());
-  fmt::print("  hess_l  {:>8.0f}   nnz {}\n", ns_per_call(pkg.hess_l(), arg, pkg.hess_l().nnz()),
-             pkg.hess_l().nnz());
+  // The targets: 0.8 of CasADi 3.7.2's generated C for the same NLP, measured on this kind of
+  // machine in one run with the same timing loop (f and grad_f have none).
+  struct Callback {
+    const char* name;
+    const rmpc::solver::PackageFunction& fn;
+    int n_out;
+    double target_ns;
+  };
+  const Callback callbacks[] = {{"f", pkg.f(), 1, NAN},
+                                {"grad_f", pkg.grad_f(), pkg.n_w(), NAN},
+                                {"g", pkg.g(), pkg.n_g(), 915},
+                                {"jac_g", pkg.jac_g(), pkg.jac_g().nnz(), 1200},
+                                {"hess_l", pkg.hess_l(), pkg.hess_l().nnz(), 1190}};
+  fmt::print("\nGenerated callbacks at instance 0 (ns per call; target: 0.8 of CasADi's)\n");
+  for (const Callback& c : callbacks) {
+    const double ns = ns_per_call(c.fn, arg, c.n_out);
+    fmt::print("  {:<7} {:>8.0f}   nnz {:<6}{}\n", c.name, ns, c.n_out,
+               std::isnan(c.target_ns) ? std::string()
+                                       : fmt::format("target <= {:.0f}: {}", c.target_ns,
+                                                     ns <= c.target_ns ? "met" : "NOT met"));
+  }
   return 0;
 }

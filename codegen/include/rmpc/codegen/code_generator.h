@@ -55,6 +55,7 @@ class CodeGenerator {
   void write(const std::filesystem::path& dir) const;
 
   const std::string& basename() const { return basename_; }
+  const std::vector<Function>& functions() const { return functions_; }
   std::string real_type() const { return options_.prefix + "real_t"; }
 
  private:
