@@ -16,3 +16,11 @@ target_link_libraries(solver_benchmark PRIVATE rmpc::solver rmpc::default_arm_n2
                                                default_arm_n40 default_arm_n80 default_arm_n160 fmt::fmt
                                                rmpc::allocator
                                                rmpc::compile_options)
+
+# closed_loop_benchmark: the RMPC's solve times and iterations in the closed loop, on the paper's
+# case and a seeded batch, as rmpc simulate runs them.
+add_executable(closed_loop_benchmark closed_loop_benchmark.cpp)
+target_link_libraries(closed_loop_benchmark
+  PRIVATE rmpc::campaign rmpc::builder rmpc::sim fmt::fmt rmpc::allocator rmpc::compile_options)
+target_compile_definitions(closed_loop_benchmark
+  PRIVATE RMPC_SCENARIOS="${PROJECT_SOURCE_DIR}/examples/scenarios")
