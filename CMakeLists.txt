@@ -12,6 +12,7 @@ if(RMPC_CCACHE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RmpcVersion)
 include(RmpcCompileOptions)
 include(RmpcAllocator)
 include(RmpcSolverPackage)

@@ -111,6 +111,7 @@ set_tests_properties(rmpc_cli_batch PROPERTIES
 # Both command lines' flags within their ranges, and their outputs all or nothing.
 rmpc_add_test(cli_test)
 target_compile_definitions(cli_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            RMPC_EXPECTED_VERSION="${PROJECT_VERSION}"
                                             RMPC_BINARY="$<TARGET_FILE:rmpc>"
                                             RMPC_CODEGEN_BINARY="$<TARGET_FILE:rmpc-codegen>")
 add_dependencies(cli_test rmpc rmpc-codegen)

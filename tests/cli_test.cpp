@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #if defined(__has_feature)
 #define RMPC_HAS_ASAN __has_feature(address_sanitizer)
@@ -57,17 +58,19 @@ std::set<std::string> names(const fs::path& dir) {
 struct Result {
   int code = -1;
   std::string err;
+  std::string out;
 };
 
 // Runs a program with a time limit, so that a hang fails the test instead of stalling it; the
 // shell runs `before` first.
 Result run(const std::string& program, const std::string& args, const std::string& before = "") {
   const fs::path log = fs::temp_directory_path() / "rmpc_cli_test" / "stderr.txt";
+  const fs::path out = log.parent_path() / "stdout.txt";
   fs::create_directories(log.parent_path());
   const std::string command =
-      before + "timeout 120 " + program + " " + args + " >/dev/null 2>" + log.string();
+      before + "timeout 120 " + program + " " + args + " >" + out.string() + " 2>" + log.string();
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log), read(out)};
 }
 Result rmpc(const std::string& args) {
   return run(RMPC_BINARY, args);
@@ -269,4 +272,56 @@ TEST_CASE("rmpc-codegen writes the .c and the .h both or neither") {
   CHECK_THAT(r.err, Contains((dir / "pkg.c").string()));
   CHECK(read(dir / "pkg.h") == old_h);
   CHECK(names(dir) == std::set<std::string>{"pkg.c", "pkg.h"});
+}
+
+TEST_CASE("each subcommand's --help prints its own options, defaults and an example only") {
+  const std::vector<std::string> commands = {"simulate", "compare", "validate", "report",
+                                             "campaign"};
+  for (const std::string& name : commands) {
+    INFO(name);
+    const Result r = rmpc(name + " --help");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Contains("usage:\n  rmpc " + name + " --"));
+    CHECK_THAT(r.out, Contains("example:\n  rmpc " + name + " --"));
+    for (const std::string& other : commands)
+      if (other != name) CHECK_THAT(r.out, !Contains("\n  rmpc " + other + " --"));
+    // Wherever --help is, and whatever else is given.
+    CHECK(rmpc(name + " --bogus 1 -h").out == r.out);
+  }
+  CHECK_THAT(rmpc("simulate --help").out, Contains("[--seed S]"));
+  CHECK_THAT(rmpc("validate --help").out, Contains("--tau S (0.1; [0.001, 10])"));
+  // The program's own usage still lists them all.
+  const Result all = rmpc("--help");
+  CHECK(all.code == 0);
+  for (const std::string& name : commands) CHECK_THAT(all.out, Contains("rmpc " + name + " --"));
+}
+
+TEST_CASE("--version: both tools print the project's version and the commit") {
+  for (const std::string& tool : {std::string(RMPC_BINARY), std::string(RMPC_CODEGEN_BINARY)}) {
+    INFO(tool);
+    const Result r = run(tool, "--version");
+    CHECK(r.code == 0);
+    const std::string name = fs::path(tool).filename().string();
+    CHECK_THAT(r.out, Contains(name + " " RMPC_EXPECTED_VERSION " (commit "));
+    const std::size_t at = r.out.find("(commit ");
+    REQUIRE(at != std::string::npos);
+    const std::string commit = r.out.substr(at + 8, r.out.find(')', at) - at - 8);
+    const bool hex =
+        !commit.empty() && commit.find_first_not_of("0123456789abcdef") == std::string::npos;
+    CHECK((hex || commit == "unknown"));
+  }
+}
+
+TEST_CASE("the first run that builds a solver package says so and where it is cached") {
+  const fs::path cache = work_dir("first_build_cache");
+  const std::string env = "RMPC_CACHE_DIR=" + cache.string() + " ";
+  const std::string args = "simulate --scenario " + kShort.string() + " --controller rmpc";
+  const Result first = run(RMPC_BINARY, args, env);
+  REQUIRE(first.code == 0);
+  CHECK_THAT(first.err, Contains("rmpc: building the solver package default_arm_whole_n"));
+  CHECK_THAT(first.err, Contains("(first use of this arm and horizon), cached in " +
+                                 cache.string() + "/default_arm_whole_n"));
+  const Result again = run(RMPC_BINARY, args, env);
+  REQUIRE(again.code == 0);
+  CHECK_THAT(again.err, !Contains("building the solver package"));
 }

@@ -22,6 +22,7 @@
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/solver_package.h"
+#include "rmpc/version.h"
 
 namespace {
 
@@ -52,6 +53,10 @@ options:
   --integrator M     the dynamics constraints: euler (default, the paper's eqs. 4-10) or rk4
                      (classical Runge-Kutta of x' = u; exact like Euler under the hold of u)
   --help             this text
+  --version          the version and the commit it was built from
+
+example:
+  rmpc-codegen --config examples/arms/default-arm.toml --horizon 20 --out mypkg
 
 exit codes: 0 written, 1 bad configuration or output, 2 bad command line
 )";
@@ -149,6 +154,10 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    std::fputs("rmpc-codegen " RMPC_VERSION " (commit " RMPC_GIT_COMMIT ")\n", stdout);
+    return 0;
+  }
   std::string doing = "reading the command line";  // for the out-of-memory message
   try {
     const Args args = parse(argc, argv);

@@ -4,5 +4,5 @@ add_executable(rmpc rmpc.cpp cli_command.cpp output_check.cpp run_scenario.cpp
                     report_command.cpp campaign_command.cpp)
 target_link_libraries(rmpc PRIVATE rmpc::campaign rmpc::sim rmpc::report rmpc::control
                                    rmpc::builder rmpc::solver rmpc::validate rmpc::io fmt::fmt
-                                   rmpc::allocator
+                                   rmpc::allocator rmpc::version
                                    rmpc::compile_options)

@@ -45,7 +45,49 @@ std::optional<long> parse_long(const std::string& text) {
   return v;
 }
 
+// One example per command, from the repository's top (its example files), in the order a user
+// would meet them: a run, its report, a comparison, a validation, a campaign.
+struct CommandExample {
+  std::string_view name;
+  std::string_view example;
+  bool builds_package;  // whether the command may run the RMPC, and so build its package
+};
+constexpr CommandExample kExamples[] = {
+    {"simulate",
+     "rmpc simulate --scenario examples/scenarios/paper.toml --controller rmpc --csv "
+     "out/paper.csv",
+     true},
+    {"report",
+     "rmpc report --scenario examples/scenarios/paper.toml --run out/paper.csv --at 12.5 --out "
+     "out/paper.html",
+     false},
+    {"compare",
+     "rmpc compare --scenario examples/scenarios/random.toml --batch 100 --seed 1 --csv-dir "
+     "out/batch",
+     true},
+    {"validate",
+     "rmpc validate --scenario examples/scenarios/paper.toml --run out/paper.csv --actuator lag "
+     "--tau 0.05",
+     false},
+    {"campaign",
+     "rmpc campaign --spec examples/campaigns/default.toml --out out/default.sqlite --workers 2",
+     true},
+};
+
 }  // namespace
+
+std::string command_help(const CliCommand& command) {
+  std::string text = fmt::format("usage:\n{}", command.usage);
+  for (const CommandExample& e : kExamples) {
+    if (e.name != command.name) continue;
+    text += fmt::format("\nexample:\n  {}\n\n", e.example);
+    if (e.builds_package)
+      text +=
+          "The RMPC's solver package is generated for the scenario's arm, compiled and cached "
+          "on\nfirst use ($RMPC_CACHE_DIR, else ~/.cache/rmpc); rmpc says when it builds one.\n";
+  }
+  return text + "exit codes: 0 done, 1 bad input or failed run, 2 bad command line\n";
+}
 
 void set_activity(std::string what) {
   current_activity() = std::move(what);

@@ -29,6 +29,10 @@ struct CliCommand {
   int (*run)(const Arguments& args);
 };
 
+// `rmpc <name> --help`: the command's usage lines (its options, their defaults and ranges), an
+// example, and the exit codes.
+std::string command_help(const CliCommand& command);
+
 // What the running command is doing, for rmpc's message when memory runs out ("rmpc simulate:
 // out of memory while running paper with rmpc"); each command names the steps that
 // may need much memory before it starts them.

@@ -12,6 +12,7 @@
 
 #include "cli_command.h"
 #include "rmpc/solver/nlp_solver.h"
+#include "rmpc/version.h"
 
 namespace rmpc::cli {
 extern const CliCommand kSimulateCommand;
@@ -35,6 +36,8 @@ std::string usage() {
   text +=
       "\nThe RMPC's solver package is generated for the scenario's arm, compiled and cached on\n"
       "first use (rmpc::builder; $RMPC_CACHE_DIR, else ~/.cache/rmpc).\n"
+      "rmpc COMMAND --help shows one command's options and an example; rmpc --version the\n"
+      "version and the commit.\n"
       "exit codes: 0 done, 1 bad input or failed run, 2 bad command line\n";
   return text;
 }
@@ -45,15 +48,19 @@ int main(int argc, char** argv) {
   const std::string_view name = argc > 1 ? argv[1] : "";
   try {
     const rmpc::cli::Arguments args(argv + (argc > 1 ? 2 : 1), argv + argc);
-    bool help = name == "--help" || name == "-h";
-    for (std::string_view a : args) help = help || a == "--help" || a == "-h";
-    if (help) {
-      std::fputs(usage().c_str(), stdout);
+    if (name == "--version") {
+      std::fputs("rmpc " RMPC_VERSION " (commit " RMPC_GIT_COMMIT ")\n", stdout);
       return 0;
     }
     const CliCommand* command = nullptr;
     for (const CliCommand* c : kCommands)
       if (c->name == name) command = c;
+    bool help = name == "--help" || name == "-h";
+    for (std::string_view a : args) help = help || a == "--help" || a == "-h";
+    if (help) {
+      std::fputs(command ? rmpc::cli::command_help(*command).c_str() : usage().c_str(), stdout);
+      return 0;
+    }
     if (name.empty()) throw rmpc::cli::UsageError("a command is required");
     if (command == nullptr) throw rmpc::cli::UsageError(fmt::format("unknown command '{}'", name));
     rmpc::solver::retain_freed_heap();

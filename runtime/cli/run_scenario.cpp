@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -41,6 +42,13 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   if (controller != "rmpc") return campaign::closed_loop_run(controller, sc, nullptr);
   builder::PackageBuildOptions build;
   build.formulation = nlp::Formulation::kWholeArmRmpc;
+  build.on_build = [](const std::string& name, const std::filesystem::path& dir, bool rebuild) {
+    if (!rebuild)
+      fmt::print(stderr,
+                 "rmpc: building the solver package {} (first use of this arm and horizon), "
+                 "cached in {}\n",
+                 name, dir.string());
+  };
   const builder::BuiltPackage package = builder::build_package(sc.arm, build);
   if (!package.rebuilt_because.empty())
     fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",

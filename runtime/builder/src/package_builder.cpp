@@ -60,14 +60,17 @@ BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptio
   const std::uint64_t hash = config::Fnv1a().update(header).update(source).value();
   const std::string build_id = fmt::format("{} {:016x}", name, hash);
 
-  CacheEntry entry((options.cache_dir.empty() ? default_cache() : options.cache_dir) /
-                       fmt::format("{}-{:016x}", name, hash),
-                   name, build_id);
+  const std::filesystem::path dir =
+      (options.cache_dir.empty() ? default_cache() : options.cache_dir) /
+      fmt::format("{}-{:016x}", name, hash);
+  CacheEntry entry(dir, name, build_id);
   std::string why;
   // Only a library that matches its manifest is opened: a damaged file can crash dlopen.
-  if (entry.occupied() && (why = entry.problem()).empty())
+  const bool occupied = entry.occupied();
+  if (occupied && (why = entry.problem()).empty())
     if (auto library = load(entry.library(), cg.prefix, build_id, why))
       return {std::move(*library), hash, true, {}};
+  if (options.on_build) options.on_build(name, dir, occupied);
   entry.build(header, source, compiler_of(options));
   std::string wrong;
   auto library = load(entry.library(), cg.prefix, build_id, wrong);

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "rmpc/config/arm_config.h"
@@ -30,6 +31,11 @@ struct PackageBuildOptions {
   std::string compiler;
   int horizon = 0;  // 0: the arm's controller.horizon
   nlp::Formulation formulation = nlp::Formulation::kPaperRmpc;
+  // Called before a compilation (which takes seconds), with the package's name, the cache
+  // directory it is built in, and whether a cached build was there but unusable; e.g. to tell
+  // the user why the first run waits. Not called when the cached package loads.
+  std::function<void(const std::string& name, const std::filesystem::path& dir, bool rebuild)>
+      on_build;
 };
 
 struct BuiltPackage {
