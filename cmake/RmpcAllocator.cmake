@@ -3,7 +3,7 @@
 # iteration; at N = 20 they are 2-6 kB, above glibc's 1 kB thread cache, and glibc's bins cost
 # about 15% of a cold solve. tcmalloc serves them from its thread caches (solver_benchmark prints
 # which allocator it runs on). Libraries never impose it, and sanitizers bring their own.
-option(RMPC_TCMALLOC "Link the solver executables with tcmalloc_minimal" ON)
+option(RMPC_TCMALLOC "Link the solver executables with tcmalloc_minimal" ${PROJECT_IS_TOP_LEVEL})
 add_library(rmpc_allocator INTERFACE)
 add_library(rmpc::allocator ALIAS rmpc_allocator)
 if(RMPC_TCMALLOC AND NOT RMPC_SANITIZERS)

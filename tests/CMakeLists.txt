@@ -157,6 +157,9 @@ target_include_directories(report_test PRIVATE support)  # replace_line.h
 target_compile_definitions(report_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                RMPC_BINARY="$<TARGET_FILE:rmpc>")
 add_dependencies(report_test rmpc)
+rmpc_add_test(report_assets_test LIBS rmpc::report)
+get_target_property(report_definitions rmpc_report COMPILE_DEFINITIONS)
+target_compile_definitions(report_assets_test PRIVATE ${report_definitions})
 
 # The report in headless Chromium: node with playwright-core from report/node_modules and Debian's
 # /usr/bin/chromium (tools/install-deps.sh installs all three; the test fails without them).
@@ -181,3 +184,27 @@ endif()
 add_dependencies(campaign_test rmpc)
 set_tests_properties(campaign_test PROPERTIES TIMEOUT 300
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
+
+# rmpc as a user's project gets it (label install): examples/consumer, its own CMake project,
+# generates its arm's package and solves it against this build installed into a staging prefix
+# (and its rmpc.pc), against the source tree by add_subdirectory, and against the .deb unpacked
+# into a throwaway root. They install what the build has made: run them after building it all.
+find_program(RMPC_CCACHE_FOR_CONSUMER ccache)
+option(RMPC_TEST_SUBDIRECTORY_BUILD
+       "consumer_subdirectory_test builds and runs the consumer too (compiles rmpc's libraries anew)"
+       OFF)
+foreach(mode install subdirectory deb)
+  add_test(NAME consumer_${mode}_test
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+                   -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DLAUNCHER=${RMPC_CCACHE_FOR_CONSUMER} -DFULL=${RMPC_TEST_SUBDIRECTORY_BUILD}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/CheckConsumer.cmake)
+  set(solved "cold solve: Solve_Succeeded.*u_0 = \\[.*warm solve: Solve_Succeeded.*u_0 = \\[")
+  if(mode STREQUAL "subdirectory" AND NOT RMPC_TEST_SUBDIRECTORY_BUILD)
+    set(solved "subdirectory: rmpc's libraries and rmpc-codegen")
+  endif()
+  set_tests_properties(consumer_${mode}_test PROPERTIES LABELS install TIMEOUT 900
+    RESOURCE_LOCK rmpc_install PASS_REGULAR_EXPRESSION "${solved}")
+endforeach()
+

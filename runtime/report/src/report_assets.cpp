@@ -5,9 +5,14 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
+#include <vector>
 
 namespace rmpc::report {
 namespace {
+
+// A file load() reads, to recognise a folder that holds the assets.
+constexpr const char* kLastAsset = "node_modules/uplot/dist/uPlot.min.css";
 
 std::string read_asset(const std::filesystem::path& dir, const char* relative) {
   const std::filesystem::path file = dir / relative;
@@ -41,7 +46,17 @@ ReportAssets ReportAssets::load(const std::filesystem::path& dir) {
 }
 
 std::filesystem::path ReportAssets::default_dir() {
-  return RMPC_REPORT_DIR;
+  // An installed rmpc's, wherever the installation was moved; then the source tree's, for the
+  // build tree; then the configured installation prefix's, for programs outside both.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::vector<std::filesystem::path> candidates;
+  if (!ec) candidates.push_back(exe.parent_path() / RMPC_REPORT_FROM_BIN);
+  candidates.emplace_back(RMPC_REPORT_DIR);
+  candidates.emplace_back(RMPC_REPORT_INSTALL_DIR);
+  for (const std::filesystem::path& dir : candidates)
+    if (std::filesystem::is_regular_file(dir / kLastAsset, ec)) return dir.lexically_normal();
+  return RMPC_REPORT_DIR;  // whose missing files load() names, with how to install them
 }
 
 }  // namespace rmpc::report

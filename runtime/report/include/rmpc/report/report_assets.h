@@ -19,7 +19,8 @@ struct ReportAssets {
   // Reads them from a report/ folder; throws std::runtime_error naming the first missing or
   // unreadable file (and `npm ci` for the libraries).
   static ReportAssets load(const std::filesystem::path& report_dir);
-  // The report/ folder of the source tree, as configured by CMake.
+  // Where they are: beside an installed rmpc (<bin>/../share/rmpc/report), else the source
+  // tree's report/ (a build tree), else <install prefix>/share/rmpc/report.
   static std::filesystem::path default_dir();
 };
 
