@@ -208,3 +208,20 @@ foreach(mode install subdirectory deb)
     RESOURCE_LOCK rmpc_install PASS_REGULAR_EXPRESSION "${solved}")
 endforeach()
 
+# The README's snippets (examples/snippets/), compiled and run, and the README's copies of them
+# checked against the files.
+rmpc_add_solver_package(my_arm_pkg CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
+                        HORIZON 10 NAME my_arm)
+add_executable(snippet_write_model ${PROJECT_SOURCE_DIR}/examples/snippets/write_model.cpp)
+target_link_libraries(snippet_write_model PRIVATE rmpc::codegen rmpc::compile_options)
+add_executable(snippet_solve ${PROJECT_SOURCE_DIR}/examples/snippets/solve.cpp)
+target_link_libraries(snippet_solve PRIVATE my_arm_pkg rmpc::solver rmpc::compile_options)
+add_test(NAME snippet_write_model_test
+         COMMAND snippet_write_model ${CMAKE_CURRENT_BINARY_DIR}/snippet_write_model_out)
+add_test(NAME snippet_solve_test COMMAND snippet_solve)
+set_tests_properties(snippet_solve_test PROPERTIES
+  PASS_REGULAR_EXPRESSION "cold: Solve_Succeeded, u_0 = .*warm: Solve_Succeeded")
+add_test(NAME readme_snippets_test
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckSnippets.cmake)
+set_tests_properties(readme_snippets_test PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

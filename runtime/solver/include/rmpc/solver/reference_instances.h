@@ -1,4 +1,4 @@
-// The 200 instances of the reference problem paper-rmpc (../shared/spec/benchmark-nlp.md):
+// The 200 instances of the reference problem paper-rmpc (docs/reference-problem.md):
 // parameter vectors x0, theta_ref, z_req_0..z_req_{N-1}, R_eff, made from the spec's
 // deterministic sequence r(i, j) = ((7919 i + 104729 j) mod 1000) / 1000.
 #pragma once
