@@ -50,28 +50,30 @@ std::optional<long> parse_long(const std::string& text) {
 struct CommandExample {
   std::string_view name;
   std::string_view example;
-  bool builds_package;  // whether the command may run the RMPC, and so build its package
+  // Whether the command may run the RMPC, and so build its package; and whether it then says so.
+  bool builds_package;
+  bool announces_build;
 };
 constexpr CommandExample kExamples[] = {
     {"simulate",
      "rmpc simulate --scenario examples/scenarios/paper.toml --controller rmpc --csv "
      "out/paper.csv",
-     true},
+     true, true},
     {"report",
      "rmpc report --scenario examples/scenarios/paper.toml --run out/paper.csv --at 12.5 --out "
      "out/paper.html",
-     false},
+     false, false},
     {"compare",
      "rmpc compare --scenario examples/scenarios/random.toml --batch 100 --seed 1 --csv-dir "
      "out/batch",
-     true},
+     true, true},
     {"validate",
      "rmpc validate --scenario examples/scenarios/paper.toml --run out/paper.csv --actuator lag "
      "--tau 0.05",
-     false},
+     true, true},
     {"campaign",
      "rmpc campaign --spec examples/campaigns/default.toml --out out/default.sqlite --workers 2",
-     true},
+     true, false},
 };
 
 }  // namespace
@@ -82,9 +84,10 @@ std::string command_help(const CliCommand& command) {
     if (e.name != command.name) continue;
     text += fmt::format("\nexample:\n  {}\n\n", e.example);
     if (e.builds_package)
-      text +=
+      text += fmt::format(
           "The RMPC's solver package is generated for the scenario's arm, compiled and cached "
-          "on\nfirst use ($RMPC_CACHE_DIR, else ~/.cache/rmpc); rmpc says when it builds one.\n";
+          "on\nfirst use ($RMPC_CACHE_DIR, else ~/.cache/rmpc){}.\n",
+          e.announces_build ? "; rmpc says when it builds one" : "");
   }
   return text + "exit codes: 0 done, 1 bad input or failed run, 2 bad command line\n";
 }
