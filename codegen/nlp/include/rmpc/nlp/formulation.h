@@ -1,5 +1,5 @@
 // Formulation: which RMPC problem a solver package holds. paper-rmpc is the reference problem
-// (../shared/spec/benchmark-nlp.md), kept by name and unchanged; whole-arm-rmpc is what the
+// (docs/reference-problem.md), kept by name and unchanged; whole-arm-rmpc is what the
 // closed loop solves (whole_arm_rmpc.h).
 #pragma once
 
