@@ -299,7 +299,7 @@ TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside")
   const fs::path dir = temp_dir("workers");
   std::vector<std::vector<std::string>> rows;
   for (const int workers : {1, 2}) {
-    ResultStore store(dir / fmt::format("w{}.sqlite", workers), identity_of(spec));
+    ResultStore store(dir / fmt::format("w{}.sqlite", workers), identity_of(spec), "spec.toml");
     CHECK(run_campaign(spec, runner, store, workers) == campaign_keys(spec).size());
     CHECK(run_campaign(spec, runner, store, workers) == 0);  // nothing missing
     rows.push_back(deterministic(store.records()));
@@ -307,7 +307,7 @@ TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside")
   CHECK(rows[0].size() == 8);
   CHECK(rows[0] == rows[1]);
   // The statistics of the table: per family and controller, the ratio paired with ssm.
-  ResultStore store(dir / "w1.sqlite", identity_of(spec));
+  ResultStore store(dir / "w1.sqlite", identity_of(spec), "spec.toml");
   const auto stats = campaign_statistics(spec, store.records());
   REQUIRE(stats.size() == 4);
   CHECK(stats[0].family == "crossings");
@@ -321,17 +321,19 @@ TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside")
 TEST_CASE("a results file of another campaign is refused") {
   const CampaignSpec spec = parse(tiny_spec(2));
   const fs::path dir = temp_dir("refuse");
-  { ResultStore store(dir / "r.sqlite", identity_of(spec)); }
+  { ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml"); }
   CampaignIdentity other = identity_of(spec);
   other.spec_text += "# changed\n";
-  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other),
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other, "spec.toml"),
                     Contains("another campaign spec") && Contains("refusing to resume"));
   other = identity_of(spec);
   other.arm_fingerprint = "x";
-  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other), Contains("another arm"));
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", other, "spec.toml"), Contains("another arm"));
   std::ofstream(dir / "not.sqlite") << "not a database, but long enough to be read as one....";
-  CHECK_THROWS_WITH(ResultStore(dir / "not.sqlite", identity_of(spec)), Contains("not.sqlite"));
-  CHECK_THROWS_WITH(ResultStore(dir, identity_of(spec)), Contains("not a regular file"));
+  CHECK_THROWS_WITH(ResultStore(dir / "not.sqlite", identity_of(spec), "spec.toml"),
+                    Contains("not.sqlite"));
+  CHECK_THROWS_WITH(ResultStore(dir, identity_of(spec), "spec.toml"),
+                    Contains("not a regular file"));
   fs::remove_all(dir);
 }
 

@@ -10,6 +10,7 @@ add_library(rmpc_campaign
   src/campaign_statistics.cpp
   src/clopper_pearson.cpp
   src/result_store.cpp
+  src/stored_campaign_spec.cpp
   src/run_record.cpp)
 add_library(rmpc::campaign ALIAS rmpc_campaign)
 target_include_directories(rmpc_campaign

@@ -67,7 +67,7 @@ int campaign_main(const Arguments& args) {
   const campaign::CampaignIdentity identity{spec.name, spec.text, spec.base_text,
                                             config::arm_fingerprint(spec.base.arm),
                                             campaign::code_fingerprint()};
-  campaign::ResultStore store(out, identity);
+  campaign::ResultStore store(out, identity, spec_file);
   const std::size_t total = campaign::campaign_keys(spec).size();
   const std::size_t stored = store.finished().size();
   fmt::print(

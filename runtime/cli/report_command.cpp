@@ -1,23 +1,29 @@
 // rmpc report: the HTML report of one or more runs of a scenario (the CSV of simulate or
-// compare), with the paper's Figs. 3 and 4, the time series and a 3D replay.
+// compare), with the paper's Figs. 3 and 4, the time series and a 3D replay; or of a campaign's
+// results (--campaign).
 #include <fmt/format.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli_command.h"
 #include "output_check.h"
+#include "rmpc/campaign/result_store.h"
+#include "rmpc/campaign/stored_campaign_spec.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/io/output_files.h"
+#include "rmpc/report/campaign_report.h"
 #include "rmpc/report/html_report.h"
 #include "rmpc/report/report_assets.h"
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
+#include "scenario_source.h"
 
 namespace rmpc::cli {
 namespace {
@@ -38,15 +44,49 @@ void check_instants(const std::vector<double>& instants,
                                    length(longest), files[longest].string()));
 }
 
+// rmpc report --campaign: the results read without writing to them, the spec parsed from its
+// stored text and checked against the files on disk.
+int campaign_report(const std::filesystem::path& results, const std::filesystem::path& out) {
+  const report::ReportAssets assets =
+      report::ReportAssets::load(report::ReportAssets::default_dir());
+  set_activity(fmt::format("reading the campaign {}", results.string()));
+  const campaign::ResultStore store = campaign::ResultStore::read_only(results);
+  const campaign::CampaignSpec spec = campaign::stored_campaign_spec(store);
+  const std::vector<campaign::RunRecord> records = store.records();
+  report::CampaignReportOptions options;
+  options.title = fmt::format("rmpc campaign report: {}", spec.name);
+  options.store_file = results;
+  options.spec_file = store.spec_file();
+  options.same_build = store.identity().code_fingerprint == campaign::code_fingerprint();
+  if (!options.same_build)
+    fmt::print(stderr,
+               "rmpc: {} was made by another build of rmpc: its replays may not reproduce the "
+               "stored runs exactly\n",
+               results.string());
+  set_activity(fmt::format("making the report of {} runs", records.size()));
+  const std::string json = report::campaign_report_json(spec, records, options);
+  io::OutputFiles files;
+  files.write(out, report::campaign_html_report(assets, options.title, json));
+  files.commit();
+  fmt::print("campaign report of {} runs written to {}\n", records.size(), out.string());
+  return 0;
+}
+
 int report(const Arguments& args) {
-  std::filesystem::path scenario, out;
+  std::filesystem::path out, results;
+  ScenarioSource source(ScenarioSource::SeedWithScenario::kRefused);
+  bool run_flags = false;  // --run, --dense, --at: a run report's
   std::vector<std::filesystem::path> runs;
   std::vector<std::filesystem::path> dense;  // per run, empty where none
   report::ReportOptions options;
   FlagReader r("report", args);
   while (r.next()) {
-    if (r.flag() == "--scenario")
-      scenario = r.value();
+    const bool source_flag = source.read(r);
+    run_flags = run_flags || source_flag;
+    if (source_flag) continue;
+    run_flags = run_flags || r.flag() == "--run" || r.flag() == "--dense" || r.flag() == "--at";
+    if (r.flag() == "--campaign")
+      results = r.value();
     else if (r.flag() == "--run") {
       runs.emplace_back(r.value());
       dense.emplace_back();
@@ -60,15 +100,27 @@ int report(const Arguments& args) {
     else
       r.unknown();
   }
-  if (scenario.empty()) throw UsageError("--scenario is required");
-  if (runs.empty()) throw UsageError("at least one --run is required");
   if (out.empty()) throw UsageError("--out is required");
+  if (!results.empty()) {
+    if (run_flags)
+      throw UsageError(
+          "--campaign makes a campaign's report: give it with --out only (a run's report takes "
+          "--scenario or --spec, and --run)");
+    check_output("--out", out);
+    std::error_code ec;
+    if (std::filesystem::equivalent(results, out, ec))
+      throw UsageError(fmt::format("--out {} is the results file itself", out.string()));
+    return campaign_report(results, out);
+  }
+  source.check();
+  if (runs.empty()) throw UsageError("at least one --run is required");
   check_output("--out", out);
 
   // Everything is read and checked before the report is written.
   const report::ReportAssets assets =
       report::ReportAssets::load(report::ReportAssets::default_dir());
-  const sim::Scenario file_scenario = sim::load_scenario(scenario);
+  set_activity(fmt::format("loading {}", source.describe()));
+  const sim::Scenario file_scenario = source.load();
   std::vector<report::ReportRun> loaded;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     set_activity(fmt::format("reading the run {}", runs[i].string()));
@@ -105,7 +157,13 @@ extern const CliCommand kReportCommand{
     "      and 4 of the paper, clearance, modes, joints, solve times, summary, a 3D replay;\n"
     "      --at sets the instants (s, within the runs' length) of the side and top views\n"
     "      (default: closest approaches);\n"
-    "      --dense adds the run before it's continuous trajectory (rmpc validate --dense-csv)\n",
+    "      --dense adds the run before it's continuous trajectory (rmpc validate --dense-csv)\n"
+    "  rmpc report --spec FILE --family NAME --seed S --run RUN.csv ... --out FILE\n"
+    "      the same, of a campaign's run replayed by rmpc simulate --spec ... --csv RUN.csv\n"
+    "  rmpc report --campaign RESULTS.sqlite --out FILE\n"
+    "      writes a self-contained HTML report of a campaign's results (read only): its spec,\n"
+    "      the statistics per family and controller, the distributions, and every run with\n"
+    "      the commands that replay it into a run report\n",
     report};
 
 }  // namespace rmpc::cli

@@ -1,10 +1,8 @@
 // rmpc simulate: one scenario, one controller.
 #include <fmt/format.h>
 
-#include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <string>
 
 #include "cli_command.h"
@@ -13,6 +11,7 @@
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/summary_table.h"
 #include "run_scenario.h"
+#include "scenario_source.h"
 
 namespace rmpc::cli {
 namespace {
@@ -28,23 +27,20 @@ void write_run(const std::filesystem::path& csv, const sim::RunResult& run) {
 }
 
 int simulate(const Arguments& args) {
-  std::filesystem::path scenario, csv;
+  std::filesystem::path csv;
   std::string controller;
-  std::optional<std::uint64_t> seed;
+  ScenarioSource source(ScenarioSource::SeedWithScenario::kReseeds);
   FlagReader r("simulate", args);
   while (r.next()) {
-    if (r.flag() == "--scenario")
-      scenario = r.value();
-    else if (r.flag() == "--controller")
+    if (source.read(r)) continue;
+    if (r.flag() == "--controller")
       controller = r.value();
     else if (r.flag() == "--csv")
       csv = r.value();
-    else if (r.flag() == "--seed")
-      seed = r.unsigned_integer();
     else
       r.unknown();
   }
-  if (scenario.empty()) throw UsageError("--scenario is required");
+  source.check();
   if (controller != "rmpc" && controller != "ssm")
     throw UsageError("--controller must be rmpc or ssm");
   if (!csv.empty()) {
@@ -52,9 +48,8 @@ int simulate(const Arguments& args) {
     check_output("--csv", sim::plan_csv_path(csv));
   }
 
-  set_activity(fmt::format("loading the scenario {}", scenario.string()));
-  sim::Scenario sc = sim::load_scenario(scenario);
-  if (seed) sc = sim::reseeded(sc, *seed);
+  set_activity(fmt::format("loading {}", source.describe()));
+  const sim::Scenario sc = source.load();
   set_activity(fmt::format("running {} with {}", sc.name, controller));
   const sim::RunResult run = run_scenario(controller, sc);
   sim::print_summary(stdout, run.summary, run.controller);
@@ -71,10 +66,12 @@ int simulate(const Arguments& args) {
 
 extern const CliCommand kSimulateCommand{
     "simulate",
-    "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
+    "  rmpc simulate (--scenario FILE [--seed S] | --spec FILE --family NAME --seed S)\n"
+    "                --controller rmpc|ssm [--csv FILE]\n"
     "      runs one scenario with one controller, prints its summary and writes the time series\n"
     "      (and the plans beside it, both or neither); --seed S in [0, 2^64 - 1] draws its\n"
-    "      random objects and sensor errors anew\n",
+    "      random objects and sensor errors anew; --spec, --family and --seed replay one run of\n"
+    "      a campaign (rmpc campaign), the same scenario as the campaign ran, bit for bit\n",
     simulate};
 
 }  // namespace rmpc::cli

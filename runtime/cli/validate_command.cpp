@@ -20,6 +20,7 @@
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"
 #include "run_scenario.h"
+#include "scenario_source.h"
 
 namespace rmpc::cli {
 namespace {
@@ -63,7 +64,8 @@ void check_dense_points(const sim::RunResult& run, int per_sample) {
 }
 
 int validate(const Arguments& args) {
-  std::filesystem::path scenario_file, run_file, dense_csv;
+  ScenarioSource source(ScenarioSource::SeedWithScenario::kRefused);
+  std::filesystem::path run_file, dense_csv;
   std::string controller;
   bool sweep = false;
   validate::ValidationOptions o;
@@ -76,9 +78,8 @@ int validate(const Arguments& args) {
   FlagReader r("validate", args);
   while (r.next()) {
     const std::string_view f = r.flag();
-    if (f == "--scenario")
-      scenario_file = r.value();
-    else if (f == "--run")
+    if (source.read(r)) continue;
+    if (f == "--run")
       run_file = r.value();
     else if (f == "--controller")
       controller = r.value();
@@ -112,7 +113,7 @@ int validate(const Arguments& args) {
     if (f == "--tau" || f == "--omega" || f == "--zeta" || f == "--accel-max")
       parameters_given.push_back(f);
   }
-  if (scenario_file.empty()) throw UsageError("--scenario is required");
+  source.check();
   const int sources = (sweep ? 1 : 0) + (run_file.empty() ? 0 : 1) + (controller.empty() ? 0 : 1);
   if (sources != 1)
     throw UsageError("give exactly one of --run FILE, --controller rmpc|ssm and --sweep");
@@ -130,8 +131,8 @@ int validate(const Arguments& args) {
   }
   if (dense_points) o.dense_points = so.dense_points = *dense_points;
 
-  set_activity(fmt::format("loading the scenario {}", scenario_file.string()));
-  const sim::Scenario file_scenario = sim::load_scenario(scenario_file);
+  set_activity(fmt::format("loading {}", source.describe()));
+  const sim::Scenario file_scenario = source.load();
   if (sweep) {
     so.parameters = o.parameters;
     if (actuator) so.models = {*actuator};
@@ -169,9 +170,11 @@ int validate(const Arguments& args) {
 extern const CliCommand kValidateCommand{
     "validate",
     "  rmpc validate --scenario FILE (--run RUN.csv | --controller rmpc|ssm) [--dense-csv FILE]\n"
+    "  rmpc validate --spec FILE --family NAME --seed S (--run RUN.csv | --controller ...) ...\n"
     "      replays a run's commands through CVODE with an actuator model: joint and P4 errors of\n"
     "      the Euler prediction at the samples, the continuous whole-arm clearance and the\n"
-    "      inter-sample violation of X_r, the CVODES check of the discrete Jacobian\n"
+    "      inter-sample violation of X_r, the CVODES check of the discrete Jacobian; with\n"
+    "      --spec, --family and --seed, of one run of a campaign (its replay by rmpc simulate)\n"
     "  rmpc validate --scenario FILE --sweep\n"
     "      Euler and RK4 against CVODE for dt 0.2, 0.1, 0.05, 0.02 s and each actuator model, on\n"
     "      the scenario's nominal task (every actuator model, or the one given): errors,\n"

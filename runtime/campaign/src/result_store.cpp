@@ -47,6 +47,9 @@ class Statement {
   std::string file_;
 };
 
+// Where the spec was last run from: not part of the identity, so a moved spec still resumes.
+constexpr const char* kSpecFileColumn = "spec_file TEXT NOT NULL DEFAULT ''";
+
 const char* const kIdentityColumns[] = {"spec_name", "spec_text", "base_text", "arm_fingerprint",
                                         "code_fingerprint"};
 
@@ -92,7 +95,10 @@ std::string code_fingerprint() {
 
 struct ResultStore::Impl {
   sqlite3* db = nullptr;
+  std::filesystem::path path;
   std::string file;
+
+  ~Impl() { sqlite3_close(db); }
 
   void exec(const std::string& sql) {
     char* err = nullptr;
@@ -102,8 +108,13 @@ struct ResultStore::Impl {
       throw std::runtime_error(fmt::format("{}: {}", file, msg));
     }
   }
-  bool has_campaign() {
-    Statement s(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'campaign'",
+  bool has_table(const char* name) {
+    Statement s(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?", file);
+    s.text(1, name);
+    return s.step() && sqlite3_column_int(s.get(), 0) > 0;
+  }
+  bool has_spec_file_column() {
+    Statement s(db, "SELECT count(*) FROM pragma_table_info('campaign') WHERE name = 'spec_file'",
                 file);
     return s.step() && sqlite3_column_int(s.get(), 0) > 0;
   }
@@ -112,7 +123,8 @@ struct ResultStore::Impl {
     try {
       std::string cols;
       for (const char* c : kIdentityColumns) cols += fmt::format(", {} TEXT NOT NULL", c);
-      exec(fmt::format("CREATE TABLE campaign (id INTEGER PRIMARY KEY CHECK (id = 1){})", cols));
+      exec(fmt::format("CREATE TABLE campaign (id INTEGER PRIMARY KEY CHECK (id = 1){}, {})", cols,
+                       kSpecFileColumn));
       exec(runs_schema());
       Statement ins(db,
                     "INSERT INTO campaign (id, spec_name, spec_text, base_text, arm_fingerprint, "
@@ -127,51 +139,110 @@ struct ResultStore::Impl {
       throw;
     }
   }
-  void check(const CampaignIdentity& id) {
+  // The spec's latest place; a store made before the column existed gains it.
+  void record_spec_file(const std::filesystem::path& spec_file) {
+    if (!has_spec_file_column())
+      exec(fmt::format("ALTER TABLE campaign ADD COLUMN {}", kSpecFileColumn));
+    Statement s(db, "UPDATE campaign SET spec_file = ? WHERE id = 1", file);
+    s.text(1, std::filesystem::absolute(spec_file).lexically_normal().string());
+    s.step();
+  }
+  CampaignIdentity stored_identity() {
     Statement s(db,
                 "SELECT spec_name, spec_text, base_text, arm_fingerprint, code_fingerprint FROM "
                 "campaign WHERE id = 1",
                 file);
     if (!s.step()) throw std::runtime_error(fmt::format("{}: its campaign table is empty", file));
-    const auto values = identity_values(id);
-    for (std::size_t i = 0; i < values.size(); ++i)
-      if (s.column_text(static_cast<int>(i)) != *values[i])
+    return {s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3),
+            s.column_text(4)};
+  }
+  void check(const CampaignIdentity& id) {
+    const CampaignIdentity stored = stored_identity();
+    const auto want = identity_values(id), have = identity_values(stored);
+    for (std::size_t i = 0; i < want.size(); ++i)
+      if (*have[i] != *want[i])
         throw std::runtime_error(fmt::format(
             "{} holds the results of {} ('{}'): refusing to resume into it; give another --out",
-            file, what_differs(i), s.column_text(0)));
+            file, what_differs(i), stored.spec_name));
+  }
+  // A read-only store must be a campaign's: both tables and its one campaign row.
+  void check_is_campaign() {
+    try {
+      if (!has_table("campaign") || !has_table("runs"))
+        throw std::runtime_error("it has no campaign and runs tables");
+      stored_identity();
+      Statement(db, "SELECT family, seed, controller FROM runs LIMIT 1", file).step();
+    } catch (const std::runtime_error& e) {
+      std::string why = e.what();
+      if (why.starts_with(file + ": ")) why.erase(0, file.size() + 2);
+      throw std::runtime_error(fmt::format("{}: not the results of rmpc campaign ({})", file, why));
+    }
   }
 };
 
-ResultStore::ResultStore(const std::filesystem::path& path, const CampaignIdentity& identity)
+ResultStore::ResultStore() : impl_(std::make_unique<Impl>()) {}
+
+ResultStore::ResultStore(const std::filesystem::path& path, const CampaignIdentity& identity,
+                         const std::filesystem::path& spec_file)
     : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
   impl_->file = path.string();
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw std::runtime_error(fmt::format("{}: not a regular file", impl_->file));
+  // On a throw, Impl's destructor closes the database.
   if (sqlite3_open_v2(impl_->file.c_str(), &impl_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
-                      nullptr) != SQLITE_OK) {
-    const std::string msg = impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory";
-    sqlite3_close(impl_->db);
-    throw std::runtime_error(fmt::format("{}: cannot open: {}", impl_->file, msg));
-  }
-  try {
-    // A killed process loses nothing committed; only a crash of the machine itself could.
-    impl_->exec("PRAGMA synchronous = NORMAL");
-    // Another program reading the file (sqlite3, a report) holds it briefly: wait for it.
-    sqlite3_busy_timeout(impl_->db, 10000);
-    if (impl_->has_campaign())
-      impl_->check(identity);
-    else
-      impl_->create(identity);
-  } catch (...) {
-    sqlite3_close(impl_->db);
-    throw;
-  }
+                      nullptr) != SQLITE_OK)
+    throw std::runtime_error(fmt::format("{}: cannot open: {}", impl_->file,
+                                         impl_->db ? sqlite3_errmsg(impl_->db) : "out of memory"));
+  // A killed process loses nothing committed; only a crash of the machine itself could.
+  impl_->exec("PRAGMA synchronous = NORMAL");
+  // Another program reading the file (sqlite3, a report) holds it briefly: wait for it.
+  sqlite3_busy_timeout(impl_->db, 10000);
+  if (impl_->has_table("campaign"))
+    impl_->check(identity);
+  else
+    impl_->create(identity);
+  impl_->record_spec_file(spec_file);
 }
 
-ResultStore::~ResultStore() {
-  sqlite3_close(impl_->db);
+ResultStore ResultStore::read_only(const std::filesystem::path& path) {
+  ResultStore store;
+  Impl& impl = *store.impl_;
+  impl.path = path;
+  impl.file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw std::runtime_error(fmt::format("{}: no such file", impl.file));
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(fmt::format("{}: not a regular file", impl.file));
+  // Read-only: SQLite creates no file (not even a journal) and writes nothing.
+  if (sqlite3_open_v2(impl.file.c_str(), &impl.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
+    throw std::runtime_error(fmt::format("{}: cannot open: {}", impl.file,
+                                         impl.db ? sqlite3_errmsg(impl.db) : "out of memory"));
+  sqlite3_busy_timeout(impl.db, 10000);  // a campaign may be committing a run
+  impl.check_is_campaign();
+  return store;
 }
+
+ResultStore::ResultStore(ResultStore&&) noexcept = default;
+ResultStore& ResultStore::operator=(ResultStore&&) noexcept = default;
+
+const std::filesystem::path& ResultStore::file() const {
+  return impl_->path;
+}
+
+CampaignIdentity ResultStore::identity() const {
+  return impl_->stored_identity();
+}
+
+std::filesystem::path ResultStore::spec_file() const {
+  if (!impl_->has_spec_file_column()) return {};
+  Statement s(impl_->db, "SELECT spec_file FROM campaign WHERE id = 1", impl_->file);
+  return s.step() ? std::filesystem::path(s.column_text(0)) : std::filesystem::path();
+}
+
+ResultStore::~ResultStore() = default;
 
 std::vector<RunKey> ResultStore::finished() const {
   Statement s(impl_->db, "SELECT family, seed, controller FROM runs", impl_->file);

@@ -55,6 +55,22 @@ std::string html_escape(std::string_view s) {
 
 }  // namespace
 
+std::string campaign_html_report(const ReportAssets& a, std::string_view title,
+                                 std::string_view json) {
+  std::string html;
+  html.reserve(json.size() + a.uplot.size() + a.campaign_js.size() + 65536);
+  fmt::format_to(std::back_inserter(html),
+                 "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                 "<title>{}</title>\n<style>\n{}\n{}\n</style>\n<script>\n{}\n</script>\n"
+                 "</head>\n<body>\n"
+                 "<script id=\"rmpc-data\" type=\"application/json\">{}</script>\n"
+                 "<script>\n{}\n</script>\n</body>\n</html>\n",
+                 html_escape(title), inline_text(a.uplot_css, "style"),
+                 inline_text(a.report_css, "style"), inline_text(a.uplot, "script"),
+                 inline_text(json, "script"), inline_text(a.campaign_js, "script"));
+  return html;
+}
+
 std::string html_report(const ReportAssets& a, std::string_view title, std::string_view json) {
   std::string html;
   html.reserve(json.size() + 2 * a.three_module.size() + a.uplot.size() + 65536);

@@ -36,6 +36,7 @@ ReportAssets ReportAssets::load(const std::filesystem::path& dir) {
   a.uplot = read_asset(dir, "node_modules/uplot/dist/uPlot.iife.min.js");
   a.uplot_css = read_asset(dir, "node_modules/uplot/dist/uPlot.min.css");
   a.report_js = read_asset(dir, "src/report.js");
+  a.campaign_js = read_asset(dir, "src/campaign.js");
   a.report_css = read_asset(dir, "src/report.css");
   return a;
 }

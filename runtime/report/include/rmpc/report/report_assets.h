@@ -1,6 +1,6 @@
 // ReportAssets: the JavaScript and CSS inlined into every report: three.js and its
 // OrbitControls, uPlot (from report/node_modules, installed by `npm ci` in report/) and the
-// report's own report.js and report.css (report/src/).
+// report's own report.js, campaign.js and report.css (report/src/).
 #pragma once
 
 #include <filesystem>
@@ -14,6 +14,7 @@ struct ReportAssets {
   std::string uplot;           // uplot/dist/uPlot.iife.min.js (defines window.uPlot)
   std::string uplot_css;       // uplot/dist/uPlot.min.css
   std::string report_js;       // src/report.js (an ES module)
+  std::string campaign_js;     // src/campaign.js (a classic script: the campaign's page)
   std::string report_css;      // src/report.css
 
   // Reads them from a report/ folder; throws std::runtime_error naming the first missing or

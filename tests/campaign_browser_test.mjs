@@ -1,0 +1,104 @@
+// The campaign report in a real browser: runs a small campaign (rmpc campaign on the CI spec),
+// writes its report (rmpc report --campaign), opens it from file:// in headless Chromium and
+// checks that every distribution chart drew data in colour, that the statistics and runs tables
+// hold every family and run with its replay commands, that filtering and sorting the runs work,
+// and that nothing was logged as an error. A screenshot goes to the work folder. Fails (never
+// skips) without Chromium or the report's node_modules.
+//   node campaign_browser_test.mjs RMPC SPEC WORK_DIR REPORT_DIR
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, existsSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const [rmpc, spec, work, reportDir] = process.argv.slice(2);
+const failures = [];
+const check = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures.push(what);
+};
+
+if (!existsSync(join(reportDir, 'node_modules', 'playwright-core')))
+  throw new Error(`${reportDir}/node_modules/playwright-core missing: run bash tools/install-deps.sh`);
+const { openReport } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+
+mkdirSync(work, { recursive: true });
+const results = join(work, 'campaign.sqlite');
+rmSync(results, { force: true });
+const run = (...args) => execFileSync(rmpc, args, { stdio: ['ignore', 'pipe', 'inherit'] }).toString();
+run('campaign', '--spec', spec, '--out', results, '--workers', '2');
+const html = join(work, 'campaign.html');
+console.log(run('report', '--campaign', results, '--out', html).trim());
+
+const { page, errors, close } = await openReport(html);
+try {
+  const data = await page.evaluate(() => JSON.parse(document.getElementById('rmpc-data').textContent));
+  // Coloured pixels per canvas, as the run report's test counts them: grids, axes and labels are
+  // grey (r = g = b), so a chart with only its frame drawn counts none.
+  const drawn = await page.evaluate(() => {
+    const count = (c) => {
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const ctx = t.getContext('2d');
+      ctx.fillStyle = '#fff';
+      ctx.fillRect(0, 0, t.width, t.height);
+      ctx.drawImage(c, 0, 0);
+      const d = ctx.getImageData(0, 0, t.width, t.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n++;
+      return n;
+    };
+    return { charts: [...document.querySelectorAll('.uplot')].map((u) => ({ title: u.querySelector('.u-title')?.textContent, n: count(u.querySelector('canvas')) })), chartCount: window.rmpcReport.charts() };
+  });
+  // rmpc: the ratio; both: least clearance; rmpc: iterations p99 and max.
+  check(drawn.charts.length === 5 && drawn.chartCount === 5, `5 distribution charts (found ${drawn.charts.length})`);
+  // A chart of a few points in several colours still has some hundreds.
+  for (const c of drawn.charts) check(c.n >= 100, `chart "${c.title}" drew ${c.n} coloured pixels`);
+  const titles = drawn.charts.map((c) => c.title).join(' | ');
+  for (const want of ['rmpc: completion time / the baseline', 'rmpc: least whole-arm clearance', 'ssm: least whole-arm clearance', 'iterations, p99', 'iterations, max'])
+    check(titles.includes(want), `a chart "${want}"`);
+  check(!(await page.content()).includes('WebGLRenderer'), 'three.js is not inlined');
+
+  const statRows = await page.locator('#statistics tr').count();
+  check(statRows === 1 + data.families.length * data.controllers.length, `statistics: a row per family and controller (${statRows - 1})`);
+  const statText = await page.locator('#statistics').textContent();
+  for (const f of data.families) check(statText.includes(f), `statistics show family ${f}`);
+
+  const rows = page.locator('#runs tbody tr');
+  check((await rows.count()) === data.runs.length && data.runs.length === 18, `runs table: every run (${await rows.count()} of ${data.runs.length})`);
+  const first = data.runs[0];
+  const runsText = await page.locator('#runs').textContent();
+  check(runsText.includes(`rmpc simulate --spec ${data.spec_file} --family ${first.family} --seed ${first.seed} --controller ${first.controller}`),
+    'the first run shows its simulate command with the spec file');
+  check(runsText.includes(`rmpc report --spec ${data.spec_file} --family ${first.family} --seed ${first.seed} --run`), 'and its report command');
+
+  // Filtering by family, then by text; sorting by a heading, both ways.
+  const family = data.families[1];
+  await page.selectOption('#runs-family', family);
+  const perFamily = data.runs.filter((r) => r.family === family).length;
+  check((await rows.count()) === perFamily, `family filter keeps ${family}'s ${perFamily} runs (${await rows.count()})`);
+  await page.selectOption('#runs-family', '');
+  await page.fill('#runs-filter', 'ssm');
+  check((await rows.count()) === data.runs.length / 2, `text filter "ssm" keeps half the runs (${await rows.count()})`);
+  await page.fill('#runs-filter', '');
+  const clearanceColumn = await page.locator('#runs thead th').evaluateAll((ths) => ths.findIndex((t) => t.textContent.startsWith('least clearance')));
+  const heading = page.locator('#runs thead th').nth(clearanceColumn);
+  const column = async () => (await page.locator(`#runs tbody tr td:nth-child(${clearanceColumn + 1})`).allTextContents()).map(Number).filter((v) => !Number.isNaN(v));
+  await heading.click();
+  const up = await column();
+  check(up.every((v, i) => i === 0 || up[i - 1] <= v), 'a click on least clearance sorts the runs up');
+  await heading.click();
+  const down = await column();
+  check(down.every((v, i) => i === 0 || down[i - 1] >= v) && down[0] === up[up.length - 1], 'a second click sorts them down');
+
+  await page.screenshot({ path: join(work, 'campaign-page.png'), fullPage: true });
+  check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join('; ') : ''}`);
+} finally {
+  await close();
+}
+if (failures.length) {
+  console.error(`${failures.length} check(s) failed`);
+  process.exit(1);
+}
+console.log(`screenshot in ${work}`);
