@@ -151,7 +151,7 @@ set_tests_properties(validate_cli_two_sources PROPERTIES
 add_subdirectory(fuzz)
 
 # The report: runs read back and checked, the page, and `rmpc report`'s bad-input errors.
-rmpc_add_test(report_test LIBS rmpc::report rmpc::sim)
+rmpc_add_test(report_test LIBS rmpc::report rmpc::campaign rmpc::sim rmpc::config)
 target_include_directories(report_test PRIVATE support)  # replace_line.h
 target_compile_definitions(report_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                RMPC_BINARY="$<TARGET_FILE:rmpc>")
@@ -166,11 +166,19 @@ add_test(NAME report_browser_test
                  ${CMAKE_CURRENT_BINARY_DIR}/report_browser ${RMPC_REPORT_DIR})
 set_tests_properties(report_browser_test PROPERTIES TIMEOUT 120
   ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
+# The campaign's page (rmpc report --campaign on the CI campaign) in the same browser.
+add_test(NAME campaign_browser_test
+         COMMAND ${RMPC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_browser_test.mjs $<TARGET_FILE:rmpc>
+                 ${PROJECT_SOURCE_DIR}/examples/campaigns/ci.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/campaign_browser ${RMPC_REPORT_DIR})
+set_tests_properties(campaign_browser_test PROPERTIES TIMEOUT 180
+  ENVIRONMENT "RMPC_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_cache")
 
 # Campaigns: the spec's errors, the families, the statistics, 1 against 2 workers, and a run of
 # the real program killed and resumed.
 find_package(SQLite3 REQUIRED)
-rmpc_add_test(campaign_test LIBS rmpc::campaign rmpc::sim rmpc::control SQLite::SQLite3 fmt::fmt)
+rmpc_add_test(campaign_test LIBS rmpc::campaign rmpc::report rmpc::sim rmpc::control rmpc::config
+                            SQLite::SQLite3 fmt::fmt)
 target_compile_definitions(campaign_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  RMPC_BINARY="$<TARGET_FILE:rmpc>")
 add_dependencies(campaign_test rmpc)

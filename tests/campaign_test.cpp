@@ -1,5 +1,6 @@
 // rmpc::campaign: the spec's located errors, the families' draws, the Clopper-Pearson bound,
-// runs identical on 1 and 2 workers, and a campaign killed (SIGKILL) and resumed.
+// runs identical on 1 and 2 workers, a campaign killed (SIGKILL) and resumed, the store read
+// back without writing, and a stored run replayed by rmpc simulate --spec with its figures.
 #include <fcntl.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -9,12 +10,16 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "rmpc/campaign/campaign_pool.h"
@@ -23,9 +28,12 @@
 #include "rmpc/campaign/campaign_statistics.h"
 #include "rmpc/campaign/clopper_pearson.h"
 #include "rmpc/campaign/result_store.h"
+#include "rmpc/campaign/stored_campaign_spec.h"
+#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/report/report_run.h"
 
 namespace fs = std::filesystem;
 using namespace rmpc::campaign;
@@ -153,6 +161,49 @@ int wait_for(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return status;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Exit {
+  int code = -1;
+  std::string err;
+};
+
+// `rmpc args`, its stdout dropped and its stderr kept, within a time limit.
+Exit rmpc_cli(const std::string& args, const fs::path& dir) {
+  const fs::path log = dir / "stderr.txt";
+  const int status = std::system(
+      ("timeout 120 " RMPC_BINARY " " + args + " >/dev/null 2>" + log.string()).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
+}
+
+void sql(const fs::path& db, const std::string& statement) {
+  sqlite3* h = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &h) == SQLITE_OK);
+  CHECK(sqlite3_exec(h, statement.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(h);
+}
+
+// The names in dir, to tell that nothing was added.
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A copy of short.toml and its arm under dir (scenarios/, arms/), for changing them.
+fs::path copy_short_scenario(const fs::path& dir) {
+  fs::create_directories(dir / "scenarios");
+  fs::create_directories(dir / "arms");
+  fs::copy_file(kShort, dir / "scenarios" / "short.toml");
+  fs::copy_file(RMPC_SOURCE_DIR "/examples/arms/default-arm.toml",
+                dir / "arms" / "default-arm.toml");
+  return dir / "scenarios" / "short.toml";
 }
 
 }  // namespace
@@ -365,5 +416,209 @@ TEST_CASE("a campaign killed mid-run and started again runs only what is missing
   const std::vector<std::string> whole = stored_rows(dir / "whole.sqlite");
   CHECK(whole.size() == 20);
   CHECK(stored_rows(dir / "cut.sqlite") == whole);  // none lost, none twice, the same figures
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a store records the spec file's latest place, outside the identity") {
+  const CampaignSpec spec = parse(tiny_spec(1));
+  const fs::path dir = temp_dir("spec_file");
+  const fs::path db = dir / "r.sqlite";
+  { ResultStore store(db, identity_of(spec), dir / "a" / ".." / "spec.toml"); }
+  CHECK(ResultStore::read_only(db).spec_file() == dir / "spec.toml");  // absolute, normal
+  // Moved elsewhere with the same text: resumed, and the new place kept.
+  { ResultStore store(db, identity_of(spec), dir / "moved" / "spec.toml"); }
+  CHECK(ResultStore::read_only(db).spec_file() == dir / "moved" / "spec.toml");
+  CHECK(ResultStore::read_only(db).identity().spec_text == spec.text);
+  // A store from before the column was kept: read, it has none; resumed, it gains it.
+  sql(db, "ALTER TABLE campaign DROP COLUMN spec_file");
+  CHECK(ResultStore::read_only(db).spec_file().empty());
+  CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(db)),
+                    Contains("r.sqlite: the campaign's spec file is not recorded"));
+  { ResultStore store(db, identity_of(spec), dir / "spec.toml"); }
+  CHECK(ResultStore::read_only(db).spec_file() == dir / "spec.toml");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a store is read without writing to it, and only if it is a campaign's") {
+  const CampaignSpec spec = parse(tiny_spec(1));
+  const fs::path dir = temp_dir("read_only");
+  { ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml"); }
+  const std::string bytes = read_text(dir / "r.sqlite");
+  const auto before = names_in(dir);
+  {
+    ResultStore store = ResultStore::read_only(dir / "r.sqlite");
+    CHECK(store.records().empty());
+    CHECK(store.identity().spec_name == "tiny");
+    CHECK_THROWS_WITH(store.insert(RunRecord{}), Contains("readonly"));
+  }
+  CHECK(read_text(dir / "r.sqlite") == bytes);
+  CHECK(names_in(dir) == before);
+  // A missing file is refused and not created.
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "none.sqlite"),
+                    Contains("none.sqlite: no such file"));
+  CHECK_FALSE(fs::exists(dir / "none.sqlite"));
+  CHECK_THROWS_WITH(ResultStore::read_only(dir), Contains("not a regular file"));
+  std::ofstream(dir / "text.sqlite") << "not a database, but long enough to be read as one....";
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "text.sqlite"),
+                    Contains("text.sqlite: not the results of rmpc campaign"));
+  std::ofstream(dir / "empty.sqlite").flush();
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "empty.sqlite"),
+                    Contains("empty.sqlite: not the results of rmpc campaign"));
+  sql(dir / "other.sqlite", "CREATE TABLE campaign (x INTEGER); CREATE TABLE runs (y INTEGER)");
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "other.sqlite"),
+                    Contains("other.sqlite: not the results of rmpc campaign"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a stored campaign's spec is parsed again and checked against the files on disk") {
+  const fs::path dir = temp_dir("stored_spec");
+  const fs::path base = copy_short_scenario(dir);
+  fs::create_directories(dir / "campaigns");
+  const fs::path spec_file = dir / "campaigns" / "spec.toml";
+  std::string text = tiny_spec(1);
+  text = replaced(text, "base = \"" + kShort + "\"", "base = \"../scenarios/short.toml\"");
+  std::ofstream(spec_file) << text;
+  const CampaignSpec spec = load_campaign_spec(spec_file);
+  CampaignIdentity id = identity_of(spec);
+  id.arm_fingerprint = rmpc::config::arm_fingerprint(spec.base.arm);
+  { ResultStore store(dir / "r.sqlite", id, spec_file); }
+  // The spec file itself may be gone: its text is stored; `base` resolves against its folder.
+  fs::remove(spec_file);
+  const CampaignSpec again = stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite"));
+  CHECK(again.text == spec.text);
+  CHECK(again.base_file == base);
+  CHECK(again.families.size() == 2);
+  // The base scenario changed: refused, naming it.
+  const std::string base_text = read_text(base);
+  std::ofstream(base, std::ios::app) << "# changed\n";
+  CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite")),
+                    Contains("the base scenario " + base.string() + " has changed"));
+  std::ofstream(base) << base_text;
+  // Its arm changed.
+  const fs::path arm = dir / "arms" / "default-arm.toml";
+  const std::string other_arm =
+      replaced(read_text(arm), "name = \"default-arm\"", "name = \"other\"");
+  std::ofstream(arm) << other_arm;
+  CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite")),
+                    Contains("the arm ") && Contains("default-arm.toml of the base scenario"));
+  // The base scenario gone: the spec's own located error.
+  fs::remove(base);
+  CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite")),
+                    Contains("spec.toml:2: base: scenario file"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a campaign's run replays from --spec, --family and --seed with its stored figures") {
+  const fs::path dir = temp_dir("replay");
+  const fs::path spec_file = dir / "spec.toml";
+  std::ofstream(spec_file) << tiny_spec(1);
+  REQUIRE(wait_for(start_campaign(spec_file, dir / "r.sqlite", dir / "campaign.log")) == 0);
+  const CampaignSpec spec = load_campaign_spec(spec_file);
+  const std::vector<RunRecord> stored = ResultStore::read_only(dir / "r.sqlite").records();
+  REQUIRE(stored.size() == 4);
+  for (const auto& [family, controller] :
+       {std::pair<std::string, std::string>{"crossings", "rmpc"}, {"late", "ssm"}}) {
+    INFO(family << " " << controller);
+    const std::string run =
+        fmt::format("--spec {} --family {} --seed 3", spec_file.string(), family);
+    const fs::path csv = dir / (family + ".csv");
+    REQUIRE(
+        rmpc_cli(fmt::format("simulate {} --controller {} --csv {}", run, controller, csv.string()),
+                 dir)
+            .code == 0);
+    const Family& f = family == "late" ? spec.families[1] : spec.families[0];
+    const rmpc::sim::Scenario sc = run_scenario(spec, f, 3);
+    const RunRecord replay = make_record(family, 3, rmpc::report::load_report_run(csv, sc).run, sc,
+                                         spec.assumed_max_speed);
+    const auto row = std::find_if(stored.begin(), stored.end(), [&](const RunRecord& r) {
+      return r.family == family && r.seed == 3 && r.controller == controller;
+    });
+    REQUIRE(row != stored.end());
+    // Every figure the run's file gives: exactly, but for the times the reader rebuilds from the
+    // samples (k dt against the simulator's running sum).
+    for (const char* name : {"objects",
+                             "fastest",
+                             "beyond_assumed_speed",
+                             "done",
+                             "completion_time",
+                             "cycles_done",
+                             "simulated_time",
+                             "samples",
+                             "min_clearance",
+                             "collisions",
+                             "struck_while_stopped",
+                             "time_stopped",
+                             "stops",
+                             "time_rmpc",
+                             "solves",
+                             "iterations_total",
+                             "iterations_median",
+                             "iterations_p99",
+                             "iterations_max",
+                             "fallbacks",
+                             "rms_jerk",
+                             "vertical_reversals"}) {
+      const auto c = std::find_if(run_columns().begin(), run_columns().end(),
+                                  [&](const RunColumn& x) { return std::string(x.name) == name; });
+      REQUIRE(c != run_columns().end());
+      INFO(name);
+      if (const auto* l = std::get_if<long RunRecord::*>(&c->field)) {
+        CHECK(replay.**l == (*row).**l);
+      } else {
+        const double a = replay.*std::get<double RunRecord::*>(c->field),
+                     b = (*row).*std::get<double RunRecord::*>(c->field);
+        const bool rebuilt =
+            std::string(name) == "completion_time" || std::string(name) == "simulated_time";
+        if (std::isnan(b))
+          CHECK(std::isnan(a));
+        else if (rebuilt)
+          CHECK(a == Approx(b).margin(1e-9));
+        else
+          CHECK(a == b);
+      }
+    }
+    // Its run report and its validation take the replay, and refuse it for another family.
+    CHECK(rmpc_cli(fmt::format("report {} --run {} --out {}", run, csv.string(),
+                               (dir / (family + ".html")).string()),
+                   dir)
+              .code == 0);
+    CHECK(fs::exists(dir / (family + ".html")));
+    CHECK(rmpc_cli(fmt::format("validate {} --run {}", run, csv.string()), dir).code == 0);
+    const std::string other = family == "late" ? "crossings" : "late";
+    const std::string wrong = fmt::format("--spec {} --family {} --seed 3 --run {}",
+                                          spec_file.string(), other, csv.string());
+    for (const std::string& command :
+         {fmt::format("report {} --out {}", wrong, (dir / "wrong.html").string()),
+          fmt::format("validate {}", wrong)}) {
+      const Exit e = rmpc_cli(command, dir);
+      CHECK(e.code == 1);
+      CHECK_THAT(e.err, Contains(fmt::format("a run of scenario 'short/{}/3', not of 'short/{}/3'",
+                                             family, other)));
+    }
+    CHECK_FALSE(fs::exists(dir / "wrong.html"));
+  }
+  // The command lines that name no single run of the spec.
+  const std::string spec_flag = "--spec " + spec_file.string();
+  Exit e = rmpc_cli("simulate " + spec_flag + " --family walkers --seed 3 --controller ssm", dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("--family 'walkers' is not a family of " + spec_file.string() +
+                             "; its families: crossings, late"));
+  e = rmpc_cli("simulate " + spec_flag + " --family late --controller ssm", dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("--spec needs --seed S"));
+  e = rmpc_cli("simulate " + spec_flag + " --seed 3 --controller ssm", dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("--spec needs --family NAME"));
+  e = rmpc_cli("simulate --scenario " + kShort + " " + spec_flag +
+                   " --family late --seed 3 --controller ssm",
+               dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("give either --scenario FILE or --spec FILE"));
+  e = rmpc_cli("simulate --scenario " + kShort + " --family late --controller ssm", dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("--family needs --spec"));
+  e = rmpc_cli("validate --scenario " + kShort + " --seed 3 --controller ssm", dir);
+  CHECK(e.code == 2);
+  CHECK_THAT(e.err, Contains("--seed goes with --spec here"));
   fs::remove_all(dir);
 }

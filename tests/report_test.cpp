@@ -14,7 +14,10 @@
 #include <sys/wait.h>
 
 #include "replace_line.h"
+#include "rmpc/campaign/campaign_spec.h"
+#include "rmpc/campaign/result_store.h"
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/report/campaign_report.h"
 #include "rmpc/report/html_report.h"
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
@@ -118,6 +121,39 @@ int rmpc_cli(const std::string& args, const std::filesystem::path& dir, std::str
       (std::string(RMPC_BINARY) + " " + args + " >/dev/null 2>" + log.string()).c_str());
   err = read(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A campaign of two families on the short scenario, and its runs as a store would hold them
+// (made up: no run is simulated), seeds 3 and 4, both controllers.
+const std::string kCampaignSpec =
+    "name = \"tiny\"\nbase = \"" + kScenarioFile.string() +
+    "\"\nfirst_seed = 3\nseeds = 2\ncontrollers = [\"rmpc\", \"ssm\"]\n"
+    "[[families]]\nname = \"crossings\"\nkind = \"crossing\"\n"
+    "count = [1, 2]\nstart = [0.0, 8.0]\nradius = [0.2, 0.4]\n"
+    "height = [2.0, 4.5]\nspeed = [0.3, 1.0]\n"
+    "miss_distance = [2.6, 4.5]\nstation_clearance = 0.0\n"
+    "[[families]]\nname = \"at-transfer\"\nkind = \"phased\"\n"
+    "count = [1, 2]\nradius = [0.2, 0.4]\nheight = [2.0, 4.5]\n"
+    "speed = [0.3, 1.0]\nmiss_distance = [2.6, 4.0]\n"
+    "phase = \"transfer\"\noffset = [-1.0, 2.0]\n";
+
+std::vector<rmpc::campaign::RunRecord> campaign_records() {
+  std::vector<rmpc::campaign::RunRecord> out;
+  for (const char* family : {"at-transfer", "crossings"})
+    for (std::int64_t seed : {3, 4})
+      for (const char* controller : {"rmpc", "ssm"}) {
+        rmpc::campaign::RunRecord& r = out.emplace_back();
+        r.family = family;
+        r.seed = seed;
+        r.controller = controller;
+        r.objects = 1;
+        r.done = 1;
+        r.completion_time = std::string(controller) == "rmpc" ? 16.0 + seed : 20.0;
+        r.min_clearance = 0.1 * seed;
+        r.solves = std::string(controller) == "rmpc" ? 40 : 0;
+        r.iterations_p99 = r.iterations_max = r.solves > 0 ? 10 + seed : 0;
+      }
+  return out;
 }
 
 }  // namespace
@@ -292,4 +328,112 @@ TEST_CASE("rmpc report refuses bad input with exit code 1 and writes no report")
   CHECK(rmpc_cli("report --scenario " + kScenarioFile.string() + " --run " + f.csv.string(), f.dir,
                  err) == 2);
   CHECK_THAT(err, Contains("--out is required"));
+}
+
+TEST_CASE("a campaign's page has each family, each run's replay commands and nothing fetched") {
+  const auto spec =
+      rmpc::campaign::parse_campaign_spec(kCampaignSpec, "/campaigns/tiny.toml", "/campaigns");
+  const auto records = campaign_records();
+  rmpc::report::CampaignReportOptions options;
+  options.title = "campaign tiny";
+  options.store_file = "tiny.sqlite";
+  options.spec_file = "/campaigns/my spec.toml";  // quoted for the shell
+  const std::string json = rmpc::report::campaign_report_json(spec, records, options);
+  for (const char* family : {"\"crossings\"", "\"at-transfer\""})
+    CHECK_THAT(json, Contains(family));
+  // The statistics per family and controller, with the paired ratio: (16 + seed) / 20.
+  CHECK_THAT(json, Contains("\"family\":\"crossings\",\"controller\":\"rmpc\",\"runs\":2"));
+  CHECK_THAT(json, Contains("\"ratio\":{\"n\":2,\"median\":0.975,\"p90\":1,\"worst\":1}"));
+  CHECK_THAT(json, Contains("\"ratio\":0.95,"));  // seed 3's run
+  for (const auto& r : records) {
+    const auto replay = rmpc::report::replay_commands(options.spec_file, r);
+    CHECK_THAT(json, Contains(replay.simulate));
+    CHECK_THAT(json, Contains(replay.report));
+  }
+  CHECK(rmpc::report::replay_commands(options.spec_file, records[0]).simulate ==
+        "rmpc simulate --spec '/campaigns/my spec.toml' --family at-transfer --seed 3 "
+        "--controller rmpc --csv at-transfer-3-rmpc.csv");
+  CHECK(rmpc::report::replay_commands(options.spec_file, records[0]).report ==
+        "rmpc report --spec '/campaigns/my spec.toml' --family at-transfer --seed 3 --run "
+        "at-transfer-3-rmpc.csv --out at-transfer-3-rmpc.html");
+  CHECK(rmpc::report::replay_commands("/a/it's.toml", records[0])
+            .simulate.starts_with("rmpc simulate --spec '/a/it'\\''s.toml' "));
+
+  const auto assets = rmpc::report::ReportAssets::load(rmpc::report::ReportAssets::default_dir());
+  std::string html = rmpc::report::campaign_html_report(assets, options.title, json);
+  CHECK_THAT(html, Contains("<title>campaign tiny</title>"));
+  CHECK_THAT(html, Contains(assets.campaign_js.substr(0, 200)));
+  CHECK_THAT(html, Contains("uPlot"));
+  CHECK(html.find("WebGLRenderer") == std::string::npos);  // no three.js on this page
+  // Nothing is fetched: the one address in the page is uPlot's banner comment.
+  const std::string banner = "/*! https://github.com/leeoniya/uPlot";
+  REQUIRE(html.find(banner) != std::string::npos);
+  html.erase(html.find(banner), banner.size());
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+  CHECK(html.find("src=") == std::string::npos);
+}
+
+TEST_CASE("rmpc report --campaign reads the store without writing and refuses what is not one") {
+  const std::filesystem::path dir = work_dir("campaign");
+  const std::filesystem::path spec_file = dir / "tiny.toml", db = dir / "tiny.sqlite",
+                              out = dir / "campaign.html";
+  write(spec_file, kCampaignSpec);
+  const auto spec = rmpc::campaign::load_campaign_spec(spec_file);
+  {
+    rmpc::campaign::ResultStore store(db,
+                                      {spec.name, spec.text, spec.base_text,
+                                       rmpc::config::arm_fingerprint(spec.base.arm), "another"},
+                                      spec_file);
+    for (const auto& r : campaign_records()) store.insert(r);
+  }
+  const std::string bytes = read(db);
+  std::string err;
+  REQUIRE(rmpc_cli("report --campaign " + db.string() + " --out " + out.string(), dir, err) == 0);
+  CHECK_THAT(err, Contains("made by another build of rmpc"));  // its code fingerprint
+  CHECK(read(db) == bytes);
+  const std::string html = read(out);
+  CHECK_THAT(html,
+             Contains("rmpc simulate --spec " + spec_file.string() +
+                      " --family crossings --seed 4 --controller ssm --csv crossings-4-ssm.csv"));
+  CHECK_THAT(html, Contains("\"same_build\":false"));
+  std::filesystem::remove(out);
+
+  // A missing store is refused, and not created; so is a file that is not a store.
+  CHECK(rmpc_cli("report --campaign " + (dir / "none.sqlite").string() + " --out " + out.string(),
+                 dir, err) == 1);
+  CHECK_THAT(err, Contains((dir / "none.sqlite").string() + ": no such file"));
+  CHECK_FALSE(std::filesystem::exists(dir / "none.sqlite"));
+  CHECK(rmpc_cli("report --campaign " + spec_file.string() + " --out " + out.string(), dir, err) ==
+        1);
+  CHECK_THAT(err, Contains(spec_file.string() + ": not the results of rmpc campaign"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  // The base scenario is checked against the stored text (here: the spec names another file).
+  std::filesystem::create_directories(dir / "scenarios");
+  write(dir / "scenarios" / "short.toml", read(kScenarioFile) + "# changed\n");
+  std::filesystem::create_directories(dir / "arms");
+  std::filesystem::copy_file(kSource / "examples" / "arms" / "default-arm.toml",
+                             dir / "arms" / "default-arm.toml");
+  write(dir / "moved.toml",
+        rmpc::testing::replace_line(kCampaignSpec, 2, "base = \"scenarios/short.toml\""));
+  {
+    const auto moved = rmpc::campaign::load_campaign_spec(dir / "moved.toml");
+    rmpc::campaign::ResultStore store(dir / "moved.sqlite",
+                                      {moved.name, moved.text, read(kScenarioFile),
+                                       rmpc::config::arm_fingerprint(moved.base.arm), "x"},
+                                      dir / "moved.toml");
+  }
+  CHECK(rmpc_cli("report --campaign " + (dir / "moved.sqlite").string() + " --out " + out.string(),
+                 dir, err) == 1);
+  CHECK_THAT(err, Contains("the base scenario " + (dir / "scenarios" / "short.toml").string() +
+                           " has changed"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  // A run report's flags do not go with --campaign; nor does writing over the store.
+  CHECK(rmpc_cli("report --campaign " + db.string() + " --scenario " + kScenarioFile.string() +
+                     " --out " + out.string(),
+                 dir, err) == 2);
+  CHECK_THAT(err, Contains("--campaign makes a campaign's report"));
+  CHECK(rmpc_cli("report --campaign " + db.string() + " --out " + db.string(), dir, err) == 2);
+  CHECK_THAT(err, Contains("is the results file itself"));
+  CHECK(read(db) == bytes);
 }
