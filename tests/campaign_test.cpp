@@ -18,6 +18,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -488,6 +489,27 @@ TEST_CASE("a stored campaign's spec is parsed again and checked against the file
   CHECK(again.text == spec.text);
   CHECK(again.base_file == base);
   CHECK(again.families.size() == 2);
+  // Its runs are the spec's: family, controller and seed (3 only) each checked.
+  std::vector<RunRecord> runs(1);
+  runs[0].family = "late";
+  runs[0].seed = 3;
+  runs[0].controller = "ssm";
+  CHECK_NOTHROW(check_stored_runs(again, runs, dir / "r.sqlite"));
+  for (const auto& [family, seed, controller] :
+       {std::tuple<std::string, std::int64_t, std::string>{"walkers", 3, "ssm"},
+        {"late", 4, "ssm"},
+        {"late", 2, "ssm"},
+        {"late", 3, "mpc"}}) {
+    runs[0].family = family;
+    runs[0].seed = seed;
+    runs[0].controller = controller;
+    CHECK_THROWS_WITH(
+        check_stored_runs(again, runs, dir / "r.sqlite"),
+        Contains(fmt::format("r.sqlite: holds a run (family '{}', seed {}, "
+                             "controller '{}') that is not one of its spec's",
+                             family, seed, controller)) &&
+            Contains("families crossings, late, seeds 3 to 3, controllers rmpc, ssm"));
+  }
   // The base scenario changed: refused, naming it.
   const std::string base_text = read_text(base);
   std::ofstream(base, std::ios::app) << "# changed\n";

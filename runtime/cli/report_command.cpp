@@ -53,6 +53,7 @@ int campaign_report(const std::filesystem::path& results, const std::filesystem:
   const campaign::ResultStore store = campaign::ResultStore::read_only(results);
   const campaign::CampaignSpec spec = campaign::stored_campaign_spec(store);
   const std::vector<campaign::RunRecord> records = store.records();
+  campaign::check_stored_runs(spec, records, results);
   report::CampaignReportOptions options;
   options.title = fmt::format("rmpc campaign report: {}", spec.name);
   options.store_file = results;

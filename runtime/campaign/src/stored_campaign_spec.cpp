@@ -1,7 +1,10 @@
 #include "rmpc/campaign/stored_campaign_spec.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -35,6 +38,25 @@ CampaignSpec stored_campaign_spec(const ResultStore& store) {
         file, spec.base.arm_file.string(), spec.base_file.string(),
         config::arm_fingerprint(spec.base.arm), id.arm_fingerprint));
   return spec;
+}
+
+void check_stored_runs(const CampaignSpec& spec, const std::vector<RunRecord>& records,
+                       const std::filesystem::path& store_file) {
+  const auto listed = [](const auto& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  std::vector<std::string> families;
+  for (const Family& f : spec.families) families.push_back(f.name);
+  // Seeds are below 2^63 (the spec's check), so the range fits a signed integer.
+  const auto first = static_cast<std::int64_t>(spec.first_seed);
+  for (const RunRecord& r : records)
+    if (!listed(families, r.family) || !listed(spec.controllers, r.controller) || r.seed < first ||
+        r.seed >= first + spec.seeds)
+      throw std::runtime_error(fmt::format(
+          "{}: holds a run (family '{}', seed {}, controller '{}') that is not one of its spec's "
+          "(families {}, seeds {} to {}, controllers {}): the file was altered",
+          store_file.string(), r.family, r.seed, r.controller, fmt::join(families, ", "), first,
+          first + spec.seeds - 1, fmt::join(spec.controllers, ", ")));
 }
 
 }  // namespace rmpc::campaign
