@@ -465,6 +465,12 @@ TEST_CASE("a store is read without writing to it, and only if it is a campaign's
   std::ofstream(dir / "empty.sqlite").flush();
   CHECK_THROWS_WITH(ResultStore::read_only(dir / "empty.sqlite"),
                     Contains("empty.sqlite: not the results of rmpc campaign"));
+  // A store whose runs table lacks a figure (an older layout) is refused before it is read.
+  fs::copy_file(dir / "r.sqlite", dir / "old.sqlite");
+  sql(dir / "old.sqlite", "ALTER TABLE runs DROP COLUMN rms_jerk");
+  CHECK_THROWS_WITH(
+      ResultStore::read_only(dir / "old.sqlite"),
+      Contains("old.sqlite: not the results of rmpc campaign (no such column: rms_jerk)"));
   sql(dir / "other.sqlite", "CREATE TABLE campaign (x INTEGER); CREATE TABLE runs (y INTEGER)");
   CHECK_THROWS_WITH(ResultStore::read_only(dir / "other.sqlite"),
                     Contains("other.sqlite: not the results of rmpc campaign"));

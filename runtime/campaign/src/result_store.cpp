@@ -65,6 +65,13 @@ std::string runs_schema() {
   return fmt::format("CREATE TABLE runs ({}, PRIMARY KEY (family, seed, controller))", cols);
 }
 
+// The key and the figures, as records() reads them.
+std::string record_columns() {
+  std::string names = "family, seed, controller";
+  for (const RunColumn& c : run_columns()) names += fmt::format(", {}", c.name);
+  return names;
+}
+
 std::string what_differs(std::size_t column) {
   switch (column) {
     case 0:
@@ -171,7 +178,8 @@ struct ResultStore::Impl {
       if (!has_table("campaign") || !has_table("runs"))
         throw std::runtime_error("it has no campaign and runs tables");
       stored_identity();
-      Statement(db, "SELECT family, seed, controller FROM runs LIMIT 1", file).step();
+      // Every column records() reads (a statement naming a missing one does not prepare).
+      Statement(db, fmt::format("SELECT {} FROM runs LIMIT 1", record_columns()), file).step();
     } catch (const std::runtime_error& e) {
       std::string why = e.what();
       if (why.starts_with(file + ": ")) why.erase(0, file.size() + 2);
@@ -279,11 +287,10 @@ void ResultStore::insert(const RunRecord& r) {
 }
 
 std::vector<RunRecord> ResultStore::records() const {
-  std::string names = "family, seed, controller";
-  for (const RunColumn& c : run_columns()) names += fmt::format(", {}", c.name);
-  Statement s(impl_->db,
-              fmt::format("SELECT {} FROM runs ORDER BY family, seed, controller", names),
-              impl_->file);
+  Statement s(
+      impl_->db,
+      fmt::format("SELECT {} FROM runs ORDER BY family, seed, controller", record_columns()),
+      impl_->file);
   std::vector<RunRecord> out;
   while (s.step()) {
     RunRecord r;
