@@ -61,17 +61,24 @@ try {
   check(!(await page.content()).includes('WebGLRenderer'), 'three.js is not inlined');
 
   const statRows = await page.locator('#statistics tr').count();
-  check(statRows === 1 + data.families.length * data.controllers.length, `statistics: a row per family and controller (${statRows - 1})`);
+  // The reference runs (no objects) first, then each family.
+  check(statRows === 1 + (data.families.length + 1) * data.controllers.length, `statistics: a row per family and controller (${statRows - 1})`);
   const statText = await page.locator('#statistics').textContent();
   for (const f of data.families) check(statText.includes(f), `statistics show family ${f}`);
 
   const rows = page.locator('#runs tbody tr');
-  check((await rows.count()) === data.runs.length && data.runs.length === 18, `runs table: every run (${await rows.count()} of ${data.runs.length})`);
-  const first = data.runs[0];
+  const expected = (data.families.length * data.seeds + 1) * data.controllers.length;
+  check((await rows.count()) === data.runs.length && data.runs.length === expected, `runs table: every run (${await rows.count()} of ${data.runs.length}, ${expected} expected)`);
+  const first = data.runs.find((r) => r.family !== data.reference_family);
   const runsText = await page.locator('#runs').textContent();
   check(runsText.includes(`rmpc simulate --spec ${data.spec_file} --family ${first.family} --seed ${first.seed} --controller ${first.controller}`),
     'the first run shows its simulate command with the spec file');
   check(runsText.includes(`rmpc report --spec ${data.spec_file} --family ${first.family} --seed ${first.seed} --run`), 'and its report command');
+
+  const reference = data.runs.find((r) => r.family === data.reference_family);
+  check(reference && runsText.includes(`--family '${data.reference_family}' --seed ${reference.seed}`), 'a reference run shows its replay, its family quoted');
+  const lostColumns = await page.locator('#statistics th').evaluateAll((ths) => ths.filter((t) => t.textContent.startsWith('lost')).length);
+  check(lostColumns === 3, `statistics show the time lost (median, p90, worst): ${lostColumns} columns`);
 
   // Filtering by family, then by text; sorting by a heading, both ways.
   const family = data.families[1];

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -144,18 +145,30 @@ std::vector<std::string> stored_rows(const fs::path& db) {
   return out;
 }
 
-// rmpc campaign --spec spec --out db [--workers 1], its output to a log; the child's pid.
-pid_t start_campaign(const fs::path& spec, const fs::path& db, const fs::path& log) {
+// A program (argv[0] its path) with its output to a log; the child's pid.
+pid_t start(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
-    execl(RMPC_BINARY, RMPC_BINARY, "campaign", "--spec", spec.c_str(), "--out", db.c_str(),
-          "--workers", "1", static_cast<char*>(nullptr));
+    execv(args[0], args.data());
     _exit(127);
   }
   return pid;
+}
+
+std::vector<std::string> campaign_command(const fs::path& spec, const fs::path& db, int workers) {
+  return {RMPC_BINARY, "campaign",  "--spec",    spec.string(),
+          "--out",     db.string(), "--workers", std::to_string(workers)};
+}
+
+// rmpc campaign --spec spec --out db --workers 1, its output to a log; the child's pid.
+pid_t start_campaign(const fs::path& spec, const fs::path& db, const fs::path& log) {
+  return start(campaign_command(spec, db, 1), log);
 }
 
 int wait_for(pid_t pid) {
@@ -356,17 +369,37 @@ TEST_CASE("a campaign's rows are the same on 1 and 2 workers, wall times aside")
     CHECK(run_campaign(spec, runner, store, workers) == 0);  // nothing missing
     rows.push_back(deterministic(store.records()));
   }
-  CHECK(rows[0].size() == 8);
+  CHECK(rows[0].size() == 10);  // 2 families x 2 seeds x 2 controllers, 2 reference runs
   CHECK(rows[0] == rows[1]);
   // The statistics of the table: per family and controller, the ratio paired with ssm.
   ResultStore store(dir / "w1.sqlite", identity_of(spec), "spec.toml");
-  const auto stats = campaign_statistics(spec, store.records());
-  REQUIRE(stats.size() == 4);
-  CHECK(stats[0].family == "crossings");
-  CHECK(stats[0].controller == "rmpc");
-  CHECK(stats[0].runs == 2);
-  CHECK(stats[0].collision_upper == Approx(clopper_pearson_upper(stats[0].collided, 2)));
-  CHECK(stats[1].ratio.n == 0);  // the baseline has no ratio to itself
+  const std::vector<RunRecord> records = store.records();
+  const auto stats = campaign_statistics(spec, records);
+  REQUIRE(stats.size() == 6);
+  CHECK(stats[0].family == kReferenceFamily);
+  CHECK(stats[0].runs == 1);
+  CHECK(stats[0].lost.worst == 0.0);
+  CHECK(stats[2].family == "crossings");
+  CHECK(stats[2].controller == "rmpc");
+  CHECK(stats[2].runs == 2);
+  CHECK(stats[2].collision_upper == Approx(clopper_pearson_upper(stats[2].collided, 2)));
+  CHECK(stats[3].ratio.n == 0);  // the baseline has no ratio to itself
+  // The time lost: against the same controller's run with no objects.
+  for (const RunRecord& r : records)
+    if (r.family == kReferenceFamily) {
+      CHECK(r.objects == 0);
+      REQUIRE(r.done);
+    }
+  const auto reference = [&](const std::string& controller) {
+    for (const RunRecord& r : records)
+      if (r.family == kReferenceFamily && r.controller == controller) return r.completion_time;
+    return std::nan("");
+  };
+  for (const FamilyStatistics& s : stats) {
+    if (s.completion.n == 0) continue;
+    CHECK(s.lost.n == s.completion.n);
+    CHECK(s.lost.worst == Approx(s.completion.worst - reference(s.controller)).margin(1e-12));
+  }
   fs::remove_all(dir);
 }
 
@@ -392,10 +425,10 @@ TEST_CASE("a results file of another campaign is refused") {
 TEST_CASE("a campaign killed mid-run and started again runs only what is missing") {
   const fs::path dir = temp_dir("resume");
   const fs::path spec = dir / "spec.toml";
-  std::ofstream(spec) << tiny_spec(5);  // 20 runs
+  std::ofstream(spec) << tiny_spec(5);  // 20 runs and 2 reference runs
   // Uninterrupted.
   REQUIRE(wait_for(start_campaign(spec, dir / "whole.sqlite", dir / "whole.log")) == 0);
-  REQUIRE(rows_in(dir / "whole.sqlite") == 20);
+  REQUIRE(rows_in(dir / "whole.sqlite") == 22);
   // Killed once some runs are stored, before the last.
   const pid_t pid = start_campaign(spec, dir / "cut.sqlite", dir / "cut.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -407,15 +440,15 @@ TEST_CASE("a campaign killed mid-run and started again runs only what is missing
   REQUIRE(WIFSIGNALED(status));
   const long kept = rows_in(dir / "cut.sqlite");
   CHECK(kept >= 4);
-  CHECK(kept < 20);
+  CHECK(kept < 22);
   // Started again: the rest, and the same rows as the uninterrupted run.
   REQUIRE(wait_for(start_campaign(spec, dir / "cut.sqlite", dir / "again.log")) == 0);
   std::ifstream log(dir / "again.log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Contains(fmt::format("{} already in", kept)));
-  CHECK_THAT(text, Contains(fmt::format("ran {} runs", 20 - kept)));
+  CHECK_THAT(text, Contains(fmt::format("ran {} runs", 22 - kept)));
   const std::vector<std::string> whole = stored_rows(dir / "whole.sqlite");
-  CHECK(whole.size() == 20);
+  CHECK(whole.size() == 22);
   CHECK(stored_rows(dir / "cut.sqlite") == whole);  // none lost, none twice, the same figures
   fs::remove_all(dir);
 }
@@ -501,8 +534,11 @@ TEST_CASE("a stored campaign's spec is parsed again and checked against the file
   runs[0].seed = 3;
   runs[0].controller = "ssm";
   CHECK_NOTHROW(check_stored_runs(again, runs, dir / "r.sqlite"));
+  runs[0].family = kReferenceFamily;  // at the first seed only
+  CHECK_NOTHROW(check_stored_runs(again, runs, dir / "r.sqlite"));
   for (const auto& [family, seed, controller] :
        {std::tuple<std::string, std::int64_t, std::string>{"walkers", 3, "ssm"},
+        {kReferenceFamily, 4, "ssm"},
         {"late", 4, "ssm"},
         {"late", 2, "ssm"},
         {"late", 3, "mpc"}}) {
@@ -543,18 +579,21 @@ TEST_CASE("a campaign's run replays from --spec, --family and --seed with its st
   REQUIRE(wait_for(start_campaign(spec_file, dir / "r.sqlite", dir / "campaign.log")) == 0);
   const CampaignSpec spec = load_campaign_spec(spec_file);
   const std::vector<RunRecord> stored = ResultStore::read_only(dir / "r.sqlite").records();
-  REQUIRE(stored.size() == 4);
-  for (const auto& [family, controller] :
-       {std::pair<std::string, std::string>{"crossings", "rmpc"}, {"late", "ssm"}}) {
+  REQUIRE(stored.size() == 6);  // and the two reference runs
+  for (const auto& [family, controller] : {std::pair<std::string, std::string>{"crossings", "rmpc"},
+                                           {"late", "ssm"},
+                                           {kReferenceFamily, "rmpc"}}) {
     INFO(family << " " << controller);
     const std::string run =
-        fmt::format("--spec {} --family {} --seed 3", spec_file.string(), family);
-    const fs::path csv = dir / (family + ".csv");
+        fmt::format("--spec {} --family '{}' --seed 3", spec_file.string(), family);
+    const fs::path csv = dir / (controller + ".csv");
     REQUIRE(
         rmpc_cli(fmt::format("simulate {} --controller {} --csv {}", run, controller, csv.string()),
                  dir)
             .code == 0);
-    const Family& f = family == "late" ? spec.families[1] : spec.families[0];
+    const Family& f = family == kReferenceFamily ? reference_family()
+                      : family == "late"         ? spec.families[1]
+                                                 : spec.families[0];
     const rmpc::sim::Scenario sc = run_scenario(spec, f, 3);
     const RunRecord replay = make_record(family, 3, rmpc::report::load_report_run(csv, sc).run, sc,
                                          spec.assumed_max_speed);
@@ -607,10 +646,10 @@ TEST_CASE("a campaign's run replays from --spec, --family and --seed with its st
     }
     // Its run report and its validation take the replay, and refuse it for another family.
     CHECK(rmpc_cli(fmt::format("report {} --run {} --out {}", run, csv.string(),
-                               (dir / (family + ".html")).string()),
+                               (dir / (controller + ".html")).string()),
                    dir)
               .code == 0);
-    CHECK(fs::exists(dir / (family + ".html")));
+    CHECK(fs::exists(dir / (controller + ".html")));
     CHECK(rmpc_cli(fmt::format("validate {} --run {}", run, csv.string()), dir).code == 0);
     const std::string other = family == "late" ? "crossings" : "late";
     const std::string wrong = fmt::format("--spec {} --family {} --seed 3 --run {}",
@@ -648,5 +687,59 @@ TEST_CASE("a campaign's run replays from --spec, --family and --seed with its st
   e = rmpc_cli("validate --scenario " + kShort + " --seed 3 --controller ssm", dir);
   CHECK(e.code == 2);
   CHECK_THAT(e.err, Contains("--seed goes with --spec here"));
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Processes that keep both cores busy until killed.
+std::vector<pid_t> start_load(int processes) {
+  std::vector<pid_t> pids;
+  for (int i = 0; i < processes; ++i) {
+    const pid_t pid = fork();
+    if (pid == 0)
+      for (std::atomic<unsigned long> x{0};;) x.fetch_add(1, std::memory_order_relaxed);
+    pids.push_back(pid);
+  }
+  return pids;
+}
+
+}  // namespace
+
+TEST_CASE("a campaign stores the same rows on 2 threads, 2 MPI ranks and under a load") {
+  const fs::path dir = temp_dir("ranks");
+  const fs::path spec = dir / "spec.toml";
+  std::ofstream(spec) << tiny_spec(3);  // 14 runs
+  REQUIRE(wait_for(start(campaign_command(spec, dir / "threads.sqlite", 2), dir / "t.log")) == 0);
+  const std::vector<std::string> rows = stored_rows(dir / "threads.sqlite");
+  REQUIRE(rows.size() == 14);
+  {
+    // Two more processes than cores, spinning: the runs take longer, their rows stay the same.
+    const std::vector<pid_t> load =
+        start_load(static_cast<int>(std::thread::hardware_concurrency()) + 2);
+    const int status =
+        wait_for(start(campaign_command(spec, dir / "load.sqlite", 2), dir / "l.log"));
+    for (const pid_t p : load) kill(p, SIGKILL);
+    for (const pid_t p : load) wait_for(p);
+    REQUIRE(status == 0);
+    CHECK(stored_rows(dir / "load.sqlite") == rows);
+  }
+#ifdef RMPC_MPIEXEC
+  std::vector<std::string> mpi = {RMPC_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+                                  "2"};
+  for (const std::string& a : campaign_command(spec, dir / "ranks.sqlite", 1)) mpi.push_back(a);
+  const int status = wait_for(start(mpi, dir / "m.log"));
+  std::ifstream log(dir / "m.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  INFO(text);
+  REQUIRE(status == 0);
+  CHECK_THAT(text, Contains("on 2 MPI ranks x 1 worker per rank"));
+  CHECK(stored_rows(dir / "ranks.sqlite") == rows);
+  // Started again, the ranks find nothing to do.
+  REQUIRE(wait_for(start(mpi, dir / "m2.log")) == 0);
+  std::ifstream again(dir / "m2.log");
+  CHECK_THAT(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()),
+             Contains("ran 0 runs"));
+#endif
   fs::remove_all(dir);
 }

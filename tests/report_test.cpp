@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <span>
 #include <sstream>
 #include <string>
@@ -139,6 +140,15 @@ const std::string kCampaignSpec =
 
 std::vector<rmpc::campaign::RunRecord> campaign_records() {
   std::vector<rmpc::campaign::RunRecord> out;
+  for (const char* controller : {"rmpc", "ssm"}) {  // the reference runs, with no objects
+    rmpc::campaign::RunRecord& r = out.emplace_back();
+    r.family = rmpc::campaign::kReferenceFamily;
+    r.seed = 3;
+    r.controller = controller;
+    r.done = 1;
+    r.completion_time = 15.0;
+    r.min_clearance = std::numeric_limits<double>::infinity();
+  }
   for (const char* family : {"at-transfer", "crossings"})
     for (std::int64_t seed : {3, 4})
       for (const char* controller : {"rmpc", "ssm"}) {
@@ -345,15 +355,21 @@ TEST_CASE("a campaign's page has each family, each run's replay commands and not
   CHECK_THAT(json, Contains("\"family\":\"crossings\",\"controller\":\"rmpc\",\"runs\":2"));
   CHECK_THAT(json, Contains("\"ratio\":{\"n\":2,\"median\":0.975,\"p90\":1,\"worst\":1}"));
   CHECK_THAT(json, Contains("\"ratio\":0.95,"));  // seed 3's run
+  // The time lost to the objects: against the reference run, 15 s.
+  CHECK_THAT(json, Contains("\"lost\":{\"n\":2,\"median\":4.5,\"p90\":5,\"worst\":5}"));
+  CHECK_THAT(json, Contains("\"family\":\"(no objects)\",\"controller\":\"rmpc\",\"runs\":1"));
+  CHECK(rmpc::report::replay_commands("/s.toml", records[0]).simulate ==
+        "rmpc simulate --spec /s.toml --family '(no objects)' --seed 3 --controller rmpc --csv "
+        "no-objects-3-rmpc.csv");
   for (const auto& r : records) {
     const auto replay = rmpc::report::replay_commands(options.spec_file, r);
     CHECK_THAT(json, Contains(replay.simulate));
     CHECK_THAT(json, Contains(replay.report));
   }
-  CHECK(rmpc::report::replay_commands(options.spec_file, records[0]).simulate ==
+  CHECK(rmpc::report::replay_commands(options.spec_file, records[2]).simulate ==
         "rmpc simulate --spec '/campaigns/my spec.toml' --family at-transfer --seed 3 "
         "--controller rmpc --csv at-transfer-3-rmpc.csv");
-  CHECK(rmpc::report::replay_commands(options.spec_file, records[0]).report ==
+  CHECK(rmpc::report::replay_commands(options.spec_file, records[2]).report ==
         "rmpc report --spec '/campaigns/my spec.toml' --family at-transfer --seed 3 --run "
         "at-transfer-3-rmpc.csv --out at-transfer-3-rmpc.html");
   CHECK(rmpc::report::replay_commands("/a/it's.toml", records[0])

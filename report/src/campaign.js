@@ -34,11 +34,12 @@
 
   function header() {
     document.body.append(el('h1', { text: data.title }));
-    const expected = data.families.length * data.seeds * data.controllers.length;
+    const expected = (data.families.length * data.seeds + 1) * data.controllers.length;
     document.body.append(el('p', {
       class: 'note',
       text: `${data.families.length} families x ${data.seeds} seeds (from ${data.first_seed}) x ` +
-        `${data.controllers.length} controllers (${data.controllers.join(', ')}) = ${expected} runs; ` +
+        `${data.controllers.length} controllers (${data.controllers.join(', ')}), and a reference ` +
+        `run per controller with no objects = ${expected} runs; ` +
         `${data.runs.length} stored in ${data.store_file}. Spec ${data.spec_file}, base scenario ` +
         `${data.base_file}, arm ${data.arm}.`,
     }));
@@ -66,6 +67,7 @@
       'p(coll) <= 95%: the exact (Clopper-Pearson) 95% upper bound on a run\'s probability of one; ' +
       'struck stopped: runs in which an object walked into the standing arm; completion (s) over the ' +
       'runs done; ratio: completion time over the baseline\'s (ssm, same family and seed, both done); ' +
+      `lost: completion time less the same controller's reference run's (${data.reference_family}: the task with no objects); ` +
       `fast objects: runs with an object faster than the base scenario's ${fmt(data.assumed_max_speed, 2)} m/s; ` +
       'least clearance: the least whole-arm clearance (m), — when no object was present.');
     const columns = [
@@ -77,8 +79,7 @@
       { label: 'struck stopped', value: (r) => r.struck },
       ...spreadColumns('completion', 'completion', 2),
       ...spreadColumns('ratio', 'ratio', 3),
-      // Time lost to the objects, against the same task with none, where the results hold it.
-      ...(data.statistics.some((r) => r.lost) ? spreadColumns('lost', 'lost (s)', 2) : []),
+      ...spreadColumns('lost', 'lost (s)', 2),
       { label: 'fallbacks', value: (r) => r.fallbacks },
       { label: 'stops', value: (r) => r.stops },
       { label: 'not done', value: (r) => r.unfinished },
@@ -169,7 +170,7 @@
       'campaign did and runs it again (bit for bit with the same build), then rmpc report makes its run report.');
     const filter = el('input', { type: 'search', id: 'runs-filter', placeholder: 'filter: family, seed or controller' });
     const family = el('select', { id: 'runs-family' }, el('option', { value: '', text: 'all families' }),
-      ...data.families.map((f) => el('option', { value: f, text: f })));
+      ...[data.reference_family, ...data.families].map((f) => el('option', { value: f, text: f })));
     const controller = el('select', { id: 'runs-controller' }, el('option', { value: '', text: 'all controllers' }),
       ...data.controllers.map((c) => el('option', { value: c, text: c })));
     const count = el('span', { id: 'runs-count' });

@@ -47,14 +47,17 @@ sim::Scenario ScenarioSource::load() const {
     return seed_ ? sim::reseeded(sc, *seed_) : sc;
   }
   const campaign::CampaignSpec spec = campaign::load_campaign_spec(spec_);
+  if (*family_ == campaign::kReferenceFamily)
+    return campaign::run_scenario(spec, campaign::reference_family(), *seed_);
   const auto f = std::find_if(spec.families.begin(), spec.families.end(),
                               [&](const campaign::Family& x) { return x.name == *family_; });
   if (f == spec.families.end()) {
     std::string known;
-    for (const campaign::Family& x : spec.families)
-      known += fmt::format("{}{}", known.empty() ? "" : ", ", x.name);
-    throw UsageError(fmt::format("--family '{}' is not a family of {}; its families: {}", *family_,
-                                 spec_.string(), known));
+    for (const campaign::Family& x : spec.families) known += fmt::format("{}, ", x.name);
+    throw UsageError(
+        fmt::format("--family '{}' is not a family of {}; its families: {}'{}' (the "
+                    "reference runs, with no objects)",
+                    *family_, spec_.string(), known, campaign::kReferenceFamily));
   }
   return campaign::run_scenario(spec, *f, *seed_);
 }

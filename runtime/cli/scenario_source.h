@@ -29,7 +29,8 @@ class ScenarioSource {
   // --family and --seed.
   void check() const;
   // The scenario (check() first). Throws the loaders' errors (naming the file), and UsageError
-  // for a family the spec does not define (naming those it does).
+  // for a family the spec does not define (naming those it does). The reference runs' family
+  // (campaign::kReferenceFamily) is one of every spec's.
   sim::Scenario load() const;
   // "the scenario FILE" or "run family/seed of the campaign FILE", for messages.
   std::string describe() const;

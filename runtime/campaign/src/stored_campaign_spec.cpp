@@ -3,11 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <algorithm>
 #include <cstdint>
+#include <set>
 #include <stdexcept>
 #include <string>
 
+#include "rmpc/campaign/campaign_pool.h"
 #include "rmpc/config/arm_fingerprint.h"
 
 namespace rmpc::campaign {
@@ -42,21 +43,20 @@ CampaignSpec stored_campaign_spec(const ResultStore& store) {
 
 void check_stored_runs(const CampaignSpec& spec, const std::vector<RunRecord>& records,
                        const std::filesystem::path& store_file) {
-  const auto listed = [](const auto& names, const std::string& name) {
-    return std::find(names.begin(), names.end(), name) != names.end();
-  };
-  std::vector<std::string> families;
-  for (const Family& f : spec.families) families.push_back(f.name);
-  // Seeds are below 2^63 (the spec's check), so the range fits a signed integer.
-  const auto first = static_cast<std::int64_t>(spec.first_seed);
+  const std::vector<RunKey> keys = campaign_keys(spec);
+  const std::set<RunKey> listed(keys.begin(), keys.end());
   for (const RunRecord& r : records)
-    if (!listed(families, r.family) || !listed(spec.controllers, r.controller) || r.seed < first ||
-        r.seed >= first + spec.seeds)
+    if (!listed.contains({r.family, r.seed, r.controller})) {
+      std::vector<std::string> families;
+      for (const Family& f : spec.families) families.push_back(f.name);
       throw std::runtime_error(fmt::format(
           "{}: holds a run (family '{}', seed {}, controller '{}') that is not one of its spec's "
-          "(families {}, seeds {} to {}, controllers {}): the file was altered",
-          store_file.string(), r.family, r.seed, r.controller, fmt::join(families, ", "), first,
-          first + spec.seeds - 1, fmt::join(spec.controllers, ", ")));
+          "(families {}, seeds {} to {}, controllers {}, and the reference runs): the file was "
+          "altered",
+          store_file.string(), r.family, r.seed, r.controller, fmt::join(families, ", "),
+          spec.first_seed, spec.first_seed + static_cast<std::uint64_t>(spec.seeds) - 1,
+          fmt::join(spec.controllers, ", ")));
+    }
 }
 
 }  // namespace rmpc::campaign

@@ -52,6 +52,7 @@ void statistics(JsonWriter& w, const std::vector<campaign::FamilyStatistics>& ro
     w.field("struck", s.struck);
     spread(w, "completion", s.completion);
     spread(w, "ratio", s.ratio);
+    spread(w, "lost", s.lost);
     w.field("fallbacks", s.fallbacks);
     w.field("stops", s.stops);
     w.field("unfinished", s.unfinished);
@@ -107,7 +108,10 @@ void runs(JsonWriter& w, std::span<const RunRecord> records,
 ReplayCommands replay_commands(const std::filesystem::path& spec_file, const RunRecord& r) {
   const std::string run = fmt::format("--spec {} --family {} --seed {}",
                                       shell_word(spec_file.string()), shell_word(r.family), r.seed);
-  const std::string name = fmt::format("{}-{}-{}", r.family, r.seed, r.controller);
+  // Files named after the run; the reference runs' family name is no file name.
+  const std::string family =
+      r.family == campaign::kReferenceFamily ? std::string("no-objects") : r.family;
+  const std::string name = fmt::format("{}-{}-{}", family, r.seed, r.controller);
   return {fmt::format("rmpc simulate {} --controller {} --csv {}.csv", run,
                       shell_word(r.controller), shell_word(name)),
           fmt::format("rmpc report {} --run {}.csv --out {}.html", run, shell_word(name),
@@ -139,6 +143,7 @@ std::string campaign_report_json(const campaign::CampaignSpec& spec,
   w.begin_array();
   for (const campaign::Family& f : spec.families) w.string(f.name);
   w.end_array();
+  w.field("reference_family", campaign::kReferenceFamily);
   statistics(w, campaign::campaign_statistics(spec, {records.begin(), records.end()}));
   runs(w, records, options.spec_file);
   w.end_object();

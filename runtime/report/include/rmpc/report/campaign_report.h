@@ -1,7 +1,8 @@
 // campaign_report_json: the data of a campaign's HTML report (rmpc report --campaign), as one JSON
 // document that report/src/campaign.js draws: the campaign (its name, the spec and base scenario
 // texts as stored, the spec file), the statistics per family and controller
-// (campaign::campaign_statistics, the figures rmpc campaign prints), and every run: its key, its
+// (campaign::campaign_statistics, the figures rmpc campaign prints, the reference runs' first),
+// and every run: its key, its
 // figures, its completion time over the baseline's (same family and seed) and the commands that
 // replay it into a run report.
 #pragma once
@@ -22,8 +23,9 @@ struct CampaignReportOptions {
   bool same_build = true;            // false: another build of rmpc ran the campaign
 };
 
-// The shell commands that replay one run: rmpc simulate into <family>-<seed>-<controller>.csv,
-// then rmpc report of that file into the .html of the same name.
+// The shell commands that replay one run: rmpc simulate into <family>-<seed>-<controller>.csv
+// (no-objects-... for a reference run), then rmpc report of that file into the .html of the
+// same name.
 struct ReplayCommands {
   std::string simulate, report;
 };
