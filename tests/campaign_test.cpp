@@ -487,6 +487,27 @@ TEST_CASE("a store is read without writing to it, and only if it is a campaign's
   }
   CHECK(read_text(dir / "r.sqlite") == bytes);
   CHECK(names_in(dir) == before);
+  // A write left unfinished by a killed process (a hot journal): read only, it cannot be rolled
+  // back, so it is refused with what to do; a writer (rmpc campaign) rolls it back.
+  fs::copy_file(dir / "r.sqlite", dir / "hot.sqlite");
+  const pid_t writer = fork();
+  if (writer == 0) {
+    sqlite3* h = nullptr;
+    sqlite3_open((dir / "hot.sqlite").c_str(), &h);
+    // A small cache, so that the changed pages reach the file before the commit.
+    sqlite3_exec(h, "PRAGMA cache_size = 10; BEGIN; CREATE TABLE junk (x BLOB)", nullptr, nullptr,
+                 nullptr);
+    for (int i = 0; i < 500; ++i)
+      sqlite3_exec(h, "INSERT INTO junk VALUES (zeroblob(4000))", nullptr, nullptr, nullptr);
+    kill(getpid(), SIGKILL);
+  }
+  REQUIRE(WIFSIGNALED(wait_for(writer)));
+  REQUIRE(fs::exists(dir / "hot.sqlite-journal"));
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "hot.sqlite"),
+                    Contains("hot.sqlite: holds a write left unfinished by a killed process"));
+  { ResultStore store(dir / "hot.sqlite", identity_of(spec), "spec.toml"); }
+  CHECK(ResultStore::read_only(dir / "hot.sqlite").records().empty());
+  fs::remove(dir / "hot.sqlite");
   // A missing file is refused and not created.
   CHECK_THROWS_WITH(ResultStore::read_only(dir / "none.sqlite"),
                     Contains("none.sqlite: no such file"));

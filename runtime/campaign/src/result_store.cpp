@@ -181,6 +181,12 @@ struct ResultStore::Impl {
       // Every column records() reads (a statement naming a missing one does not prepare).
       Statement(db, fmt::format("SELECT {} FROM runs LIMIT 1", record_columns()), file).step();
     } catch (const std::runtime_error& e) {
+      // A process killed while it wrote leaves a hot journal, which only a writer rolls back.
+      if (sqlite3_extended_errcode(db) == SQLITE_READONLY_ROLLBACK)
+        throw std::runtime_error(fmt::format(
+            "{}: holds a write left unfinished by a killed process (its journal {}-journal): "
+            "start the campaign again (rmpc campaign rolls it back and resumes) before reading it",
+            file, file));
       std::string why = e.what();
       if (why.starts_with(file + ": ")) why.erase(0, file.size() + 2);
       throw std::runtime_error(fmt::format("{}: not the results of rmpc campaign ({})", file, why));

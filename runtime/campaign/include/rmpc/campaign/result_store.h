@@ -42,8 +42,9 @@ class ResultStore {
   ResultStore(const std::filesystem::path& path, const CampaignIdentity& identity,
               const std::filesystem::path& spec_file);
   // Opens an existing store for reading only: nothing is created or written. Throws
-  // std::runtime_error naming the file when it is missing, not a regular file, or not the
-  // results of rmpc campaign.
+  // std::runtime_error naming the file when it is missing, not a regular file, not the results
+  // of rmpc campaign, or holds a write a killed process left unfinished (which only a writer
+  // can roll back).
   static ResultStore read_only(const std::filesystem::path& path);
   ~ResultStore();
   ResultStore(ResultStore&&) noexcept;
