@@ -7,7 +7,8 @@
 // std::bad_alloc), prints a sanitizer report, or fails and leaves a file behind.
 //
 // An input (and a regression file) is the program ("rmpc" or "rmpc-codegen") and then one
-// argument per line; @SCENARIO@, @RANDOM_SCENARIO@, @ARM@, @RUN@, @PLAN@, @EMPTY@, @GARBAGE@,
+// argument per line; @SCENARIO@, @RANDOM_SCENARIO@, @ARM@, @RUN@, @PLAN@, @SPEC@ (a campaign
+// spec on the scenario), @STORE@ (its results, made by rmpc campaign), @EMPTY@, @GARBAGE@,
 // @INPUTS@ and @OUT@ (the case's output directory) stand for the files the fuzzer provides.
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -55,6 +57,9 @@ struct Flag {
 const std::vector<Flag>& flags() {
   static const std::vector<Flag> all = {
       {"--scenario", Kind::kScenario},
+      {"--spec", Kind::kScenario},
+      {"--family", Kind::kWord, {"crossings", "(no objects)", "late"}},
+      {"--campaign", Kind::kScenario},
       {"--controller", Kind::kWord, {"rmpc", "ssm"}},
       {"--seed", Kind::kNumber},
       {"--csv", Kind::kOutFile},
@@ -113,6 +118,9 @@ const std::vector<Args>& templates() {
        "--dense-points", "5"},
       {"rmpc", "report", "--scenario", "@SCENARIO@", "--run", "@RUN@", "--at", "7", "--out",
        "@OUT@/report.html"},
+      {"rmpc", "simulate", "--spec", "@SPEC@", "--family", "crossings", "--seed", "1",
+       "--controller", "ssm", "--csv", "@OUT@/run.csv"},
+      {"rmpc", "report", "--campaign", "@STORE@", "--out", "@OUT@/campaign.html"},
       {"rmpc-codegen", "--config", "@ARM@", "--out", "@OUT@/pkg", "--horizon", "3"},
       {"rmpc-codegen", "--config", "@ARM@", "--out", "@OUT@/pkg", "--horizon", "2", "--loop",
        "--real", "float", "--name", "arm_n2", "--integrator", "rk4"},
@@ -125,9 +133,9 @@ constexpr std::array<std::string_view, 10> kCliNumbers = {
     "100000", "1000000", "3", "1", "-5", "0.5", "1e6", "-1e-300", "18446744073709551616", "07"};
 
 std::string value_of(Kind kind, std::mt19937_64& rng) {
-  static const std::array<std::string_view, 9> files = {
-      "@SCENARIO@", "@RUN@",     "@ARM@",     "@EMPTY@",       "@GARBAGE@",
-      "@INPUTS@",   "/dev/null", "/dev/zero", "/nonexistent/x"};
+  static const std::array<std::string_view, 11> files = {
+      "@SCENARIO@", "@RUN@",    "@ARM@",     "@SPEC@",    "@STORE@",       "@EMPTY@",
+      "@GARBAGE@",  "@INPUTS@", "/dev/null", "/dev/zero", "/nonexistent/x"};
   static const std::array<std::string_view, 6> outputs = {
       "@OUT@/a.csv", "@OUT@", "@OUT@/missing/dir/a.csv", "/nonexistent/a.csv", "@INPUTS@", ""};
   const auto any = [&](const auto& list) { return std::string(list[pick(rng, list.size())]); };
@@ -293,6 +301,7 @@ class CommandRunner {
     random = replaced(random, "count = 0", "count = 2");
     random = replaced(random, "\"../arms/", "\"" + (scenario.parent_path() / "../arms/").string());
     rmpc::fuzz::write_bytes(inputs / "random-short.toml", random);
+    make_campaign(scenario, inputs);
     rmpc::fuzz::write_bytes(inputs / "empty.toml", "");
     rmpc::fuzz::write_bytes(inputs / "garbage.toml",
                             "\x7f"
@@ -302,6 +311,8 @@ class CommandRunner {
                {"@ARM@", fs::absolute(d.extra("--arm")).string()},
                {"@RUN@", run.string()},
                {"@PLAN@", fs::path(run).replace_extension(".plan.csv").string()},
+               {"@SPEC@", (inputs / "spec.toml").string()},
+               {"@STORE@", (inputs / "store.sqlite").string()},
                {"@EMPTY@", (inputs / "empty.toml").string()},
                {"@GARBAGE@", (inputs / "garbage.toml").string()},
                {"@INPUTS@", inputs.string()},
@@ -351,6 +362,22 @@ class CommandRunner {
   }
 
  private:
+  // A campaign spec on the scenario (one family, one seed, the baseline: quick) and its results.
+  void make_campaign(const fs::path& scenario, const fs::path& inputs) const {
+    rmpc::fuzz::write_bytes(
+        inputs / "spec.toml",
+        "name = \"fuzz\"\nbase = \"" + scenario.string() +
+            "\"\nfirst_seed = 1\nseeds = 1\ncontrollers = [\"ssm\"]\n[[families]]\n"
+            "name = \"crossings\"\nkind = \"crossing\"\ncount = [1, 2]\nstart = [0.0, 8.0]\n"
+            "radius = [0.2, 0.4]\nheight = [2.0, 4.5]\nspeed = [0.3, 1.0]\n"
+            "miss_distance = [2.6, 4.5]\nstation_clearance = 0.0\n");
+    const std::string command = "'" + rmpc_ + "' campaign --spec '" +
+                                (inputs / "spec.toml").string() + "' --out '" +
+                                (inputs / "store.sqlite").string() + "' --workers 1 >/dev/null";
+    if (std::system(command.c_str()) != 0)
+      throw std::runtime_error("the fuzzer's campaign failed: " + command);
+  }
+
   // In the child: its own process group (so a timeout kills what it starts too), the output
   // directory as working directory, output to files, a memory limit, the program.
   [[noreturn]] static void exec_child(const std::string& program, char** argv, char** envp,
