@@ -111,6 +111,7 @@ set_tests_properties(rmpc_cli_batch PROPERTIES
 # Both command lines' flags within their ranges, and their outputs all or nothing.
 rmpc_add_test(cli_test)
 target_compile_definitions(cli_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            RMPC_EXPECTED_VERSION="${PROJECT_VERSION}"
                                             RMPC_BINARY="$<TARGET_FILE:rmpc>"
                                             RMPC_CODEGEN_BINARY="$<TARGET_FILE:rmpc-codegen>")
 add_dependencies(cli_test rmpc rmpc-codegen)
@@ -156,6 +157,9 @@ target_include_directories(report_test PRIVATE support)  # replace_line.h
 target_compile_definitions(report_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                RMPC_BINARY="$<TARGET_FILE:rmpc>")
 add_dependencies(report_test rmpc)
+rmpc_add_test(report_assets_test LIBS rmpc::report)
+get_target_property(report_definitions rmpc_report COMPILE_DEFINITIONS)
+target_compile_definitions(report_assets_test PRIVATE ${report_definitions})
 
 # The report in headless Chromium: node with playwright-core from report/node_modules and Debian's
 # /usr/bin/chromium (tools/install-deps.sh installs all three; the test fails without them).
@@ -194,3 +198,44 @@ foreach(t output_files_test arm_config_test cli_test continuous_validation_test 
           campaign_test scenario_test simulator_test run_csv_test)
   target_include_directories(${t} PRIVATE support)
 endforeach()
+
+# rmpc as a user's project gets it (label install): examples/consumer, its own CMake project,
+# generates its arm's package and solves it against this build installed into a staging prefix
+# (and its rmpc.pc), against the source tree by add_subdirectory, and against the .deb unpacked
+# into a throwaway root. They install what the build has made: run them after building it all.
+find_program(RMPC_CCACHE_FOR_CONSUMER ccache)
+option(RMPC_TEST_SUBDIRECTORY_BUILD
+       "consumer_subdirectory_test builds and runs the consumer too (compiles rmpc's libraries anew)"
+       OFF)
+foreach(mode install subdirectory deb)
+  add_test(NAME consumer_${mode}_test
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+                   -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DLAUNCHER=${RMPC_CCACHE_FOR_CONSUMER} -DFULL=${RMPC_TEST_SUBDIRECTORY_BUILD}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/CheckConsumer.cmake)
+  set(solved "cold solve: Solve_Succeeded.*u_0 = \\[.*warm solve: Solve_Succeeded.*u_0 = \\[")
+  if(mode STREQUAL "subdirectory" AND NOT RMPC_TEST_SUBDIRECTORY_BUILD)
+    set(solved "subdirectory: rmpc's libraries and rmpc-codegen")
+  endif()
+  set_tests_properties(consumer_${mode}_test PROPERTIES LABELS install TIMEOUT 900
+    RESOURCE_LOCK rmpc_install PASS_REGULAR_EXPRESSION "${solved}")
+endforeach()
+
+# The README's snippets (examples/snippets/), compiled and run, and the README's copies of them
+# checked against the files.
+rmpc_add_solver_package(my_arm_pkg CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
+                        HORIZON 10 NAME my_arm)
+add_executable(snippet_write_model ${PROJECT_SOURCE_DIR}/examples/snippets/write_model.cpp)
+target_link_libraries(snippet_write_model PRIVATE rmpc::codegen rmpc::compile_options)
+add_executable(snippet_solve ${PROJECT_SOURCE_DIR}/examples/snippets/solve.cpp)
+target_link_libraries(snippet_solve PRIVATE my_arm_pkg rmpc::solver rmpc::compile_options)
+add_test(NAME snippet_write_model_test
+         COMMAND snippet_write_model ${CMAKE_CURRENT_BINARY_DIR}/snippet_write_model_out)
+add_test(NAME snippet_solve_test COMMAND snippet_solve)
+set_tests_properties(snippet_solve_test PROPERTIES
+  PASS_REGULAR_EXPRESSION "cold: Solve_Succeeded, u_0 = .*warm: Solve_Succeeded")
+add_test(NAME readme_snippets_test
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckSnippets.cmake)
+set_tests_properties(readme_snippets_test PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

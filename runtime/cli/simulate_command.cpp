@@ -66,8 +66,8 @@ int simulate(const Arguments& args) {
 
 extern const CliCommand kSimulateCommand{
     "simulate",
-    "  rmpc simulate (--scenario FILE [--seed S] | --spec FILE --family NAME --seed S)\n"
-    "                --controller rmpc|ssm [--csv FILE]\n"
+    "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
+    "  rmpc simulate --spec FILE --family NAME --seed S --controller rmpc|ssm [--csv FILE]\n"
     "      runs one scenario with one controller, prints its summary and writes the time series\n"
     "      (and the plans beside it, both or neither); --seed S in [0, 2^64 - 1] draws its\n"
     "      random objects and sensor errors anew; --spec, --family and --seed replay one run of\n"

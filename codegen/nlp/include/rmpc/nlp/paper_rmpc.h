@@ -1,4 +1,4 @@
-// The reference problem paper-rmpc of ../shared/spec/benchmark-nlp.md: eq. (27) of the paper with
+// The reference problem paper-rmpc of docs/reference-problem.md: eq. (27) of the paper with
 // its |u| terms written as epigraphs, and a progress term on the base rotation. A contract:
 // variables, constraints, bounds, parameters and initial guess in exactly the spec's order.
 //
