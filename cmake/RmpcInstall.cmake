@@ -45,9 +45,9 @@ set(header_dirs codegen/include codegen/io/include codegen/nlp/include runtime/c
                 runtime/sim/include)
 if(RMPC_BUILD_CLI)
   rmpc_install_component(validate rmpc_actuator_models rmpc_validate)
-  rmpc_install_component(report rmpc_report)
   rmpc_install_component(campaign rmpc_campaign)
-  list(APPEND RMPC_INSTALLED_COMPONENTS validate report campaign)
+  rmpc_install_component(report rmpc_report)  # after campaign, whose targets it links
+  list(APPEND RMPC_INSTALLED_COMPONENTS validate campaign report)
   list(APPEND header_dirs runtime/validate/include runtime/report/include
                           runtime/campaign/include)
 endif()

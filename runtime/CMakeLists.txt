@@ -5,7 +5,7 @@ add_subdirectory(control)
 add_subdirectory(sim)
 if(RMPC_BUILD_CLI)
   add_subdirectory(validate)
-  add_subdirectory(report)
   add_subdirectory(campaign)
+  add_subdirectory(report)  # its campaign page reads rmpc::campaign's records
   add_subdirectory(cli)
 endif()

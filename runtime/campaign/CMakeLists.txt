@@ -18,6 +18,7 @@ add_library(rmpc_campaign
   src/mpi_launch.cpp
   src/result_store.cpp
   src/run_queue.cpp
+  src/stored_campaign_spec.cpp
   src/run_record.cpp)
 add_library(rmpc::campaign ALIAS rmpc_campaign)
 target_include_directories(rmpc_campaign

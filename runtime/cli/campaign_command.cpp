@@ -105,9 +105,11 @@ void set_up(const CampaignOptions& o, bool holds_store, CampaignSetup& s) {
   s.spec = campaign::load_campaign_spec(o.spec_file);
   if (holds_store) {
     for (const std::string& w : s.spec.base.warnings) fmt::print(stderr, "{}\n", w);
-    s.store.emplace(o.out, campaign::CampaignIdentity{s.spec.name, s.spec.text, s.spec.base_text,
-                                                      config::arm_fingerprint(s.spec.base.arm),
-                                                      campaign::code_fingerprint()});
+    s.store.emplace(o.out,
+                    campaign::CampaignIdentity{s.spec.name, s.spec.text, s.spec.base_text,
+                                               config::arm_fingerprint(s.spec.base.arm),
+                                               campaign::code_fingerprint()},
+                    o.spec_file);
   }
   s.runner.emplace(s.spec);
 }
