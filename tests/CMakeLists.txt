@@ -41,7 +41,7 @@ add_test(NAME generated_drift_test
 
 # The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
-          ssm_controller_test)
+          ssm_controller_test measurement_guard_test)
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
   target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -70,6 +70,11 @@ set_tests_properties(firmware_qemu_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 6
 rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::default_arm_whole_n20
                                          rmpc::control rmpc::sim)
 target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Faults injected into the closed loop, and both controllers' reactions.
+rmpc_add_test(fault_injection_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim)
+target_include_directories(fault_injection_test PRIVATE support)
+target_compile_definitions(fault_injection_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
 foreach(n 1 3 20)

@@ -183,7 +183,7 @@ TEST_CASE("report --at is within [0, the run's length]") {
   CHECK(names(dir) == std::set<std::string>{"r.html"});
 }
 
-TEST_CASE("simulate --csv writes the run and its plans both or neither") {
+TEST_CASE("simulate --csv writes the run, its plans and its events all or none") {
   const fs::path dir = work_dir("simulate_csv");
   const std::string simulate = "simulate --scenario " + kShort.string() +
                                " --controller ssm --csv " + (dir / "run.csv").string();
@@ -197,7 +197,7 @@ TEST_CASE("simulate --csv writes the run and its plans both or neither") {
   fs::remove_all(dir / "run.plan.csv");
   REQUIRE(rmpc(simulate).code == 0);
   CHECK(read(dir / "run.csv") != "an older run");
-  CHECK(names(dir) == std::set<std::string>{"run.csv", "run.plan.csv"});
+  CHECK(names(dir) == std::set<std::string>{"run.csv", "run.events.csv", "run.plan.csv"});
 }
 
 TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
@@ -215,7 +215,8 @@ TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
   // Into directories it makes.
   REQUIRE(rmpc(compare + "/fresh/deeper").code == 0);
   CHECK(names(dir / "fresh" / "deeper") ==
-        std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
+        std::set<std::string>{"rmpc.csv", "rmpc.events.csv", "rmpc.plan.csv", "ssm.csv",
+                              "ssm.events.csv", "ssm.plan.csv"});
 }
 
 TEST_CASE("rmpc-codegen: --horizon in [1, kMaxHorizon], --config a regular file") {

@@ -259,6 +259,7 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_meta("cycles", "-1"), "key cycles: '-1' is not an integer in [0, 10000]");
   refused(with_meta("collisions", "1.5"), "key collisions: '1.5' is not an integer");
   refused(with_meta("struck_while_stopped", "-1"), "key struck_while_stopped: '-1' is not");
+  refused(with_meta("unavoidable", "x"), "key unavoidable: 'x' is not");
   refused(with_meta("seed", "-1"), "key seed: '-1' is not an unsigned integer");
   refused(with_meta("min_clearance", "nan"), "key min_clearance: 'nan' is not a finite number");
   refused(with_meta("arm_fingerprint", "xyz"), "key arm_fingerprint: 'xyz' is not 16 hexadecimal");
@@ -272,7 +273,7 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_line(1, good().lines[0] + "; oops"), "'oops' is not key=value");
   // Separators are counted before the line is split: a line of them costs no memory.
   refused(with_line(1, good().lines[0] + std::string(100000, ';')),
-          "100013 fields separated by ';', more than the 52 this line can have");
+          "100014 fields separated by ';', more than the 56 this line can have");
   CHECK_THAT(run_error(with_line(2, std::string(100000, ','))),
              Contains(at(2) + "100001 fields separated by ','"));
   CHECK_THAT(run_error(with_line(late_row(), std::string(100000, ','))),

@@ -600,3 +600,211 @@ TEST_CASE("any number replaced by an extreme value is read or refused with a Con
       });
   CHECK(tried > 300);
 }
+
+namespace {
+
+// The optional tables, after kValid's objects; every fault key with a value that is valid.
+constexpr std::string_view kFaultTables = R"(
+[faults]
+error_factor = 1.5
+position_noise = 0.05
+
+[faults.dropout]
+rate = 0.01
+samples = 20
+object = -1
+times = [5.0, 12.5]
+
+[faults.missed]
+rate = 0.02
+
+[faults.invalid]
+rate = 0.03
+
+[faults.frozen]
+rate = 0.04
+samples = 6
+
+[faults.outlier]
+rate = 0.05
+distance = 4.0
+
+[faults.late]
+rate = 0.06
+extra = 0.8
+
+[faults.solver]
+fail_every = 3
+slow_every = 5
+
+[faults.plant]
+actuator = "second-order"
+omega = 12.0
+zeta = 0.7
+accel_max = 6.0
+joint_noise = 0.002
+
+[guard]
+max_speed = 2.5
+max_age = 0.6
+predict_limit = 1.2
+position_tolerance = 0.15
+
+[solver]
+budget = "wall-clock"
+iterations = 120
+milliseconds = 60.0
+)";
+
+std::string with_faults() {
+  return std::string(kValid) + std::string(kFaultTables);
+}
+
+// with_faults() with the line `old` (whole, unique) replaced by `text`; line: its number.
+std::string with_fault_line(std::string_view old, std::string_view text, int& line) {
+  std::string s = with_faults();
+  const std::size_t at = s.find("\n" + std::string(old) + "\n");
+  REQUIRE(at != std::string::npos);
+  line =
+      static_cast<int>(std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(at), '\n')) +
+      2;
+  s.replace(at + 1, old.size(), text);
+  return s;
+}
+
+// offset: the error's line after the replaced one (an added key on the next line).
+void check_fault_error(std::string_view old, std::string_view text, const std::string& key,
+                       const std::string& message_part, int offset = 0) {
+  int line = 0;
+  const std::string s = with_fault_line(old, text, line);
+  check_error(s, line + offset, key, message_part);
+}
+
+}  // namespace
+
+TEST_CASE("without [faults], [guard] and [solver] the scenario has none of them") {
+  const Scenario s = parse(std::string(kValid));
+  CHECK_FALSE(s.faults.any);
+  CHECK_FALSE(s.guard);
+  CHECK(s.solve.budget == rmpc::control::SolveBudget::kIterations);
+  CHECK(s.solve.iterations == rmpc::control::kDefaultSolveBudgetIterations);
+  CHECK(s.faults.error_factor == 1.0);
+  CHECK(s.faults.plant.actuator == rmpc::model::ActuatorModel::kZeroOrderHold);
+}
+
+TEST_CASE("every fault, the guard and the solve budget are read") {
+  const Scenario s = parse(with_faults());
+  const auto& f = s.faults;
+  CHECK(f.any);
+  CHECK(f.error_factor == 1.5);
+  CHECK(f.position_noise == 0.05);
+  CHECK(f.dropout.rate == 0.01);
+  CHECK(f.dropout.samples == 20);
+  CHECK(f.dropout.object == -1);
+  CHECK(f.dropout.times == std::vector<double>{5.0, 12.5});
+  CHECK(f.missed_rate == 0.02);
+  CHECK(f.invalid_rate == 0.03);
+  CHECK(f.frozen.rate == 0.04);
+  CHECK(f.frozen.samples == 6);
+  CHECK(f.outlier.rate == 0.05);
+  CHECK(f.outlier.distance == 4.0);
+  CHECK(f.late.rate == 0.06);
+  CHECK(f.late.extra == 0.8);
+  CHECK(f.solver.fail_every == 3);
+  CHECK(f.solver.slow_every == 5);
+  CHECK(f.plant.actuator == rmpc::model::ActuatorModel::kSecondOrder);
+  CHECK(f.plant.parameters.omega == 12.0);
+  CHECK(f.plant.parameters.zeta == 0.7);
+  CHECK(f.plant.parameters.accel_max == 6.0);
+  CHECK(f.plant.joint_noise == 0.002);
+  REQUIRE(s.guard);
+  CHECK(s.guard->max_speed == 2.5);
+  CHECK(s.guard->max_age == 0.6);
+  CHECK(s.guard->predict_limit == 1.2);
+  CHECK(s.guard->position_tolerance == 0.15);
+  CHECK(s.guard->detection_radius == s.detection_radius);
+  CHECK(s.solve.budget == rmpc::control::SolveBudget::kWallClock);
+  CHECK(s.solve.iterations == 120);
+  CHECK(s.solve.milliseconds == 60.0);
+  CHECK(s.warnings.empty());
+
+  const Scenario lag = parse(std::string(kValid) +
+                             "\n[faults.plant]\nactuator = \"lag\"\ntau = 0.1\njoint_noise = 0\n");
+  CHECK(lag.faults.plant.actuator == rmpc::model::ActuatorModel::kFirstOrderLag);
+  CHECK(lag.faults.plant.parameters.tau == 0.1);
+}
+
+TEST_CASE("faults without a guard are a warning that says what it means") {
+  const Scenario s = parse(std::string(kValid) + "\n[faults.missed]\nrate = 0.1\n");
+  REQUIRE(s.warnings.size() == 1);
+  CHECK_THAT(s.warnings[0], Catch::Contains("no [guard]: the controllers take every measurement"));
+}
+
+TEST_CASE("each fault key: a bad value is a located error with its range") {
+  const std::string outside = "is outside the plausible range ";
+  check_fault_error("error_factor = 1.5", "error_factor = 1000", "faults.error_factor",
+                    outside + "[0, 100]");
+  check_fault_error("position_noise = 0.05", "position_noise = -1", "faults.position_noise",
+                    outside + "[0, 100] m");
+  check_fault_error("rate = 0.01", "rate = 1.5", "faults.dropout.rate", outside + "[0, 1]");
+  check_fault_error("samples = 20", "samples = 0", "faults.dropout.samples",
+                    "0 is outside the allowed range [1, 1000000]");
+  check_fault_error("object = -1", "object = 7", "faults.dropout.object",
+                    "object 7 is not one of the scenario's 4 objects");
+  check_fault_error("object = -1", "object = -2", "faults.dropout.object",
+                    "-2 is outside the allowed range [-1, 9999]");
+  check_fault_error("times = [5.0, 12.5]", "times = [5.0, -1]", "faults.dropout.times[1]",
+                    outside + "[0, 86400] s");
+  check_fault_error("times = [5.0, 12.5]", "times = 5.0", "faults.dropout.times",
+                    "expected an array of times");
+  check_fault_error("rate = 0.02", "rate = nan", "faults.missed.rate", "not a finite number");
+  check_fault_error("rate = 0.03", "rate = -0.1", "faults.invalid.rate", outside + "[0, 1]");
+  check_fault_error("rate = 0.04", "rate = 2", "faults.frozen.rate", outside + "[0, 1]");
+  check_fault_error("samples = 6", "samples = 2.5", "faults.frozen.samples", "expected an integer");
+  check_fault_error("rate = 0.05", "rate = 1e300", "faults.outlier.rate", outside + "[0, 1]");
+  check_fault_error("distance = 4.0", "distance = 0", "faults.outlier.distance", "not positive");
+  check_fault_error("rate = 0.06", "rate = -1", "faults.late.rate", outside + "[0, 1]");
+  check_fault_error("extra = 0.8", "extra = 1e6", "faults.late.extra", outside + "[0, 86400] s");
+  check_fault_error("fail_every = 3", "fail_every = -3", "faults.solver.fail_every",
+                    "-3 is outside the allowed range [0, 1000000]");
+  check_fault_error("slow_every = 5", "slow_every = \"5\"", "faults.solver.slow_every",
+                    "expected an integer");
+  check_fault_error("actuator = \"second-order\"", "actuator = \"cvode\"", "faults.plant.actuator",
+                    "'cvode' is not an actuator model");
+  check_fault_error("omega = 12.0", "omega = 0", "faults.plant.omega",
+                    outside + "[0.1, 1000] rad/s");
+  check_fault_error("zeta = 0.7", "zeta = 100", "faults.plant.zeta", outside + "[0.01, 10]");
+  check_fault_error("accel_max = 6.0", "accel_max = 0", "faults.plant.accel_max",
+                    outside + "[0.01, 10000] rad/s^2");
+  check_fault_error("accel_max = 6.0", "accel_max = 6.0\ntau = 0.1", "faults.plant.tau",
+                    "unknown key", 1);
+  check_fault_error("joint_noise = 0.002", "joint_noise = 2", "faults.plant.joint_noise",
+                    outside + "[0, 1] rad");
+  check_fault_error("max_speed = 2.5", "max_speed = 0", "guard.max_speed", "not positive");
+  check_fault_error("max_age = 0.6", "max_age = 1e300", "guard.max_age", outside + "[0, 86400] s");
+  check_fault_error("predict_limit = 1.2", "predict_limit = -1", "guard.predict_limit",
+                    "not positive");
+  check_fault_error("position_tolerance = 0.15", "position_tolerance = -1",
+                    "guard.position_tolerance", outside + "[0, 100] m");
+  check_fault_error("budget = \"wall-clock\"", "budget = \"fast\"", "solver.budget",
+                    "'fast' is not a solve budget (iterations or wall-clock)");
+  check_fault_error("iterations = 120", "iterations = 0", "solver.iterations",
+                    "0 is outside the allowed range [1, 100000]");
+  check_fault_error("milliseconds = 60.0", "milliseconds = 0", "solver.milliseconds",
+                    "not positive");
+  check_fault_error("[faults.missed]", "[faults.mised]", "faults.mised", "unknown key");
+  check_fault_error("rate = 0.02", "rate = 0.02\nsamples = 3", "faults.missed.samples",
+                    "unknown key", 1);
+}
+
+TEST_CASE("any number of the fault tables replaced by an extreme value is read or refused") {
+  const int tried = rmpc::testing::for_each_extreme_number(
+      with_faults(), [](const std::string& text, int line, const std::string& mutated) {
+        INFO("line " << line << ": " << mutated);
+        try {
+          (void)parse_scenario(text, "m.toml", kScenarios);
+        } catch (const ConfigError&) {
+        }
+      });
+  CHECK(tried > 300);
+}

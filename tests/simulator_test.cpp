@@ -183,13 +183,17 @@ TEST_CASE("contact between two samples is found by the sub-steps, missed without
   const rmpc::sim::ArmClearance arm(s.arm.links, s.link_radius);
   for (const auto& sample : fine.samples)  // at the sample points alone, no contact
     CHECK(arm.clearance(x0, s.objects[0], sample.t) > 0.0);
-  CHECK(fine.summary.struck_while_stopped == 1);
+  // It passes through the column about the base that the arm can never leave: unavoidable,
+  // counted apart from a stopped arm struck where it could have moved away.
+  CHECK(fine.summary.unavoidable_contacts == 1);
+  CHECK(fine.summary.struck_while_stopped == 0);
+  CHECK(fine.collisions.at(0).unavoidable);
   CHECK(fine.summary.min_clearance <= 0.0);
 
   s.substeps = 1;  // only the two ends of each interval
   ConstantRates stay_again(Joints::Zero());
   const RunResult coarse = Simulator(s).run(stay_again, x0);
-  CHECK(coarse.summary.struck_while_stopped == 0);
+  CHECK(coarse.summary.unavoidable_contacts == 0);
   CHECK(coarse.summary.min_clearance > 0.0);
 }
 
@@ -282,10 +286,10 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
         "arm_fingerprint=" +
             rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1" +
             fmt::format("; samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
-                        "struck_while_stopped={}",
+                        "struck_while_stopped={}; unavoidable={}",
                         r.samples.size(), r.summary.task_done ? 1 : 0, r.summary.cycles_done,
                         r.summary.min_clearance, r.summary.collisions,
-                        r.summary.struck_while_stopped));
+                        r.summary.struck_while_stopped, r.summary.unavoidable_contacts));
   CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"

@@ -15,6 +15,7 @@
 #include "rmpc/io/output_files.h"
 #include "rmpc/sim/batch_comparison.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_events_csv.h"
 #include "rmpc/sim/summary_table.h"
 #include "run_scenario.h"
 
@@ -45,6 +46,8 @@ void write_runs(const std::filesystem::path& csv_dir, const sim::RunResult& a,
     out.write_with(csv, [&](const std::filesystem::path& tmp) { sim::write_run_csv(tmp, *run); });
     out.write_with(sim::plan_csv_path(csv),
                    [&](const std::filesystem::path& tmp) { sim::write_plan_csv(tmp, *run); });
+    out.write_with(sim::events_csv_path(csv),
+                   [&](const std::filesystem::path& tmp) { sim::write_events_csv(tmp, *run); });
   }
   out.commit();
 }

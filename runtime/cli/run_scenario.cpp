@@ -20,6 +20,7 @@
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/robust_invariant_set.h"
 #include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/simulator.h"
 
 namespace rmpc::cli {
@@ -41,7 +42,7 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   print_warnings(sc);
   control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
+    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
     return sim::Simulator(sc).run(ssm);
   }
   if (controller != "rmpc")
@@ -53,9 +54,8 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   if (!package.rebuilt_because.empty())
     fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",
                package.rebuilt_because);
-  control::RmpcSettings settings;
-  settings.link_radius = sc.link_radius;
-  control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(), settings);
+  control::RmpcController rmpc(sc.arm, std::move(trajectory), package.library.package(),
+                               sim::rmpc_settings(sc));
   return sim::Simulator(sc).run(rmpc);
 }
 

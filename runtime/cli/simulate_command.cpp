@@ -11,19 +11,22 @@
 #include "output_check.h"
 #include "rmpc/io/output_files.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_events_csv.h"
 #include "rmpc/sim/summary_table.h"
 #include "run_scenario.h"
 
 namespace rmpc::cli {
 namespace {
 
-// The run and its plans, both or neither.
+// The run, its plans and its events, all or none.
 void write_run(const std::filesystem::path& csv, const sim::RunResult& run) {
   set_activity(fmt::format("writing {}", csv.string()));
   io::OutputFiles out;
   out.write_with(csv, [&](const std::filesystem::path& tmp) { sim::write_run_csv(tmp, run); });
   out.write_with(sim::plan_csv_path(csv),
                  [&](const std::filesystem::path& tmp) { sim::write_plan_csv(tmp, run); });
+  out.write_with(sim::events_csv_path(csv),
+                 [&](const std::filesystem::path& tmp) { sim::write_events_csv(tmp, run); });
   out.commit();
 }
 
@@ -50,6 +53,7 @@ int simulate(const Arguments& args) {
   if (!csv.empty()) {
     check_output("--csv", csv);
     check_output("--csv", sim::plan_csv_path(csv));
+    check_output("--csv", sim::events_csv_path(csv));
   }
 
   set_activity(fmt::format("loading the scenario {}", scenario.string()));
@@ -61,8 +65,8 @@ int simulate(const Arguments& args) {
   print_invariant_set_check(stdout, sc);
   if (!csv.empty()) {
     write_run(csv, run);
-    fmt::print("time series written to {} (plans: {})\n", csv.string(),
-               sim::plan_csv_path(csv).string());
+    fmt::print("time series written to {} (plans: {}, fault events: {})\n", csv.string(),
+               sim::plan_csv_path(csv).string(), sim::events_csv_path(csv).string());
   }
   return 0;
 }
@@ -73,7 +77,8 @@ extern const CliCommand kSimulateCommand{
     "simulate",
     "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
     "      runs one scenario with one controller, prints its summary and writes the time series\n"
-    "      (and the plans beside it, both or neither); --seed S in [0, 2^64 - 1] draws its\n"
+    "      (and the plans and fault events beside it, all or none); --seed S in [0, 2^64 - 1] "
+    "draws its\n"
     "      random objects and sensor errors anew\n",
     simulate};
 

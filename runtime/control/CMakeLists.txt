@@ -7,6 +7,7 @@ add_library(rmpc_control
   src/arm_footprint.cpp
   src/arm_inverse_kinematics.cpp
   src/command.cpp
+  src/measurement_guard.cpp
   src/nominal_trajectory.cpp
   src/phase.cpp
   src/rmpc_controller.cpp

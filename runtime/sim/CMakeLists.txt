@@ -3,11 +3,17 @@
 add_library(rmpc_sim
   src/arm_clearance.cpp
   src/batch_comparison.cpp
+  src/controller_settings.cpp
   src/csv_columns.cpp
   src/csv_line_reader.cpp
+  src/fault_reader.cpp
+  src/fault_injector.cpp
   src/object_generator.cpp
   src/plan_csv.cpp
   src/run_csv.cpp
+  src/run_event.cpp
+  src/run_events_csv.cpp
+  src/plant.cpp
   src/run_matches.cpp
   src/run_summary.cpp
   src/scenario.cpp

@@ -30,7 +30,7 @@ void require_real_column(const std::string& message) {
     for (std::string name; std::getline(header, name, ',');) names.insert(name);
     // The first line's keys, which its errors call columns too.
     for (const char* key : {"dt", "link_radius", "seed", "done", "cycles", "min_clearance",
-                            "collisions", "struck_while_stopped"})
+                            "collisions", "struck_while_stopped", "unavoidable"})
       names.insert(key);
     return names;
   }();

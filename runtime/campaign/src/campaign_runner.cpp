@@ -11,6 +11,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/simulator.h"
 
 namespace rmpc::campaign {
@@ -39,16 +40,15 @@ RunRecord CampaignRunner::run(const Family& family, std::uint64_t seed,
                        spec_.assumed_max_speed);
   };
   if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
+    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
     return record(sim::Simulator(sc).run(ssm));
   }
   if (controller != "rmpc" || !impl_->package)
     throw std::invalid_argument(fmt::format("controller '{}' is not in the campaign", controller));
-  // The default settings: the iteration budget, so the run does not depend on the machine.
-  control::RmpcSettings settings;
-  settings.link_radius = sc.link_radius;
+  // The scenario's settings: by default the iteration budget, so the run does not depend on the
+  // machine.
   control::RmpcController rmpc(sc.arm, std::move(trajectory), impl_->package->library.package(),
-                               settings);
+                               sim::rmpc_settings(sc));
   return record(sim::Simulator(sc).run(rmpc));
 }
 

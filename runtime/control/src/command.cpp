@@ -28,6 +28,42 @@ const char* fallback_cause_name(FallbackCause c) {
       return "over time budget";
     case FallbackCause::kOverIterations:
       return "over iteration budget";
+    case FallbackCause::kInjected:
+      return "injected";
+    case FallbackCause::kInjectedSlow:
+      return "injected over budget";
+  }
+  return "unknown";
+}
+
+const char* stop_cause_name(StopCause c) {
+  switch (c) {
+    case StopCause::kNone:
+      return "none";
+    case StopCause::kObjectAtBase:
+      return "object at base";
+    case StopCause::kCriticalRegion:
+      return "critical region";
+    case StopCause::kObjectLost:
+      return "object lost";
+    case StopCause::kNeverValid:
+      return "no valid measurement";
+  }
+  return "unknown";
+}
+
+const char* guard_event_name(GuardEventKind k) {
+  switch (k) {
+    case GuardEventKind::kNonFinite:
+      return "non-finite";
+    case GuardEventKind::kTooOld:
+      return "too old";
+    case GuardEventKind::kImpossibleJump:
+      return "impossible jump";
+    case GuardEventKind::kStale:
+      return "stale";
+    case GuardEventKind::kPredicted:
+      return "predicted";
   }
   return "unknown";
 }

@@ -67,6 +67,9 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       settings_.clear_samples < 1)
     throw std::invalid_argument(
         "RmpcController: the solve budget and clear samples must be positive");
+  if (settings_.inject_failure_every < 0 || settings_.inject_slow_every < 0)
+    throw std::invalid_argument("RmpcController: injected solver faults every k: k is negative");
+  if (settings_.guard) guard_.emplace(*settings_.guard, 64);
   // The budget also bounds Ipopt itself, so an overrun ends at it.
   if (settings_.budget == SolveBudget::kWallClock)
     solver_.set_time_limit(settings_.solve_budget_ms);
@@ -231,15 +234,18 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
   // short rejoin, so that coming back into the RMPC does not cost a cold solve.
   const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;
-  const solver::SolveSummary s =
-      warm ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
-           : solver_.solve(params_);
-  cmd.solved = true;
+  ++solves_;
+  const auto every = [&](int k) { return k > 0 && solves_ % k == 0; };
+  const bool injected_failure = every(settings_.inject_failure_every);
+  const bool injected_slow = !injected_failure && every(settings_.inject_slow_every);
+  const solver::SolveSummary s = solve(warm, injected_failure);
+  cmd.solved = !injected_failure;
   cmd.solve_ms = s.wall_ms;
   cmd.iterations = s.iterations;
-  const bool over = settings_.budget == SolveBudget::kWallClock
-                        ? s.out_of_time || s.wall_ms > settings_.solve_budget_ms
-                        : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations;
+  const bool over = injected_slow ||
+                    (settings_.budget == SolveBudget::kWallClock
+                         ? s.out_of_time || s.wall_ms > settings_.solve_budget_ms
+                         : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations);
   if (s.success && !over) {
     previous_ = solver_.solution();
     const auto& w = previous_.w;
@@ -258,7 +264,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   } else {
     // The safe action: the previous plan's next input while it lasts, else a stop.
     cmd.fallback = true;
-    cmd.cause = !over                                         ? FallbackCause::kSolveFailed
+    cmd.cause = injected_failure                              ? FallbackCause::kInjected
+                : injected_slow                               ? FallbackCause::kInjectedSlow
+                : !over                                       ? FallbackCause::kSolveFailed
                 : settings_.budget == SolveBudget::kWallClock ? FallbackCause::kOverTime
                                                               : FallbackCause::kOverIterations;
     ++fallbacks_;
@@ -277,6 +285,12 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   else
     s_ = std::max(s_, rejoin_point(m.x));
   return cmd;
+}
+
+solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
+  if (injected_failure) return {};
+  return warm ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
+              : solver_.solve(params_);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {
@@ -298,13 +312,33 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
+  if (!guard_) return decide(m);
+  const Measurement& checked = guard_->filter(m);
+  Command cmd;
+  if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
+    if (since_solve_ >= 0) ++since_solve_;
+    state_ = State::kStopped;
+    stop_cause_ = cause;
+    have_plan_ = false;
+    cmd.mode = Mode::kStopped;
+    cmd.stop_cause = cause;
+  } else {
+    cmd = decide(checked);
+  }
+  cmd.guard_events = guard_->events();
+  return cmd;
+}
+
+Command RmpcController::decide(const Measurement& m) {
   if (since_solve_ >= 0) ++since_solve_;
   const Threat threat = assess(m);
   if (threat.stop) {
     state_ = State::kStopped;
+    stop_cause_ = StopCause::kObjectAtBase;
     have_plan_ = false;
     Command cmd;
     cmd.mode = Mode::kStopped;
+    cmd.stop_cause = stop_cause_;
     return cmd;
   }
   if (threat.any) {
@@ -331,6 +365,7 @@ Command RmpcController::step(const Measurement& m) {
       } else {
         Command cmd;
         cmd.mode = Mode::kStopped;
+        cmd.stop_cause = stop_cause_;
         return cmd;
       }
       state_ = State::kRejoin;

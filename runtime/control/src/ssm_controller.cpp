@@ -18,7 +18,8 @@ constexpr double kMinRadius = 0.5;  // |rho| floor when turning a velocity into 
 }  // namespace
 
 SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory trajectory,
-                             const SsmParameters& params, const SsmTracking& tracking)
+                             const SsmParameters& params, const SsmTracking& tracking,
+                             const std::optional<GuardSettings>& guard)
     : arm_(arm),
       trajectory_(std::move(trajectory)),
       params_(params),
@@ -35,17 +36,34 @@ SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory tra
     throw std::invalid_argument(fmt::format(
         "ssm controller: repulsive gain {} and tracking gain {} must be >= 0, tolerance {} > 0",
         params.repulsive_gain, tracking.gain, tracking.tolerance));
+  if (guard) guard_.emplace(*guard, 64);
 }
 
 Command SsmController::step(const Measurement& m) {
-  Command cmd;
   const double duration = trajectory_.duration();
   if (done_ || (s_ >= duration && (m.x - trajectory_.final_state()).lpNorm<Eigen::Infinity>() <=
                                       tracking_.tolerance)) {
     done_ = true;
+    Command cmd;
     cmd.mode = Mode::kNominal;
     return cmd;
   }
+  if (!guard_) return decide(m);
+  const Measurement& checked = guard_->filter(m);
+  Command cmd;
+  if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
+    cmd.mode = Mode::kStopped;  // u = 0, s frozen
+    cmd.stop_cause = cause;
+  } else {
+    cmd = decide(checked);
+  }
+  cmd.guard_events = guard_->events();
+  return cmd;
+}
+
+Command SsmController::decide(const Measurement& m) {
+  Command cmd;
+  const double duration = trajectory_.duration();
 
   // The separation from each object, predicted to now, and the repulsion of those in the band.
   const model::ArmPoints<double> arm = model::arm_points(arm_.links, m.x);
@@ -66,6 +84,7 @@ Command SsmController::step(const Measurement& m) {
 
   if (d_min < params_.r3) {
     cmd.mode = Mode::kStopped;  // u = 0, s frozen
+    cmd.stop_cause = StopCause::kCriticalRegion;
     return cmd;
   }
   const bool slowed = d_min <= params_.r2;

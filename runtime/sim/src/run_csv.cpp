@@ -28,8 +28,9 @@ constexpr std::string_view kMetaPrefix = "# rmpc run: ";
 constexpr std::size_t kFixedColumns = 17;  // t .. clearance
 constexpr std::size_t kObjectColumns = 4;
 constexpr std::array<std::string_view, 2> kControllers = {"rmpc", "ssm"};
-// The first line's keys, in the order they are written; all but seed are required.
-constexpr std::array<std::string_view, 13> kMetaKeys = {"controller",
+// The first line's keys, in the order they are written; all but seed and unavoidable (absent in
+// a file written before they were recorded) are required.
+constexpr std::array<std::string_view, 14> kMetaKeys = {"controller",
                                                         "scenario",
                                                         "arm",
                                                         "arm_fingerprint",
@@ -41,7 +42,8 @@ constexpr std::array<std::string_view, 13> kMetaKeys = {"controller",
                                                         "cycles",
                                                         "min_clearance",
                                                         "collisions",
-                                                        "struck_while_stopped"};
+                                                        "struck_while_stopped",
+                                                        "unavoidable"};
 constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();
 
 using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
@@ -120,6 +122,8 @@ void read_meta_value(const CsvLineReader& in, std::string_view key, std::string_
     s.collisions = count_in(in, label, value);
   else if (key == "struck_while_stopped")
     s.struck_while_stopped = count_in(in, label, value);
+  else if (key == "unavoidable")
+    s.unavoidable_contacts = count_in(in, label, value);
 }
 
 // The first line into `r`; returns the number of samples it announces.
@@ -146,7 +150,9 @@ std::size_t read_meta(CsvLineReader& in, RunResult& r) {
     read_meta_value(in, key, value, r, samples);
   }
   for (std::string_view key : kMetaKeys) {
-    if (key == "seed" || std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    if (key == "seed" || key == "unavoidable" ||
+        std::find(seen.begin(), seen.end(), key) != seen.end())
+      continue;
     if (key == "samples")
       in.fail(
           "the first line has no samples= (a run written by an older rmpc, whose truncation "
@@ -234,10 +240,11 @@ void check_outcome(const CsvLineReader& in, const RunResult& r) {
         "the first line's min_clearance={} is not the rows' least clearance {}: the file was "
         "changed",
         o.min_clearance, least));
-  const int contacts = o.collisions + o.struck_while_stopped;
+  const int contacts = o.collisions + o.struck_while_stopped + o.unavoidable_contacts;
   if ((contacts > 0) != (least <= 0.0))
     in.fail_file(fmt::format(
-        "the first line has {} contacts (collisions + struck_while_stopped) with min_clearance={}: "
+        "the first line has {} contacts (collisions + struck_while_stopped + unavoidable) with "
+        "min_clearance={}: "
         "a contact is a clearance <= 0, so the file was changed",
         contacts, o.min_clearance));
 }
@@ -264,12 +271,12 @@ void write_run_csv(std::FILE* out, const RunResult& r) {
   fmt::print(out,
              "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}; "
              "samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
-             "struck_while_stopped={}\n",
+             "struck_while_stopped={}; unavoidable={}\n",
              kMetaPrefix, run_csv_name(r.controller), run_csv_name(r.scenario), run_csv_name(r.arm),
              r.arm_fingerprint, r.dt, r.link_radius,
              r.seed ? fmt::format("; seed={}", *r.seed) : std::string(), r.samples.size(),
              r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
-             r.summary.collisions, r.summary.struck_while_stopped);
+             r.summary.collisions, r.summary.struck_while_stopped, r.summary.unavoidable_contacts);
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
   fmt::memory_buffer row;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "fault_reader.h"
 #include "object_generator.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/config/plausible_range.h"
@@ -310,7 +311,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   Scenario s;
   const Table top{root, ""};
   r.expect_keys(top, {"name", "arm", "objects", "task", "detection", "random", "sensor", "safety",
-                      "ssm", "simulation"});
+                      "ssm", "simulation", "faults", "guard", "solver"});
   s.name = r.string(top, "name");
   s.arm = arm_file(r, top, base_dir, s.arm_file);
   const double nominal_duration = read_task(r, top, s);
@@ -339,7 +340,14 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
                      "before the nominal trajectory does, so the task is not expected to be done",
                      s.max_time, nominal_duration));
   }
+  read_optional_tables(r, top, s);
   read_objects(r, top, s);
+  check_fault_objects(r, top, s);
+  if (s.faults.any && !s.guard)
+    s.warnings.push_back(fmt::format(
+        "{}:{}: warning: faults: faults are injected but there is no [guard]: the controllers "
+        "take every measurement as it comes",
+        r.file(), line_of(r.table(top, "faults").t)));
   return s;
 }
 

@@ -15,19 +15,30 @@ SensorModel::SensorModel(const SensorSettings& settings, const model::Disturbanc
       capacity_(capacity),
       rng_(settings.seed) {}
 
+namespace {
+
+model::DisturbanceSet scaled(model::DisturbanceSet w, double factor) {
+  w.delta_v *= factor;
+  w.delta_z *= factor;
+  return w;
+}
+
+}  // namespace
+
 SensorModel::SensorModel(const Scenario& scenario)
-    : SensorModel(scenario.sensor, scenario.arm.disturbance_set(), scenario.detection_radius,
-                  scenario.objects.size()) {}
+    : SensorModel(scenario.sensor,
+                  scaled(scenario.arm.disturbance_set(), scenario.faults.error_factor),
+                  scenario.detection_radius, scenario.objects.size()) {}
 
 void SensorModel::measure(double t, const model::Joints<double>& x, std::span<const Cylinder> truth,
-                          control::Measurement& out) {
+                          control::Measurement& out, double extra_delay) {
   out.t = t;
   out.x = x;
   out.objects.clear();
   if (out.objects.capacity() < std::max(capacity_, truth.size()))
     out.objects.reserve(std::max(capacity_, truth.size()));
 
-  last_delay_ = rng_.uniform(settings_.delay_min, settings_.delay_max);
+  last_delay_ = rng_.uniform(settings_.delay_min, settings_.delay_max) + extra_delay;
   for (const Cylinder& c : truth) {
     // Three draws per object and sample, whether it is seen or not.
     const double r = velocity_bound_ * std::sqrt(rng_.unit());

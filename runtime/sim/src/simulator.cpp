@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -11,7 +12,10 @@
 #include <fmt/format.h>
 
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/control/arm_envelope.h"
 #include "rmpc/sim/arm_clearance.h"
+#include "rmpc/sim/fault_injector.h"
+#include "rmpc/sim/plant.h"
 #include "rmpc/sim/sensor_model.h"
 #include "rmpc/sim/summary_statistics.h"
 
@@ -19,6 +23,8 @@ namespace rmpc::sim {
 namespace {
 
 constexpr double kBoundTolerance = 1e-9;  // rounding is not a violation
+// A modelled plant whose joint rates are all below this stands still (rad/s).
+constexpr double kStandingRate = 1e-3;
 
 bool within(const config::JointBounds& b, const model::Joints<double>& v) {
   const auto bounds = b.as_array();
@@ -36,7 +42,8 @@ struct ContactTracker {
   std::vector<std::size_t> episode;
   std::vector<CollisionEvent>* events;
 
-  void update(std::size_t i, int id, double t, double clearance, bool arm_stopped) {
+  void update(std::size_t i, int id, double t, double clearance, bool arm_stopped,
+              bool unavoidable) {
     if (clearance > 0.0) {
       in_contact[i] = 0;
       return;
@@ -44,7 +51,7 @@ struct ContactTracker {
     if (!in_contact[i]) {
       in_contact[i] = 1;
       episode[i] = events->size();
-      events->push_back(CollisionEvent{id, t, t, clearance, arm_stopped});
+      events->push_back(CollisionEvent{id, t, t, clearance, arm_stopped, unavoidable});
       return;
     }
     CollisionEvent& e = (*events)[episode[i]];
@@ -52,6 +59,28 @@ struct ContactTracker {
     e.deepest = std::min(e.deepest, clearance);
   }
 };
+
+// What the controller made of the sample, as events: the guard's findings, a stop as it begins
+// (or changes cause), a fallback.
+void record_reactions(double t, const control::Command& cmd, const Sample* previous,
+                      std::vector<RunEvent>& events) {
+  for (const control::GuardEvent& g : cmd.guard_events) {
+    if (g.kind == control::GuardEventKind::kPredicted)
+      events.push_back(RunEvent{t, g.object, RunEventKind::kPredicted, {}});
+    else
+      events.push_back(
+          RunEvent{t, g.object, RunEventKind::kRejected, control::guard_event_name(g.kind)});
+  }
+  const bool stopped = cmd.mode == control::Mode::kStopped;
+  const bool began = !previous || previous->mode != control::Mode::kStopped ||
+                     previous->stop_cause != cmd.stop_cause;
+  if (stopped && began && cmd.stop_cause != control::StopCause::kNone)
+    events.push_back(
+        RunEvent{t, -1, RunEventKind::kStop, control::stop_cause_name(cmd.stop_cause)});
+  if (cmd.fallback)
+    events.push_back(
+        RunEvent{t, -1, RunEventKind::kFallback, control::fallback_cause_name(cmd.cause)});
+}
 
 }  // namespace
 
@@ -86,10 +115,24 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   r.summary.min_clearance = kInf;
 
   SensorModel sensor(s);
+  std::optional<FaultInjector> faults;
+  if (s.faults.any) faults.emplace(s.faults, s.sensor.seed, n, dt);
+  std::optional<Plant> plant;
+  if (s.faults.plant.actuator != model::ActuatorModel::kZeroOrderHold)
+    plant.emplace(s.faults.plant, x0);
   const ArmClearance arm(s.arm.links, s.link_radius);
   control::Measurement m;
   m.objects.reserve(n);
   ContactTracker contacts{std::vector<char>(n, 0), std::vector<std::size_t>(n, 0), &r.collisions};
+  // For telling unavoidable contacts (CollisionEvent::unavoidable): the column about the base the
+  // arm cannot leave, and when each object could first be seen.
+  const double column = control::arm_envelope(s.arm).retract_radius + s.link_radius;
+  std::vector<double> first_seen(n, kInf);
+  const auto unavoidable = [&](std::size_t i, double ts) {
+    const Cylinder& c = s.objects[i];
+    return c.position(ts).norm() - c.radius <= column ||
+           !(ts - first_seen[i] > s.sensor.delay_max + dt);
+  };
 
   model::Joints<double> x = x0;
   double t = 0.0;
@@ -104,33 +147,47 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     }
     if (k >= max_samples) break;
 
-    sensor.measure(t, x, s.objects, m);
+    const double extra_delay = faults ? faults->extra_delay(t, r.events) : 0.0;
+    sensor.measure(t, x, s.objects, m, extra_delay);
+    if (faults) faults->apply(m, r.events);
     const control::Command cmd = controller.step(m);
-    if (!within(s.arm.rate_bounds, cmd.u)) ++r.summary.rate_bound_violations;
+    record_reactions(t, cmd, r.samples.empty() ? nullptr : &r.samples.back(), r.events);
+    // The one place where the controller's command reaches the arm.
+    const model::Joints<double> u = cmd.u;
+    if (!within(s.arm.rate_bounds, u)) ++r.summary.rate_bound_violations;
 
     Sample& sample = r.samples.emplace_back();
     sample.t = t;
     sample.x = x;
-    sample.u = cmd.u;
+    sample.u = u;
     sample.mode = cmd.mode;
     sample.fallback = cmd.fallback;
     sample.cause = cmd.cause;
+    sample.stop_cause = cmd.stop_cause;
     sample.solved = cmd.solved;
     sample.solve_ms = cmd.solve_ms;
     sample.iterations = cmd.iterations;
     sample.p4 = model::end_effector(s.arm.links, x);
     if (!cmd.plan.empty()) r.plans.push_back(PlanRecord{k, {cmd.plan.begin(), cmd.plan.end()}});
-    for (const Cylinder& c : s.objects)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Cylinder& c = s.objects[i];
       r.objects.push_back(ObjectState{c.position(t), c.height, c.present(t)});
+      if (std::isinf(first_seen[i]) && c.present(t) && c.position(t).norm() <= s.detection_radius)
+        first_seen[i] = t;
+    }
 
     // The interval [t, t + dt] at substeps + 1 points: exact where it matters, i.e. below the
-    // smallest clearance found so far in the interval, and for deciding contact.
+    // smallest clearance found so far in the interval, and for deciding contact. The ideal arm
+    // moves linearly in joint space; a modelled plant by its own dynamics.
     double sample_min = kInf;
+    const double h_step = dt / static_cast<double>(s.substeps);
     for (int j = 0; j <= s.substeps; ++j) {
       const double h = dt * static_cast<double>(j) / static_cast<double>(s.substeps);
       const double ts = t + h;
-      const model::ArmPoints<double> p =
-          model::arm_points(s.arm.links, model::Joints<double>(x + h * cmd.u));
+      if (plant && j > 0) plant->advance(u, h_step);
+      const model::Joints<double> q = plant ? plant->joints() : model::Joints<double>(x + h * u);
+      const bool standing = u.isZero() && (!plant || plant->rates_below(kStandingRate));
+      const model::ArmPoints<double> p = model::arm_points(s.arm.links, q);
       for (std::size_t i = 0; i < n; ++i) {
         const Cylinder& c = s.objects[i];
         if (!c.present(ts)) {
@@ -140,13 +197,16 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
         const double cutoff = std::max(sample_min, std::numeric_limits<double>::min());
         const double cl = arm.clearance(p, c.position(ts), c.radius, c.height, cutoff);
         sample_min = std::min(sample_min, cl);
-        contacts.update(i, c.id, ts, cl, cmd.u.isZero());
+        if (cl <= 0.0)
+          contacts.update(i, c.id, ts, cl, standing, unavoidable(i, ts));
+        else
+          contacts.in_contact[i] = 0;
       }
     }
     sample.clearance = sample_min;
     r.summary.min_clearance = std::min(r.summary.min_clearance, sample_min);
 
-    x = model::euler_step(x, cmd.u, dt);
+    x = plant ? plant->joints() : model::euler_step(x, u, dt);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -159,7 +219,9 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   sum.cycles_done = controller.cycles_done();
   sum.simulated_time = t;
   for (const CollisionEvent& e : r.collisions)
-    ++(e.arm_stopped ? sum.struck_while_stopped : sum.collisions);
+    ++(e.unavoidable   ? sum.unavoidable_contacts
+       : e.arm_stopped ? sum.struck_while_stopped
+                       : sum.collisions);
   sum.wall_time = wall;
   sum.real_time_factor = wall > 0.0 ? t / wall : kInf;
   fill_sample_statistics(r, model::end_effector(s.arm.links, x), dt);

@@ -9,6 +9,25 @@
 
 namespace rmpc::sim {
 
+void count_events(std::span<const RunEvent> events, RunSummary& s) {
+  s.faults_injected = s.measurements_rejected = s.predictions = 0;
+  for (const RunEvent& e : events) {
+    switch (e.kind) {
+      case RunEventKind::kRejected:
+        ++s.measurements_rejected;
+        break;
+      case RunEventKind::kPredicted:
+        ++s.predictions;
+        break;
+      case RunEventKind::kStop:
+      case RunEventKind::kFallback:
+        break;
+      default:
+        ++s.faults_injected;
+    }
+  }
+}
+
 void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, double dt) {
   RunSummary& s = r.summary;
   s.samples = static_cast<int>(r.samples.size());
@@ -18,14 +37,29 @@ void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, doubl
   p4.reserve(r.samples.size() + 1);
   int stopped = 0, rmpc = 0;
   s.fallbacks = s.fallbacks_failed = s.fallbacks_over_time = s.fallbacks_over_iterations = 0;
-  s.stops = 0;
+  s.stops = s.stops_at_base = s.stops_critical = s.stops_object_lost = s.stops_never_valid = 0;
+  s.fallbacks_injected = 0;
   s.iterations_total = 0;
   bool was_stopped = false;
+  control::StopCause last_cause = control::StopCause::kNone;
   for (const Sample& k : r.samples) {
     const bool is_stopped = k.mode == control::Mode::kStopped;
     stopped += is_stopped ? 1 : 0;
     s.stops += is_stopped && !was_stopped ? 1 : 0;
+    // By cause: as a stop begins, and as its cause changes (a stop for an object near, then
+    // for one lost).
+    if (is_stopped && (!was_stopped || k.stop_cause != last_cause)) {
+      s.stops_at_base += k.stop_cause == control::StopCause::kObjectAtBase ? 1 : 0;
+      s.stops_critical += k.stop_cause == control::StopCause::kCriticalRegion ? 1 : 0;
+      s.stops_object_lost += k.stop_cause == control::StopCause::kObjectLost ? 1 : 0;
+      s.stops_never_valid += k.stop_cause == control::StopCause::kNeverValid ? 1 : 0;
+    }
     was_stopped = is_stopped;
+    last_cause = k.stop_cause;
+    s.fallbacks_injected += k.cause == control::FallbackCause::kInjected ||
+                                    k.cause == control::FallbackCause::kInjectedSlow
+                                ? 1
+                                : 0;
     s.fallbacks_failed += k.cause == control::FallbackCause::kSolveFailed ? 1 : 0;
     s.fallbacks_over_time += k.cause == control::FallbackCause::kOverTime ? 1 : 0;
     s.fallbacks_over_iterations += k.cause == control::FallbackCause::kOverIterations ? 1 : 0;
@@ -49,6 +83,7 @@ void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, doubl
   s.iterations_median = static_cast<int>(median(iterations));  // a half for an even count
   s.iterations_p99 = static_cast<int>(nearest_rank(iterations, 0.99));
   s.iterations_max = iterations.empty() ? 0 : static_cast<int>(iterations.back());
+  count_events(r.events, s);
   s.rms_jerk = rms_jerk(p4, dt);
   s.vertical_reversals = vertical_reversals(p4, dt);
 }

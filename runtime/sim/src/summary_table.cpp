@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 25;
+constexpr std::size_t kRows = 29;
 
 struct Row {
   const char* figure;
@@ -32,7 +32,8 @@ std::string fallbacks(const RunSummary& s) {
   const std::pair<int, control::FallbackCause> counts[] = {
       {s.fallbacks_failed, control::FallbackCause::kSolveFailed},
       {s.fallbacks_over_time, control::FallbackCause::kOverTime},
-      {s.fallbacks_over_iterations, control::FallbackCause::kOverIterations}};
+      {s.fallbacks_over_iterations, control::FallbackCause::kOverIterations},
+      {s.fallbacks_injected, control::FallbackCause::kInjected}};
   for (const auto& [n, cause] : counts)
     if (n > 0)
       causes += fmt::format("{}{} {}", causes.empty() ? "" : ", ", n,
@@ -40,6 +41,21 @@ std::string fallbacks(const RunSummary& s) {
   // A run read back from its CSV knows its fallbacks but not their causes.
   return causes.empty() ? fmt::format("{}", s.fallbacks)
                         : fmt::format("{} ({})", s.fallbacks, causes);
+}
+
+// "0", or "2 (1 object at base, 1 object lost)".
+std::string stops(const RunSummary& s) {
+  std::string causes;
+  const std::pair<int, control::StopCause> counts[] = {
+      {s.stops_at_base, control::StopCause::kObjectAtBase},
+      {s.stops_critical, control::StopCause::kCriticalRegion},
+      {s.stops_object_lost, control::StopCause::kObjectLost},
+      {s.stops_never_valid, control::StopCause::kNeverValid}};
+  for (const auto& [n, cause] : counts)
+    if (n > 0)
+      causes +=
+          fmt::format("{}{} {}", causes.empty() ? "" : ", ", n, control::stop_cause_name(cause));
+  return causes.empty() ? fmt::format("{}", s.stops) : fmt::format("{} ({})", s.stops, causes);
 }
 
 std::array<Row, kRows> rows(const RunSummary& s) {
@@ -55,8 +71,12 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"min whole-arm clearance", clearance},
       {"collisions (arm moving)", fmt::format("{}", s.collisions)},
       {"struck while stopped", fmt::format("{}", s.struck_while_stopped)},
+      {"unavoidable contacts", fmt::format("{}", s.unavoidable_contacts)},
       {"time stopped", seconds(s.time_stopped)},
-      {"stops", fmt::format("{}", s.stops)},
+      {"stops", stops(s)},
+      {"faults injected", fmt::format("{}", s.faults_injected)},
+      {"measurements rejected", fmt::format("{}", s.measurements_rejected)},
+      {"objects predicted", fmt::format("{} object-samples", s.predictions)},
       {"time in RMPC mode", seconds(s.time_rmpc)},
       {"solves", fmt::format("{}", s.solves)},
       {"solve iterations median", fmt::format("{}", s.iterations_median)},

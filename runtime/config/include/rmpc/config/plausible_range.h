@@ -60,6 +60,13 @@ inline constexpr PlausibleRange kActuatorTimeConstant{1e-3, 10.0, false, "s"};
 inline constexpr PlausibleRange kNaturalFrequency{0.1, 1e3, false, "rad/s"};
 inline constexpr PlausibleRange kDampingRatio{0.01, 10.0, false, ""};
 inline constexpr PlausibleRange kAcceleration{0.01, 1e4, false, "rad/s^2"};
+// Injected faults: a factor on the sensor's error bounds (beyond 1: beyond what the controllers
+// assume), and the noise on measured joint angles.
+inline constexpr PlausibleRange kErrorFactor{0.0, 100.0, false, ""};
+inline constexpr PlausibleRange kJointNoise{0.0, 1.0, false, "rad"};
+// The RMPC's solve budgets: Ipopt iterations, and wall-clock time per solve.
+inline constexpr int kMaxSolveIterations = 100000;
+inline constexpr PlausibleRange kSolveBudgetMs{0.0, 60000.0, true, "ms"};
 // CVODE's tolerances: tighter than the rounding of doubles allows, or looser than a tenth, they
 // give no truth to compare with.
 inline constexpr PlausibleRange kRelativeTolerance{1e-12, 0.1, false, ""};
@@ -69,10 +76,10 @@ inline constexpr PlausibleRange kAbsoluteTolerance{1e-15, 1.0, false, ""};
 inline constexpr int kMaxDensePoints = 10000;
 inline constexpr std::int64_t kMaxDensePointsPerRun = 5'000'000;
 
-inline constexpr int kMaxHorizon = 1000;       // prediction horizon N
-inline constexpr int kMaxObjects = 10000;      // objects in one scenario
-inline constexpr int kMaxCycles = 10000;       // pick-and-place cycles in one task
-inline constexpr int kMaxSubsteps = 1000;      // clearance checks per control sample
+inline constexpr int kMaxHorizon = 1000;           // prediction horizon N
+inline constexpr int kMaxObjects = 10000;          // objects in one scenario
+inline constexpr int kMaxCycles = 10000;           // pick-and-place cycles in one task
+inline constexpr int kMaxSubsteps = 1000;          // clearance checks per control sample
 inline constexpr std::int64_t kMaxBatch = 100000;  // scenarios in one batch
 // Simulated samples times clearance sub-steps in one run: bounds the work before it starts.
 inline constexpr std::int64_t kMaxSubstepsPerRun = 100'000'000;
@@ -87,8 +94,8 @@ inline constexpr std::size_t kMaxNameLength = 64;
 
 // Input sizes: a configuration file is kilobytes; a run file of a day at 1 ms with many objects
 // is a few hundred megabytes.
-inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;    // 1 MiB
-inline constexpr std::uintmax_t kMaxRunBytes = 512u << 20;     // 512 MiB
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;  // 1 MiB
+inline constexpr std::uintmax_t kMaxRunBytes = 512u << 20;   // 512 MiB
 
 }  // namespace limits
 }  // namespace rmpc::config

@@ -2,9 +2,11 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
+#include "rmpc/control/guard_event.h"
 #include "rmpc/model/arm_kinematics.h"
 
 namespace rmpc::control {
@@ -23,10 +25,22 @@ enum class FallbackCause {
   kSolveFailed,     // Ipopt failed (infeasible, restoration failed, its own max_iter, ...)
   kOverTime,        // over the wall-clock budget (real time)
   kOverIterations,  // over the iteration budget (simulation)
+  kInjected,        // a solver failure the scenario injected ([faults.solver] fail_every)
+  kInjectedSlow,    // a solve the scenario made run over its budget ([faults.solver] slow_every)
+};
+
+// Why the arm stands still (Command::stop_cause, with Mode::kStopped).
+enum class StopCause {
+  kNone,
+  kObjectAtBase,    // the RMPC: an object comes soon within the radius the arm retracts into
+  kCriticalRegion,  // the baseline: an object within r3
+  kObjectLost,      // an object unmeasured (or measured invalidly) beyond the guard's limit
+  kNeverValid,      // an object reported with no valid measurement of it yet
 };
 
 const char* mode_name(Mode m);
 const char* fallback_cause_name(FallbackCause c);  // "solve failed", "over time", ...
+const char* stop_cause_name(StopCause c);          // "object at base", "object lost", ...
 // The mode mode_name() names, nullopt for any other name.
 std::optional<Mode> mode_from_name(std::string_view name);
 
@@ -35,11 +49,15 @@ struct Command {
   Mode mode = Mode::kNominal;
   bool fallback = false;  // the solver failed or ran over its budget; a safe action was taken
   FallbackCause cause = FallbackCause::kNone;  // why, when fallback
+  StopCause stop_cause = StopCause::kNone;     // why, when the arm is made to stand still
   bool solved = false;                         // an optimisation ran this sample
   double solve_ms = 0.0;
   int iterations = 0;
   // The planned end-effector path over the horizon while the RMPC is active (for the report).
   std::vector<model::Vec3<double>> plan;
+  // What the controller's measurement guard found this sample (empty without a guard); valid
+  // until the controller's next step.
+  std::span<const GuardEvent> guard_events;
 };
 
 }  // namespace rmpc::control

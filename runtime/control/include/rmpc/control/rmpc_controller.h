@@ -26,31 +26,25 @@
 // simulated run depends only on its inputs (the same on any machine, under any load); real-time
 // use sets the wall-clock budget instead (SolveBudget::kWallClock). An object whose inner edge
 // comes soon within the smallest radius the arm can retract into (one walking into the base) makes
-// a protective stop.
+// a protective stop. With a guard (RmpcSettings::guard) every measurement passes a
+// MeasurementGuard first: the controller plans on what it accepts and predicts, and stops
+// (with the guard's cause) when the guard finds the prediction unsound.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/control/controller.h"
+#include "rmpc/control/guard_settings.h"
+#include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/solve_budget.h"
 #include "rmpc/solver/nlp_solver.h"
 
 namespace rmpc::control {
-
-inline constexpr double kDefaultSolveBudgetMs = 80.0;  // below the sample time
-// Ipopt iterations for a warm solve and its cold retry together. Below a single solve's max_iter
-// (IpoptOptions::tuned()), so that this budget, not Ipopt's own limit, decides which solves are
-// used; at the per-iteration cost bench/solver_benchmark prints ("ms/iter") it takes well under
-// kDefaultSolveBudgetMs, so on such a machine the two budgets refuse the same solves.
-inline constexpr int kDefaultSolveBudgetIterations = 150;
-
-enum class SolveBudget {
-  kIterations,  // solve_budget_iterations: simulation and campaigns, machine-independent
-  kWallClock,   // solve_budget_ms: real time
-};
 
 struct RmpcSettings {
   double link_radius = 0.1;    // the arm's capsule radius (m)
@@ -73,6 +67,13 @@ struct RmpcSettings {
   double done_tolerance = 0.01;    // at the final state (rad)
   // Ipopt's linear solver: the project's sparse LDL^T, or "mumps" (e.g. to compare).
   std::string linear_solver = "rmpc_ldl";
+  // Every measurement checked, and unmeasured objects predicted (MeasurementGuard); none: the
+  // measurements are taken as they come.
+  std::optional<GuardSettings> guard;
+  // Injected solver faults (0: none): every k-th solve fails without running, or is taken as
+  // over its budget after running (FallbackCause::kInjected, kInjectedSlow).
+  int inject_failure_every = 0;
+  int inject_slow_every = 0;
 };
 
 class RmpcController final : public Controller {
@@ -111,6 +112,10 @@ class RmpcController final : public Controller {
                                       double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
+  // One sample on the measurement the guard (if any) let through.
+  Command decide(const Measurement& m);
+  // The solve of this sample, or none (an injected failure: a default, failed summary).
+  solver::SolveSummary solve(bool warm, bool inject_failure);
   double rejoin_point(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
@@ -124,6 +129,7 @@ class RmpcController final : public Controller {
   int horizon_;
   double s_ = 0.0, s_switch_ = 0.0, d_min_ = 0.0;
   enum class State { kNominal, kRmpc, kRejoin, kStopped } state_ = State::kNominal;
+  StopCause stop_cause_ = StopCause::kNone;  // why it entered State::kStopped
   int clear_count_ = 0, fallbacks_ = 0;
   bool done_ = false, have_plan_ = false;
   double lift_limit_ = 0.0, retract_radius_ = 0.0;
@@ -132,7 +138,9 @@ class RmpcController final : public Controller {
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   int plan_age_ = 0;                           // samples since the plan was made
   int since_solve_ = -1;                       // samples since the last good solve (-1: none)
+  long solves_ = 0;                            // solves asked for, for the injected faults
   solver::Solution previous_;
+  std::optional<MeasurementGuard> guard_;
 };
 
 }  // namespace rmpc::control

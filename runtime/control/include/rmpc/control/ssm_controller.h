@@ -21,15 +21,21 @@
 // Outside the critical region the command is
 //   u = factor u_nom(s) + K_track (x_nom(s) - x) + repulsion,   clamped to the rate bounds,
 // so the arm returns to the trajectory once pushed off it. The task is done once s has reached
-// the end and the arm is at the final state within the tolerance; then u = 0.
+// the end and the arm is at the final state within the tolerance; then u = 0. With a guard,
+// every measurement passes a MeasurementGuard first, as in the RMPC: the baseline keeps its
+// distance to what it accepts and predicts, and stops with the guard's cause when the guard finds
+// the prediction unsound.
 #pragma once
 
+#include <optional>
 #include <string_view>
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/control/command.h"
 #include "rmpc/control/controller.h"
+#include "rmpc/control/guard_settings.h"
 #include "rmpc/control/measurement.h"
+#include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/ssm_parameters.h"
 
@@ -45,7 +51,8 @@ class SsmController final : public Controller {
   // Throws std::invalid_argument for parameters out of range (r3 <= 0, r2 < r3, slow_factor not
   // in (0, 1], a negative gain).
   SsmController(const config::ArmConfig& arm, NominalTrajectory trajectory,
-                const SsmParameters& params, const SsmTracking& tracking = {});
+                const SsmParameters& params, const SsmTracking& tracking = {},
+                const std::optional<GuardSettings>& guard = std::nullopt);
 
   std::string_view name() const override { return "ssm"; }
   Command step(const Measurement& m) override;
@@ -59,6 +66,8 @@ class SsmController final : public Controller {
   double distance() const { return distance_; }
 
  private:
+  Command decide(const Measurement& m);
+
   config::ArmConfig arm_;
   NominalTrajectory trajectory_;
   SsmParameters params_;
@@ -66,6 +75,7 @@ class SsmController final : public Controller {
   double s_ = 0.0;
   double distance_;
   bool done_ = false;
+  std::optional<MeasurementGuard> guard_;
 };
 
 }  // namespace rmpc::control

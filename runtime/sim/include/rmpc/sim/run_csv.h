@@ -1,7 +1,7 @@
 // The time series of a RunResult as CSV. The first line says what the run was made from,
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
 //     dt=0.1; link_radius=0.1; seed=7; samples=300; done=1; cycles=3; min_clearance=0.5251;
-//     collisions=0; struck_while_stopped=0
+//     collisions=0; struck_while_stopped=0; unavoidable=0
 // (one line; seed: the [random] seed of the drawn objects, optional when read; samples: the
 // number of rows, so that a file cut at a row boundary is known; then the outcome: the summary's
 // task_done, cycles_done, min_clearance (over the sub-steps) and contacts), then a header, then

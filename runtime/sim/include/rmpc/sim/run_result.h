@@ -1,5 +1,5 @@
 // RunResult: the record of one closed-loop run: one Sample per control sample, the true objects
-// at each sample, the collision episodes and the summary.
+// at each sample, the collision episodes, the fault events and the summary.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +12,7 @@
 
 #include "rmpc/control/command.h"
 #include "rmpc/model/arm_kinematics.h"
+#include "rmpc/sim/run_event.h"
 #include "rmpc/sim/run_summary.h"
 
 namespace rmpc::sim {
@@ -25,6 +26,7 @@ struct Sample {
   control::Mode mode = control::Mode::kNominal;
   bool fallback = false;
   control::FallbackCause cause = control::FallbackCause::kNone;  // why, when fallback
+  control::StopCause stop_cause = control::StopCause::kNone;     // why, when stopped
   bool solved = false;
   double solve_ms = 0.0;
   int iterations = 0;
@@ -49,6 +51,11 @@ struct CollisionEvent {
   // The arm stood still (a zero command) when the contact began: the object walked into a
   // stopped arm, as under a protective stop. Moving objects here do not react to the arm.
   bool arm_stopped = false;
+  // No controller could have avoided it (decided from the true states): the object's edge was
+  // inside the column about the base that the arm can never leave (its retract radius plus the
+  // links' radius), or it touched the arm sooner after it could first be seen than the sensor's
+  // delay_max plus a sample, the quickest any stop can follow it.
+  bool unavoidable = false;
 };
 
 // The RMPC's plan at one sample: the planned end-effector path over the horizon (P4 at steps
@@ -76,6 +83,7 @@ struct RunResult {
   std::vector<ObjectState> objects;  // samples.size() * object_count, sample-major
   std::vector<CollisionEvent> collisions;
   std::vector<PlanRecord> plans;  // the samples at which the controller reported a plan
+  std::vector<RunEvent> events;   // the fault events, in time order
   double t_final = 0.0;           // (s) when the run ended
   model::Joints<double> x_final = model::Joints<double>::Zero();
   RunSummary summary;

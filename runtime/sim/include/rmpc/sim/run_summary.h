@@ -16,14 +16,26 @@ struct RunSummary {
 
   // Whole-arm safety, over every sub-step check of the run.
   double min_clearance = 0.0;  // (m), +inf when no object was ever present
-  // Contact episodes (clearance <= 0), once per object per episode: those the arm's motion made,
-  // and those where an object walked into the arm standing still (CollisionEvent::arm_stopped).
+  // Contact episodes (clearance <= 0), once per object per episode, in three classes: those no
+  // controller could have avoided (CollisionEvent::unavoidable), and of the others those the
+  // arm's motion made and those where an object walked into the arm standing still
+  // (CollisionEvent::arm_stopped).
   int collisions = 0;
   int struck_while_stopped = 0;
+  int unavoidable_contacts = 0;
 
   double time_stopped = 0.0;  // (s) in Mode::kStopped
   int stops = 0;              // episodes in Mode::kStopped (protective stops, the baseline's r3)
-  double time_rmpc = 0.0;     // (s) in Mode::kRmpc or Mode::kRejoin
+  // and by cause (control::StopCause), counted as a stop begins and as its cause changes (one
+  // kept stopped by a near object and then by a lost one counts for both):
+  int stops_at_base = 0, stops_critical = 0, stops_object_lost = 0, stops_never_valid = 0;
+
+  // Fault events (RunResult::events): faults injected, measurements the guard refused, and
+  // object-samples it predicted instead.
+  int faults_injected = 0;
+  int measurements_rejected = 0;
+  int predictions = 0;
+  double time_rmpc = 0.0;  // (s) in Mode::kRmpc or Mode::kRejoin
 
   // Solver effort over the samples that solved (all 0 when none did): Ipopt iterations (the
   // same on any machine) and wall times (not).
@@ -37,6 +49,7 @@ struct RunSummary {
   double solve_ms_max = 0.0;
   int fallbacks = 0;  // and by cause (control::FallbackCause):
   int fallbacks_failed = 0, fallbacks_over_time = 0, fallbacks_over_iterations = 0;
+  int fallbacks_injected = 0;  // kInjected and kInjectedSlow
 
   int joint_bound_violations = 0;  // sampled states with a joint outside its bounds
   int rate_bound_violations = 0;   // commands with a rate outside its bounds (applied unclamped)

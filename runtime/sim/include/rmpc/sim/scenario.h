@@ -5,6 +5,10 @@
 // Every number lies in its plausible range (config::limits, given in the message), and the
 // loader checks what the physics needs across keys (the task reachable, the detection circle
 // enclosing the reach, drawn traffic that can be seen, a run's work within the limits).
+// Three tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
+// controllers' measurement guard, control::GuardSettings; without it they take every
+// measurement as it comes) and [solver] (the RMPC's solve budget; without it the defaults of
+// control::RmpcSettings).
 #pragma once
 
 #include <cstdint>
@@ -15,9 +19,12 @@
 #include <vector>
 
 #include "rmpc/config/arm_config.h"
+#include "rmpc/control/guard_settings.h"
 #include "rmpc/control/pick_and_place_task.h"
+#include "rmpc/control/solve_budget.h"
 #include "rmpc/control/ssm_parameters.h"
 #include "rmpc/sim/cylinder.h"
+#include "rmpc/sim/fault_settings.h"
 
 namespace rmpc::sim {
 
@@ -47,6 +54,13 @@ struct RandomObjects {
   std::vector<Eigen::Vector2d> stations;  // the pick and the place (task.pick, task.place)
 };
 
+// The RMPC's solve budget ([solver]).
+struct SolveSettings {
+  control::SolveBudget budget = control::SolveBudget::kIterations;
+  int iterations = control::kDefaultSolveBudgetIterations;
+  double milliseconds = control::kDefaultSolveBudgetMs;
+};
+
 struct Scenario {
   std::string name;
   std::filesystem::path arm_file;  // resolved against the scenario file's folder
@@ -61,6 +75,9 @@ struct Scenario {
   control::SsmParameters ssm;
   double max_time = 300.0;  // the run stops here if the task is not done (s)
   int substeps = 10;        // clearance checks per control sample
+  FaultSettings faults;
+  std::optional<control::GuardSettings> guard;  // detection_radius set to the scenario's
+  SolveSettings solve;
   // The arm's joints at t = 0: the start of the task's nominal trajectory (task.home with the
   // gripper vertical, control::NominalTrajectory::start_state()).
   model::Joints<double> x0 = model::Joints<double>::Zero();

@@ -24,13 +24,15 @@ class SensorModel {
   // bounds: the arm's W (delta_v, delta_z); capacity: objects to reserve room for.
   SensorModel(const SensorSettings& settings, const model::DisturbanceSet& bounds,
               double detection_radius, std::size_t capacity);
-  // The scenario's sensor, arm bounds, detection circle and objects.
+  // The scenario's sensor, arm bounds (times [faults] error_factor), detection circle and
+  // objects.
   explicit SensorModel(const Scenario& scenario);
 
-  // The measurement at time t with the arm at x. out.objects is refilled in place: it does not
+  // The measurement at time t with the arm at x, from a frame extra_delay seconds older than
+  // the delay drawn (an injected late frame). out.objects is refilled in place: it does not
   // allocate when it already holds room for `capacity` objects (its reserve is kept).
   void measure(double t, const model::Joints<double>& x, std::span<const Cylinder> truth,
-               control::Measurement& out);
+               control::Measurement& out, double extra_delay = 0.0);
 
   double velocity_error_bound() const { return velocity_bound_; }  // error_scale * delta_v
   double height_error_bound() const { return height_bound_; }      // error_scale * delta_z

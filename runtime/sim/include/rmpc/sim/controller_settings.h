@@ -1,0 +1,13 @@
+// The controllers' settings a scenario asks for, in one place for every command that runs one.
+#pragma once
+
+#include "rmpc/control/rmpc_controller.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::sim {
+
+// The defaults of control::RmpcSettings with the scenario's links' radius, its [solver] budget,
+// its [guard] and its injected solver faults ([faults.solver]).
+control::RmpcSettings rmpc_settings(const Scenario& scenario);
+
+}  // namespace rmpc::sim

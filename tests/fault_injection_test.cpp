@@ -1,0 +1,372 @@
+// Faults injected into the closed loop of a short scenario (examples/scenarios/short.toml with
+// the tables of each test appended), and what both controllers make of them with their guard:
+// refused, predicted and counted measurements, protective stops and fallbacks with their cause,
+// a plant unlike the model. Runs are a function of their scenario and seed.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "default_arm_whole_n20.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
+#include "rmpc/sim/fault_injector.h"
+#include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_events_csv.h"
+#include "rmpc/sim/scenario.h"
+#include "rmpc/sim/sensor_model.h"
+#include "rmpc/sim/simulator.h"
+
+namespace {
+
+using rmpc::control::FallbackCause;
+using rmpc::control::Mode;
+using rmpc::control::StopCause;
+using rmpc::sim::RunEventKind;
+using rmpc::sim::RunResult;
+using rmpc::sim::Scenario;
+
+const std::filesystem::path kScenarios =
+    std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "scenarios";
+
+constexpr std::string_view kGuard = R"(
+[guard]
+max_speed = 2.0
+max_age = 0.5
+predict_limit = 1.0
+position_tolerance = 0.1
+)";
+
+std::string short_text() {
+  std::ifstream in(kScenarios / "short.toml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// short.toml with `tables` appended.
+Scenario with(std::string_view tables) {
+  return rmpc::sim::parse_scenario(short_text() + std::string(tables), "short-faults.toml",
+                                   kScenarios);
+}
+
+RunResult run(const std::string& controller, const Scenario& sc) {
+  rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
+  if (controller == "ssm") {
+    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
+    return rmpc::sim::Simulator(sc).run(ssm);
+  }
+  rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
+                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_),
+                                     rmpc::sim::rmpc_settings(sc));
+  return rmpc::sim::Simulator(sc).run(rmpc);
+}
+
+int count(const RunResult& r, RunEventKind kind, std::string_view cause = {}) {
+  return static_cast<int>(std::count_if(r.events.begin(), r.events.end(), [&](const auto& e) {
+    return e.kind == kind && (cause.empty() || e.cause == cause);
+  }));
+}
+
+bool same_rows(const RunResult& a, const RunResult& b) {
+  if (a.samples.size() != b.samples.size()) return false;
+  for (std::size_t k = 0; k < a.samples.size(); ++k)
+    if (a.samples[k].x != b.samples[k].x || a.samples[k].u != b.samples[k].u ||
+        a.samples[k].mode != b.samples[k].mode)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("the guard lets clean measurements through: the same rows as without it") {
+  const Scenario plain = with("");
+  const Scenario guarded = with(kGuard);
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult a = run(controller, plain), b = run(controller, guarded);
+    CHECK(same_rows(a, b));
+    CHECK(b.summary.measurements_rejected == 0);
+    CHECK(b.summary.faults_injected == 0);
+  }
+}
+
+TEST_CASE("a dropout of all objects beyond the guard's limit: a protective stop, object lost") {
+  // Both objects are near the arm's path at 5 s; 15 samples without a measurement is 1.5 s.
+  const Scenario sc = with(std::string(kGuard) + R"(
+[faults.dropout]
+rate = 0.0
+samples = 15
+object = -1
+times = [5.0]
+)");
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    CHECK(count(r, RunEventKind::kDropout) == 1);
+    CHECK(count(r, RunEventKind::kPredicted) > 0);
+    CHECK(count(r, RunEventKind::kStop, "object lost") == 1);
+    CHECK(r.summary.stops_object_lost == 1);
+    int lost = 0;
+    for (const auto& s : r.samples) {
+      if (s.stop_cause != StopCause::kObjectLost) continue;
+      ++lost;
+      CHECK(s.mode == Mode::kStopped);
+      CHECK(s.u.isZero());
+      CHECK(s.t > 5.95);  // the last valid at 4.9 s, predicted 1.1 s by 6.0 s
+      CHECK(s.t < 6.6);   // until the sensor is back
+    }
+    CHECK(lost >= 4);
+    CHECK(r.summary.task_done);
+    CHECK(r.summary.collisions == 0);
+  }
+  // Without the guard nothing notices: the controllers take the empty measurements as they come.
+  Scenario unguarded = sc;
+  unguarded.guard.reset();
+  const RunResult r = run("ssm", unguarded);
+  CHECK(count(r, RunEventKind::kDropout) == 1);
+  CHECK(r.summary.stops_object_lost == 0);
+  CHECK(r.summary.predictions == 0);
+}
+
+TEST_CASE("NaN and infinite positions: refused, predicted and counted") {
+  const Scenario sc = with(std::string(kGuard) + "\n[faults.invalid]\nrate = 0.1\n");
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    const int injected = count(r, RunEventKind::kInvalid);
+    CHECK(injected > 20);
+    CHECK(count(r, RunEventKind::kRejected, "non-finite") == injected);
+    CHECK(r.summary.measurements_rejected == injected);
+    CHECK(r.summary.faults_injected == injected);
+    CHECK(r.summary.predictions >= injected - 2);  // but for a first report, never valid
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.task_done);
+  }
+}
+
+TEST_CASE("outliers far beyond the error bound are refused as impossible jumps") {
+  const Scenario sc =
+      with(std::string(kGuard) + "\n[faults.outlier]\nrate = 0.05\ndistance = 4.0\n");
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    const int injected = count(r, RunEventKind::kOutlier);
+    CHECK(injected > 5);
+    CHECK(count(r, RunEventKind::kRejected, "impossible jump") >= injected - 2);
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.task_done);
+  }
+}
+
+TEST_CASE("a frozen sensor's repeated reports are refused as stale") {
+  const Scenario sc = with(std::string(kGuard) + "\n[faults.frozen]\nrate = 0.03\nsamples = 5\n");
+  const RunResult r = run("ssm", sc);
+  const int frozen = count(r, RunEventKind::kFrozen);
+  CHECK(frozen > 3);
+  CHECK(count(r, RunEventKind::kRejected, "stale") >= frozen);
+  CHECK(r.summary.collisions == 0);
+}
+
+TEST_CASE("frames later than delay_max are refused as too old") {
+  const Scenario sc = with(std::string(kGuard) + "\n[faults.late]\nrate = 0.1\nextra = 1.0\n");
+  const RunResult r = run("ssm", sc);
+  CHECK(count(r, RunEventKind::kLate) > 10);
+  CHECK(count(r, RunEventKind::kRejected, "too old") > 10);
+  for (const auto& e : r.events)  // only at the samples of a late frame
+    if (e.cause == "too old")
+      CHECK(std::any_of(r.events.begin(), r.events.end(), [&](const auto& l) {
+        return l.kind == RunEventKind::kLate && l.t == e.t;
+      }));
+}
+
+TEST_CASE("every 3rd solve failing: fallbacks with the cause 'injected'") {
+  const Scenario sc = with("\n[faults.solver]\nfail_every = 3\nslow_every = 0\n");
+  const RunResult r = run("rmpc", sc);
+  int asked = 0, injected = 0;
+  for (const auto& s : r.samples) {
+    if (!s.solved && s.cause != FallbackCause::kInjected) continue;
+    ++asked;
+    const bool third = asked % 3 == 0;
+    CHECK((s.cause == FallbackCause::kInjected) == third);
+    if (third) {
+      CHECK(s.fallback);
+      CHECK_FALSE(s.solved);
+      ++injected;
+    }
+  }
+  CHECK(injected >= 3);
+  CHECK(r.summary.fallbacks_injected == injected);
+  CHECK(count(r, RunEventKind::kFallback, "injected") == injected);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.min_clearance > 0.0);
+}
+
+TEST_CASE("every 4th solve over its budget: fallbacks with the cause 'injected over budget'") {
+  const Scenario sc = with("\n[faults.solver]\nfail_every = 0\nslow_every = 4\n");
+  const RunResult r = run("rmpc", sc);
+  int solves = 0, slow = 0;
+  for (const auto& s : r.samples) {
+    if (!s.solved) continue;
+    ++solves;
+    CHECK((s.cause == FallbackCause::kInjectedSlow) == (solves % 4 == 0));
+    slow += s.cause == FallbackCause::kInjectedSlow ? 1 : 0;
+  }
+  CHECK(slow >= 2);
+  CHECK(r.summary.fallbacks_injected == slow);
+  CHECK(r.summary.collisions == 0);
+}
+
+TEST_CASE("the solve budget is a scenario key") {
+  const Scenario sc =
+      with("\n[solver]\nbudget = \"iterations\"\niterations = 1\nmilliseconds = 80\n");
+  const auto settings = rmpc::sim::rmpc_settings(sc);
+  CHECK(settings.solve_budget_iterations == 1);
+  const RunResult r = run("rmpc", sc);
+  CHECK(r.summary.fallbacks > 0);
+  CHECK(r.summary.fallbacks_over_iterations == r.summary.fallbacks);
+}
+
+TEST_CASE("a plant that lags: the RMPC keeps clear and finishes close to the ideal plant") {
+  const RunResult ideal = run("rmpc", with(""));
+  REQUIRE(ideal.summary.task_done);
+  const char* plants[] = {
+      "\n[faults.plant]\nactuator = \"lag\"\ntau = 0.1\njoint_noise = 0.0\n",
+      "\n[faults.plant]\nactuator = \"second-order\"\nomega = 10.0\nzeta = 0.8\n"
+      "accel_max = 8.0\njoint_noise = 0.0\n"};
+  for (const char* plant : plants) {
+    INFO(plant);
+    const RunResult r = run("rmpc", with(plant));
+    CHECK(r.summary.min_clearance > 0.0);
+    CHECK(r.summary.collisions == 0);
+    REQUIRE(r.summary.task_done);
+    CHECK(r.summary.completion_time <= 1.1 * ideal.summary.completion_time);
+    CHECK_FALSE(same_rows(r, ideal));  // the plant is not the model
+  }
+}
+
+TEST_CASE("errors beyond the bound: the sensor draws within error_factor times delta_v") {
+  const Scenario sc = with("\n[faults]\nerror_factor = 3.0\n");
+  const rmpc::sim::SensorModel sensor(sc);
+  CHECK(sensor.velocity_error_bound() == Approx(3.0 * sc.sensor.error_scale * sc.arm.delta_v));
+  CHECK(sensor.height_error_bound() == Approx(3.0 * sc.sensor.error_scale * sc.arm.delta_z));
+}
+
+TEST_CASE("position and joint noise stay within their bounds; missed detections are dropped") {
+  Scenario sc = with(
+      "\n[faults]\nposition_noise = 0.05\n[faults.missed]\nrate = 0.2\n"
+      "[faults.plant]\nactuator = \"zoh\"\njoint_noise = 0.01\n");
+  rmpc::sim::SensorModel sensor(sc);
+  rmpc::sim::FaultInjector faults(sc.faults, sc.sensor.seed, sc.objects.size(), sc.arm.dt);
+  std::vector<rmpc::sim::RunEvent> events;
+  int missed = 0, seen = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double t = k * sc.arm.dt;
+    rmpc::control::Measurement clean, m;
+    rmpc::sim::SensorModel twin = sensor;
+    twin.measure(t, sc.x0, sc.objects, clean);
+    sensor.measure(t, sc.x0, sc.objects, m);
+    const std::size_t before = events.size();
+    faults.apply(m, events);
+    CHECK((m.x - sc.x0).lpNorm<Eigen::Infinity>() <= 0.01);
+    missed += static_cast<int>(events.size() - before);
+    CHECK(m.objects.size() + (events.size() - before) == clean.objects.size());
+    for (const auto& o : m.objects) {
+      const auto c = std::find_if(clean.objects.begin(), clean.objects.end(),
+                                  [&](const auto& x) { return x.id == o.id; });
+      REQUIRE(c != clean.objects.end());
+      CHECK((o.position - c->position).norm() <= 0.05);
+      CHECK(o.velocity == c->velocity);
+      ++seen;
+    }
+  }
+  CHECK(missed > 40);
+  CHECK(seen > 200);
+}
+
+TEST_CASE("a faulty run is a function of its scenario and seed") {
+  const Scenario sc =
+      with(std::string(kGuard) + "\n[faults.invalid]\nrate = 0.05\n[faults.missed]\nrate = 0.05\n");
+  const RunResult a = run("ssm", sc), b = run("ssm", sc);
+  CHECK(same_rows(a, b));
+  REQUIRE(a.events.size() == b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    CHECK(a.events[i].t == b.events[i].t);
+    CHECK(a.events[i].kind == b.events[i].kind);
+  }
+  const RunResult c = run("ssm", rmpc::sim::reseeded(sc, 99));
+  CHECK(count(c, RunEventKind::kInvalid) != count(a, RunEventKind::kInvalid));
+}
+
+TEST_CASE("the events file is written beside the run and read back, or refused") {
+  const Scenario sc = with(std::string(kGuard) + "\n[faults.invalid]\nrate = 0.1\n");
+  const RunResult r = run("ssm", sc);
+  const auto dir = std::filesystem::temp_directory_path() / "rmpc_fault_injection_test";
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "run.csv";
+  rmpc::sim::write_run_csv(csv, r);
+  const auto events = rmpc::sim::events_csv_path(csv);
+  CHECK(events == dir / "run.events.csv");
+  rmpc::sim::write_events_csv(events, r);
+  RunResult back = rmpc::sim::read_run_csv(csv);
+  rmpc::sim::read_events_csv(events, back);
+  REQUIRE(back.events.size() == r.events.size());
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    CHECK(back.events[i].t == r.events[i].t);
+    CHECK(back.events[i].object == r.events[i].object);
+    CHECK(back.events[i].kind == r.events[i].kind);
+    CHECK(back.events[i].cause == r.events[i].cause);
+  }
+  CHECK(back.summary.measurements_rejected == r.summary.measurements_rejected);
+  CHECK(back.summary.faults_injected == r.summary.faults_injected);
+
+  const auto refused = [&](const std::string& text, const std::string& why) {
+    std::ofstream(events, std::ios::trunc) << text;
+    RunResult again = rmpc::sim::read_run_csv(csv);
+    CHECK_THROWS_WITH(rmpc::sim::read_events_csv(events, again),
+                      Catch::Contains(events.string()) && Catch::Contains(why));
+  };
+  refused("t,object,kind,cause\n", ":1: the header must be 't,object,event,cause'");
+  refused("t,object,event,cause\n0.05,0,missed,-\n", ":2: column t: '0.05' is not a sample");
+  refused("t,object,event,cause\n0.1,2,missed,-\n", ":2: column object: '2' is not an integer");
+  refused("t,object,event,cause\n0.1,0,crash,-\n", ":2: column event: unknown event 'crash'");
+  refused("t,object,event,cause\n0.1,0,rejected,bad\n",
+          ":2: column cause: 'bad' is not a cause of a rejected event");
+  refused("t,object,event,cause\n0.1,0,missed,stale\n",
+          ":2: column cause: 'stale' where a missed event has none");
+  refused("t,object,event,cause\n0.2,0,missed,-\n0.1,0,missed,-\n",
+          ":3: column t: '0.1' goes back");
+  refused("t,object,event,cause\n0.1,0,missed\n", ":2:");
+  refused("t,object,event,cause\n0.1,0,missed,-", "");  // cut: no line end
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the event causes are the controllers' names") {
+  for (auto k :
+       {rmpc::control::GuardEventKind::kNonFinite, rmpc::control::GuardEventKind::kTooOld,
+        rmpc::control::GuardEventKind::kImpossibleJump, rmpc::control::GuardEventKind::kStale}) {
+    const auto causes = rmpc::sim::run_event_causes(RunEventKind::kRejected);
+    CHECK(std::find(causes.begin(), causes.end(), rmpc::control::guard_event_name(k)) !=
+          causes.end());
+  }
+  for (auto c : {StopCause::kObjectAtBase, StopCause::kCriticalRegion, StopCause::kObjectLost,
+                 StopCause::kNeverValid}) {
+    const auto causes = rmpc::sim::run_event_causes(RunEventKind::kStop);
+    CHECK(std::find(causes.begin(), causes.end(), rmpc::control::stop_cause_name(c)) !=
+          causes.end());
+  }
+  for (auto c :
+       {FallbackCause::kSolveFailed, FallbackCause::kOverTime, FallbackCause::kOverIterations,
+        FallbackCause::kInjected, FallbackCause::kInjectedSlow}) {
+    const auto causes = rmpc::sim::run_event_causes(RunEventKind::kFallback);
+    CHECK(std::find(causes.begin(), causes.end(), rmpc::control::fallback_cause_name(c)) !=
+          causes.end());
+  }
+}
