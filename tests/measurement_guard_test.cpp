@@ -183,6 +183,26 @@ TEST_CASE("an object predicted out of the detection circle is forgotten") {
   CHECK(guard.stop() == StopCause::kNone);
 }
 
+TEST_CASE("an object unreported at the circle's edge has left: forgotten, not predicted") {
+  MeasurementGuard guard(settings(), 4);
+  Measurement m = at(0.0);
+  ObjectMeasurement o = walker(0.0);
+  o.position = Eigen::Vector2d(7.7, 0.0);   // 7.7 + 2 * (0.1 + 0.1) = 8.1: it may be out
+  o.velocity = Eigen::Vector2d(-0.3, 0.0);  // an error that points it back in
+  m.objects.push_back(o);
+  (void)guard.filter(m);
+  CHECK(guard.filter(at(0.1)).objects.empty());
+  CHECK(guard.events().empty());
+  // Reported but invalid there, it is known to be inside: predicted.
+  MeasurementGuard again(settings(), 4);
+  (void)again.filter(m);
+  Measurement bad = at(0.1);
+  bad.objects.push_back(walker(0.1));
+  bad.objects[0].position.x() = std::numeric_limits<double>::quiet_NaN();
+  CHECK(again.filter(bad).objects.size() == 1);
+  CHECK(count(again, GuardEventKind::kPredicted) == 1);
+}
+
 TEST_CASE("guard settings out of range are refused") {
   GuardSettings g = settings();
   g.max_speed = 0.0;

@@ -242,7 +242,11 @@ TEST_CASE("the example scenarios load") {
   const Scenario intrusion = load_scenario(kScenarios / "base-intrusion.toml");
   CHECK(intrusion.name == "base-intrusion");
   const Scenario short_run = load_scenario(kScenarios / "short.toml");
-  for (const Scenario* s : {&paper, &random, &through, &intrusion, &short_run}) {
+  const Scenario faults = load_scenario(kScenarios / "faults.toml");
+  CHECK(faults.faults.any);
+  CHECK(faults.guard);
+  CHECK(faults.faults.plant.actuator == rmpc::model::ActuatorModel::kFirstOrderLag);
+  for (const Scenario* s : {&paper, &random, &through, &intrusion, &short_run, &faults}) {
     INFO(s->name);
     CHECK(s->warnings.empty());
   }

@@ -13,7 +13,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using R = RunRecord;
 
-const std::array<RunColumn, 31> kColumns = {{
+const std::array<RunColumn, 40> kColumns = {{
     {"objects", &R::objects},
     {"fastest", &R::fastest},
     {"beyond_assumed_speed", &R::beyond_assumed_speed},
@@ -41,6 +41,15 @@ const std::array<RunColumn, 31> kColumns = {{
     {"rate_bound_violations", &R::rate_bound_violations},
     {"rms_jerk", &R::rms_jerk},
     {"vertical_reversals", &R::vertical_reversals},
+    {"unavoidable_contacts", &R::unavoidable_contacts},
+    {"stops_at_base", &R::stops_at_base},
+    {"stops_critical", &R::stops_critical},
+    {"stops_object_lost", &R::stops_object_lost},
+    {"stops_never_valid", &R::stops_never_valid},
+    {"fallbacks_injected", &R::fallbacks_injected},
+    {"faults_injected", &R::faults_injected},
+    {"measurements_rejected", &R::measurements_rejected},
+    {"predictions", &R::predictions},
     {"solve_ms_median", &R::solve_ms_median, true},
     {"solve_ms_p99", &R::solve_ms_p99, true},
     {"solve_ms_max", &R::solve_ms_max, true},
@@ -87,6 +96,15 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.rate_bound_violations = s.rate_bound_violations;
   r.rms_jerk = s.rms_jerk;
   r.vertical_reversals = s.vertical_reversals;
+  r.unavoidable_contacts = s.unavoidable_contacts;
+  r.stops_at_base = s.stops_at_base;
+  r.stops_critical = s.stops_critical;
+  r.stops_object_lost = s.stops_object_lost;
+  r.stops_never_valid = s.stops_never_valid;
+  r.fallbacks_injected = s.fallbacks_injected;
+  r.faults_injected = s.faults_injected;
+  r.measurements_rejected = s.measurements_rejected;
+  r.predictions = s.predictions;
   r.solve_ms_median = s.solve_ms_median;
   r.solve_ms_p99 = s.solve_ms_p99;
   r.solve_ms_max = s.solve_ms_max;

@@ -59,10 +59,16 @@ void MeasurementGuard::predict(int id, Track& tr, double t) {
   ObjectMeasurement p = tr.last;
   p.age += since;
   const Eigen::Vector2d now = p.position + p.velocity * p.age;
-  if (now.norm() > settings_.detection_radius) {
-    tr.valid = false;  // gone out of sight: forgotten
+  // Unreported as it may have walked out: gone, not a dropout (its velocity, within its error
+  // bound, may point back in, so its prediction alone need not leave).
+  const bool at_edge = !tr.predicting && !tr.reported &&
+                       tr.last.position.norm() + settings_.max_speed * (tr.last.age + since) >=
+                           settings_.detection_radius;
+  if (at_edge || now.norm() > settings_.detection_radius) {
+    tr.valid = tr.predicting = false;  // gone out of sight: forgotten
     return;
   }
+  tr.predicting = true;
   p.radius += settings_.max_speed * since;
   out_.objects.push_back(p);
   events_.push_back(GuardEvent{id, GuardEventKind::kPredicted});
@@ -91,7 +97,7 @@ const Measurement& MeasurementGuard::filter(const Measurement& m) {
       continue;
     }
     tr.valid = true;
-    tr.lost = false;
+    tr.lost = tr.predicting = false;
     tr.fresh = true;
     tr.last = o;
     tr.t_last = m.t;

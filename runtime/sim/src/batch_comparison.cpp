@@ -21,6 +21,9 @@ double mean(const std::vector<double>& v) {
 // A figure of either controller, over the batch.
 struct Column {
   int done = 0, collisions = 0, with_collision = 0, struck = 0, with_struck = 0, fallbacks = 0;
+  int unavoidable = 0, stops = 0, faults = 0, rejected = 0, predictions = 0;
+  int stops_at_base = 0, stops_critical = 0, stops_lost = 0, stops_never_valid = 0;
+  int fallbacks_failed = 0, fallbacks_over = 0, fallbacks_injected = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
   std::vector<double> completion, stopped, rmpc_time;
 };
@@ -36,6 +39,18 @@ Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
     c.struck += s.struck_while_stopped;
     c.with_struck += s.struck_while_stopped > 0 ? 1 : 0;
     c.fallbacks += s.fallbacks;
+    c.unavoidable += s.unavoidable_contacts;
+    c.stops += s.stops;
+    c.stops_at_base += s.stops_at_base;
+    c.stops_critical += s.stops_critical;
+    c.stops_lost += s.stops_object_lost;
+    c.stops_never_valid += s.stops_never_valid;
+    c.faults += s.faults_injected;
+    c.rejected += s.measurements_rejected;
+    c.predictions += s.predictions;
+    c.fallbacks_failed += s.fallbacks_failed;
+    c.fallbacks_over += s.fallbacks_over_time + s.fallbacks_over_iterations;
+    c.fallbacks_injected += s.fallbacks_injected;
     c.worst_clearance = std::min(c.worst_clearance, s.min_clearance);
     c.stopped.push_back(s.time_stopped);
     c.rmpc_time.push_back(s.time_rmpc);
@@ -68,7 +83,7 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
   const auto n = b.entries.size();
   fmt::print(out, "batch of {} scenarios from '{}'\n", n, b.scenario);
   const auto row = [&](std::string_view figure, const std::string& a, const std::string& c) {
-    fmt::print(out, "{:<34}{:>16}{:>16}\n", figure, a, c);
+    fmt::print(out, "{:<42}{:>18}{:>18}\n", figure, a, c);
   };
   row("", "rmpc", "ssm");
   row("tasks done", fmt::format("{}/{}", r.done, n), fmt::format("{}/{}", s.done, n));
@@ -91,6 +106,19 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
   row("solve time p99 (pooled)", fmt::format("{:.3f} ms", solve_p99), "");
   row("solve time max", fmt::format("{:.3f} ms", solves.empty() ? 0.0 : solves.back()), "");
   row("fallbacks", fmt::format("{}", r.fallbacks), fmt::format("{}", s.fallbacks));
+  row("  solve failed / over budget / injected",
+      fmt::format("{} / {} / {}", r.fallbacks_failed, r.fallbacks_over, r.fallbacks_injected), "");
+  row("unavoidable contacts", fmt::format("{}", r.unavoidable), fmt::format("{}", s.unavoidable));
+  row("stops", fmt::format("{}", r.stops), fmt::format("{}", s.stops));
+  const auto causes = [](const Column& c) {
+    return fmt::format("{} / {} / {} / {}", c.stops_at_base, c.stops_critical, c.stops_lost,
+                       c.stops_never_valid);
+  };
+  row("  at base / critical / lost / never valid", causes(r), causes(s));
+  row("faults injected", fmt::format("{}", r.faults), fmt::format("{}", s.faults));
+  row("measurements rejected", fmt::format("{}", r.rejected), fmt::format("{}", s.rejected));
+  row("objects predicted (object-samples)", fmt::format("{}", r.predictions),
+      fmt::format("{}", s.predictions));
   fmt::print(out,
              "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
              "worst {:.3f} (the paper: 0.603)\n",

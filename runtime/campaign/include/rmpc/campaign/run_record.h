@@ -40,6 +40,12 @@ struct RunRecord {
   long joint_bound_violations = 0, rate_bound_violations = 0;
   double rms_jerk = 0.0;
   long vertical_reversals = 0;
+  // Faults ([faults], [guard]): contacts no stop could avoid, stops and fallbacks by cause, and
+  // the fault events counted.
+  long unavoidable_contacts = 0;
+  long stops_at_base = 0, stops_critical = 0, stops_object_lost = 0, stops_never_valid = 0;
+  long fallbacks_injected = 0;
+  long faults_injected = 0, measurements_rejected = 0, predictions = 0;
   // Wall times: the machine's, not the run's.
   double solve_ms_median = 0.0, solve_ms_p99 = 0.0, solve_ms_max = 0.0;
   double wall_time = 0.0;  // (s) of the whole run

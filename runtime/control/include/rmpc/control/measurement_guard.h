@@ -6,9 +6,11 @@
 // its age as usual, and its radius grows by max_speed times the time since, so the prediction
 // covers wherever it may have gone. The prediction is no longer sound once that time exceeds
 // predict_limit, or when an object is reported with no valid measurement of it ever: then
-// stop() names the cause and the controller makes a protective stop. An object predicted to have
-// left the detection circle is forgotten; one measured validly again after it was lost starts
-// afresh (no jump check against a state too old to trust).
+// stop() names the cause and the controller makes a protective stop. An object is forgotten when
+// it may have left the detection circle: no longer reported while its last valid measurement,
+// grown at max_speed over its age and a sample, reached the circle, or predicted beyond it. One
+// measured validly again after it was lost or forgotten starts afresh (no jump check against a
+// state too old to trust).
 #pragma once
 
 #include <cstddef>
@@ -38,10 +40,11 @@ class MeasurementGuard {
 
  private:
   struct Track {
-    bool valid = false;     // a valid measurement is known
-    bool lost = false;      // predicted beyond predict_limit: the next valid one starts afresh
-    bool fresh = false;     // measured validly at this sample
-    bool reported = false;  // reported at this sample (validly or not)
+    bool valid = false;       // a valid measurement is known
+    bool lost = false;        // predicted beyond predict_limit: the next valid one starts afresh
+    bool fresh = false;       // measured validly at this sample
+    bool reported = false;    // reported at this sample, validly or not
+    bool predicting = false;  // predicted at the sample before
     bool has_raw = false;
     ObjectMeasurement last;  // the last valid measurement
     double t_last = 0.0;     // the sample at which it was taken (s)

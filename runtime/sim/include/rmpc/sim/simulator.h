@@ -1,10 +1,15 @@
 // Simulator: the closed loop of a scenario at the arm's sample time dt. Each sample: the sensor
-// measures the truth, the controller returns rates u, which are applied as they are (never
-// clamped; a rate outside its bounds is counted as a violation), the state advances exactly by
-// x += dt u (the rates are held over the sample, so Euler is exact), and the whole-arm
+// measures the truth, the scenario's faults (if any, FaultInjector) corrupt the measurement, the
+// controller returns rates u, which are applied as they are (never clamped; a rate outside its
+// bounds is counted as a violation) at one place in the loop, the state advances exactly by
+// x += dt u (the rates are held over the sample, so Euler is exact) or, with a modelled plant
+// ([faults.plant], Plant), by the actuator's dynamics at the substeps, and the whole-arm
 // clearance to every present object is checked at `substeps` + 1 points of the interval (both
-// ends), the arm moving linearly in joint space and the objects along their lines. The run
-// stops when the controller reports the task done, or at max_time.
+// ends), the arm moving linearly in joint space (or by the plant) and the objects along their
+// lines. Each contact is classed from the true states (CollisionEvent: unavoidable, or else with
+// the arm moving or standing), and every fault event (injected, found by the controller's guard,
+// a stop or fallback with its cause) is recorded in RunResult::events. The run stops when the
+// controller reports the task done, or at max_time.
 #pragma once
 
 #include "rmpc/control/controller.h"
