@@ -35,6 +35,12 @@ foreach(controller rmpc ssm)
                        LABELS fuzz ENVIRONMENT "${fuzz_cache}" TIMEOUT 600)
 endforeach()
 set_tests_properties(fuzz_corpus_ssm PROPERTIES DEPENDS fuzz_corpus_rmpc)
+# And a run with faults injected, for its events file.
+add_test(NAME fuzz_corpus_faults
+         COMMAND rmpc simulate --scenario ${fuzz_examples}/scenarios/faults.toml --controller ssm
+                 --csv ${fuzz_corpus}/faults.csv)
+set_tests_properties(fuzz_corpus_faults PROPERTIES FIXTURES_SETUP fuzz_corpus LABELS fuzz
+                     ENVIRONMENT "${fuzz_cache}" TIMEOUT 600 DEPENDS fuzz_corpus_ssm)
 
 # rmpc_add_fuzzer(<parser> LIBS ... ARGS ...): the program fuzz_<parser> (fuzz_<parser>.cpp) and
 # its CTest test, which replays regressions/<parser>/.
@@ -52,7 +58,7 @@ endfunction()
 rmpc_add_fuzzer(arm_config LIBS rmpc::config
                 ARGS --corpus ${fuzz_examples}/arms/default-arm.toml)
 set(fuzz_scenarios)
-foreach(s base-intrusion paper random-through-stations random short)
+foreach(s base-intrusion faults paper random-through-stations random short)
   list(APPEND fuzz_scenarios --corpus ${fuzz_examples}/scenarios/${s}.toml)
 endforeach()
 rmpc_add_fuzzer(scenario LIBS rmpc::sim rmpc::config
@@ -62,7 +68,11 @@ rmpc_add_fuzzer(run_csv LIBS rmpc::sim
 rmpc_add_fuzzer(plan_csv LIBS rmpc::sim
                 ARGS --run ${fuzz_corpus}/rmpc.csv --corpus ${fuzz_corpus}/rmpc.plan.csv
                      --corpus ${fuzz_corpus}/ssm.plan.csv)
-set_tests_properties(fuzz_run_csv fuzz_plan_csv PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
+rmpc_add_fuzzer(events_csv LIBS rmpc::sim
+                ARGS --run ${fuzz_corpus}/faults.csv --corpus ${fuzz_corpus}/faults.events.csv
+                     --corpus ${fuzz_corpus}/ssm.events.csv)
+set_tests_properties(fuzz_run_csv fuzz_plan_csv fuzz_events_csv PROPERTIES
+                     FIXTURES_REQUIRED fuzz_corpus)
 
 # The command lines of the real programs, each case a process with its own time limit (a
 # regression file's is shorter: once fixed, it is refused up front), longer under the
@@ -88,7 +98,7 @@ if(RMPC_LIBFUZZER)
     message(FATAL_ERROR "RMPC_LIBFUZZER needs Clang: configure with CC=clang CXX=clang++")
   endif()
   target_compile_options(rmpc_compile_options INTERFACE -fsanitize=fuzzer-no-link)
-  foreach(parser arm_config scenario run_csv plan_csv)
+  foreach(parser arm_config scenario run_csv plan_csv events_csv)
     add_executable(libfuzz_${parser} fuzz_${parser}.cpp)
     target_compile_definitions(libfuzz_${parser} PRIVATE RMPC_LIBFUZZER_TARGET)
     target_link_libraries(libfuzz_${parser} PRIVATE rmpc_fuzz_driver rmpc::sim rmpc::config

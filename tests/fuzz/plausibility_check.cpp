@@ -101,6 +101,31 @@ void PlausibilityCheck::scenario(const sim::Scenario& s) {
   c.at_most("simulation.substeps", s.substeps, limits::kMaxSubsteps);
   c.at_most("samples x substeps", s.max_time / s.arm.dt * s.substeps,
             static_cast<double>(limits::kMaxSubstepsPerRun));
+  faults(c, s);
+}
+
+void PlausibilityCheck::faults(const PlausibilityCheck& c, const sim::Scenario& s) {
+  const sim::FaultSettings& f = s.faults;
+  c.in("faults.error_factor", f.error_factor, limits::kErrorFactor);
+  c.in("faults.position_noise", f.position_noise, limits::kNonNegativeLength);
+  for (double rate :
+       {f.dropout.rate, f.missed_rate, f.invalid_rate, f.outlier.rate, f.frozen.rate, f.late.rate})
+    c.in("faults rate", rate, limits::kFraction);
+  for (double t : f.dropout.times) c.in("faults.dropout.times", t, limits::kDuration);
+  c.at_most("faults.dropout.object", f.dropout.object, static_cast<double>(s.objects.size()) - 1);
+  c.in("faults.outlier.distance", f.outlier.distance, limits::kLength);
+  c.in("faults.late.extra", f.late.extra, limits::kDuration);
+  c.in("faults.plant.tau", f.plant.parameters.tau, limits::kActuatorTimeConstant);
+  c.in("faults.plant.omega", f.plant.parameters.omega, limits::kNaturalFrequency);
+  c.in("faults.plant.zeta", f.plant.parameters.zeta, limits::kDampingRatio);
+  c.in("faults.plant.accel_max", f.plant.parameters.accel_max, limits::kAcceleration);
+  c.in("faults.plant.joint_noise", f.plant.joint_noise, limits::kJointNoise);
+  if (!s.guard) return;
+  c.in("guard.max_speed", s.guard->max_speed, limits::kSpeed);
+  for (double t : {s.guard->max_age, s.guard->predict_limit})
+    c.in("guard time", t, limits::kDuration);
+  c.in("guard.position_tolerance", s.guard->position_tolerance, limits::kNonNegativeLength);
+  c.in("solver.milliseconds", s.solve.milliseconds, limits::kSolveBudgetMs);
 }
 
 void PlausibilityCheck::run(const sim::RunResult& r) {

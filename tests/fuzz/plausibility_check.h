@@ -25,6 +25,8 @@ class PlausibilityCheck {
 
  private:
   explicit PlausibilityCheck(std::string_view what) : what_(what) {}
+  // The optional tables [faults], [guard] and [solver].
+  static void faults(const PlausibilityCheck& c, const sim::Scenario& s);
   void in(std::string_view key, double v, const config::PlausibleRange& range) const;
   void at_most(std::string_view key, double v, double most) const;
   void finite(std::string_view key, double v) const;

@@ -69,7 +69,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
         "RmpcController: the solve budget and clear samples must be positive");
   if (settings_.inject_failure_every < 0 || settings_.inject_slow_every < 0)
     throw std::invalid_argument("RmpcController: injected solver faults every k: k is negative");
-  if (settings_.guard) guard_.emplace(*settings_.guard, 64);
+  if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
   // The budget also bounds Ipopt itself, so an overrun ends at it.
   if (settings_.budget == SolveBudget::kWallClock)
     solver_.set_time_limit(settings_.solve_budget_ms);

@@ -36,7 +36,7 @@ SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory tra
     throw std::invalid_argument(fmt::format(
         "ssm controller: repulsive gain {} and tracking gain {} must be >= 0, tolerance {} > 0",
         params.repulsive_gain, tracking.gain, tracking.tolerance));
-  if (guard) guard_.emplace(*guard, 64);
+  if (guard) guard_.emplace(*guard, kGuardCapacity);
 }
 
 Command SsmController::step(const Measurement& m) {

@@ -24,6 +24,9 @@
 
 namespace rmpc::control {
 
+// The object ids a controller's guard reserves room for; more grow its tables once each.
+inline constexpr std::size_t kGuardCapacity = 64;
+
 class MeasurementGuard {
  public:
   // capacity: object ids to reserve room for (step() then does not allocate below it).
