@@ -13,7 +13,8 @@
 // present; numbers are written in the shortest form that reads back exactly.
 //
 // The RMPC's plans go to a second file (write_plan_csv): t, step, p4x, p4y, p4z, one row per
-// planned step (1..N) of every sample that had a plan.
+// planned step (1..N) of every sample that had a plan; the run's fault events to a third
+// (run_events_csv.h).
 //
 // Both are read back as data a program wrote (every line ended, every cell what the writer can
 // write, within config::limits), so a corrupted or cut file is refused, never read.
