@@ -8,6 +8,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/simulator.h"
 
 namespace rmpc::campaign {
@@ -16,17 +17,17 @@ sim::RunResult closed_loop_run(std::string_view controller, const sim::Scenario&
                                const solver::SolverPackage* rmpc_package) {
   control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm);
+    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
     return sim::Simulator(sc).run(ssm);
   }
   if (controller != "rmpc")
     throw std::invalid_argument(fmt::format("unknown controller '{}'", controller));
   if (rmpc_package == nullptr)
     throw std::invalid_argument("closed_loop_run: the rmpc controller needs its solver package");
-  // The default settings: the iteration budget, so the run does not depend on the machine.
-  control::RmpcSettings settings;
-  settings.link_radius = sc.link_radius;
-  control::RmpcController rmpc(sc.arm, std::move(trajectory), *rmpc_package, settings);
+  // The scenario's settings: by default the iteration budget, so the run does not depend on the
+  // machine.
+  control::RmpcController rmpc(sc.arm, std::move(trajectory), *rmpc_package,
+                               sim::rmpc_settings(sc));
   return sim::Simulator(sc).run(rmpc);
 }
 

@@ -1,7 +1,7 @@
 // The time series of a RunResult as CSV. The first line says what the run was made from,
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
 //     dt=0.1; link_radius=0.1; seed=7; samples=300; done=1; cycles=3; min_clearance=0.5251;
-//     collisions=0; struck_while_stopped=0
+//     collisions=0; struck_while_stopped=0; unavoidable=0
 // (one line; seed: the [random] seed of the drawn objects, optional when read; samples: the
 // number of rows, so that a file cut at a row boundary is known; then the outcome: the summary's
 // task_done, cycles_done, min_clearance (over the sub-steps) and contacts), then a header, then
@@ -13,7 +13,8 @@
 // present; numbers are written in the shortest form that reads back exactly.
 //
 // The RMPC's plans go to a second file (write_plan_csv): t, step, p4x, p4y, p4z, one row per
-// planned step (1..N) of every sample that had a plan.
+// planned step (1..N) of every sample that had a plan; the run's fault events to a third
+// (run_events_csv.h).
 //
 // Both are read back as data a program wrote (every line ended, every cell what the writer can
 // write, within config::limits), so a corrupted or cut file is refused, never read.
