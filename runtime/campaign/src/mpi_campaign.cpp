@@ -25,7 +25,9 @@ namespace {
 constexpr int kRequestTag = 1, kReplyTag = 2;
 // What a request holds after its first byte.
 constexpr char kNothing = 'N', kRecord = 'R', kError = 'E';
-constexpr auto kPollPeriod = std::chrono::microseconds(200);
+// Each probe runs the MPI library's progress engine, which costs the core rank 0's own worker
+// runs on; a run takes tens of milliseconds, so a request waits a few percent of one at most.
+constexpr auto kPollPeriod = std::chrono::milliseconds(2);
 
 std::string encode_key(const RunKey& key) {
   const auto& [family, seed, controller] = key;
