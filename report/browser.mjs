@@ -35,3 +35,28 @@ export async function openReport(htmlPath, viewport = { width: 1280, height: 900
   const close = async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); };
   return { page, errors, close };
 }
+
+// The canvases matching each selector, as { title, n }: n counts their coloured pixels. The
+// background, grids, axes and labels are grey (r = g = b), so a canvas with only its frame drawn
+// counts none; title is its uPlot chart's, or the selector.
+export async function colouredPixels(page, selectors) {
+  return page.evaluate((sels) => {
+    const count = (c) => {
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const ctx = t.getContext('2d');
+      ctx.fillStyle = '#fff';
+      ctx.fillRect(0, 0, t.width, t.height);
+      ctx.drawImage(c, 0, 0);
+      const d = ctx.getImageData(0, 0, t.width, t.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n++;
+      return n;
+    };
+    const of = (sel) => [...document.querySelectorAll(sel)].map((c) => ({
+      title: c.closest('.uplot')?.querySelector('.u-title')?.textContent || sel, n: count(c) }));
+    return Object.fromEntries(sels.map((s) => [s, of(s)]));
+  }, selectors);
+}

@@ -19,7 +19,7 @@ const check = (ok, what) => {
 
 if (!existsSync(join(reportDir, 'node_modules', 'playwright-core')))
   throw new Error(`${reportDir}/node_modules/playwright-core missing: run bash tools/install-deps.sh`);
-const { openReport } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+const { openReport, colouredPixels } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
 
 mkdirSync(work, { recursive: true });
 const results = join(work, 'campaign.sqlite');
@@ -32,25 +32,9 @@ console.log(run('report', '--campaign', results, '--out', html).trim());
 const { page, errors, close } = await openReport(html);
 try {
   const data = await page.evaluate(() => JSON.parse(document.getElementById('rmpc-data').textContent));
-  // Coloured pixels per canvas, as the run report's test counts them: grids, axes and labels are
-  // grey (r = g = b), so a chart with only its frame drawn counts none.
-  const drawn = await page.evaluate(() => {
-    const count = (c) => {
-      const t = document.createElement('canvas');
-      t.width = c.width;
-      t.height = c.height;
-      const ctx = t.getContext('2d');
-      ctx.fillStyle = '#fff';
-      ctx.fillRect(0, 0, t.width, t.height);
-      ctx.drawImage(c, 0, 0);
-      const d = ctx.getImageData(0, 0, t.width, t.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4)
-        if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n++;
-      return n;
-    };
-    return { charts: [...document.querySelectorAll('.uplot')].map((u) => ({ title: u.querySelector('.u-title')?.textContent, n: count(u.querySelector('canvas')) })), chartCount: window.rmpcReport.charts() };
-  });
+  // Coloured pixels per chart, as the run report's test counts them.
+  const drawn = { charts: (await colouredPixels(page, ['.uplot canvas']))['.uplot canvas'],
+    chartCount: await page.evaluate(() => window.rmpcReport.charts()) };
   // rmpc: the ratio; both: least clearance; rmpc: iterations p99 and max.
   check(drawn.charts.length === 5 && drawn.chartCount === 5, `5 distribution charts (found ${drawn.charts.length})`);
   // A chart of a few points in several colours still has some hundreds.

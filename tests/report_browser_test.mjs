@@ -18,7 +18,7 @@ const check = (ok, what) => {
 
 if (!existsSync(join(reportDir, 'node_modules', 'playwright-core')))
   throw new Error(`${reportDir}/node_modules/playwright-core missing: run bash tools/install-deps.sh`);
-const { openReport } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+const { openReport, colouredPixels } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
 
 mkdirSync(work, { recursive: true });
 const run = (...args) => execFileSync(rmpc, args, { stdio: ['ignore', 'pipe', 'inherit'] }).toString();
@@ -28,26 +28,10 @@ console.log(run('report', '--scenario', scenario, '--run', join(work, 'rmpc.csv'
 
 const { page, errors, close } = await openReport(html);
 try {
-  // Coloured pixels per canvas: the runs' series, links and objects. The background, grids, axes
-  // and labels are grey (r = g = b), so a canvas with only its frame drawn counts none.
-  const drawn = await page.evaluate(() => {
-    const count = (c) => {
-      const t = document.createElement('canvas');
-      t.width = c.width;
-      t.height = c.height;
-      const ctx = t.getContext('2d');
-      ctx.fillStyle = '#fff';
-      ctx.fillRect(0, 0, t.width, t.height);
-      ctx.drawImage(c, 0, 0);
-      const d = ctx.getImageData(0, 0, t.width, t.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4)
-        if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n++;
-      return n;
-    };
-    const of = (sel) => [...document.querySelectorAll(sel)].map((c) => ({ title: c.closest('.uplot')?.querySelector('.u-title')?.textContent || sel, n: count(c) }));
-    return { charts: of('.uplot canvas'), side: of('canvas.fig3-side'), top: of('canvas.fig3-top'), replay: of('#replay-canvas')[0], chartCount: window.rmpcReport.charts() };
-  });
+  // Coloured pixels per canvas: the runs' series, links and objects.
+  const px = await colouredPixels(page, ['.uplot canvas', 'canvas.fig3-side', 'canvas.fig3-top', '#replay-canvas']);
+  const drawn = { charts: px['.uplot canvas'], side: px['canvas.fig3-side'], top: px['canvas.fig3-top'],
+    replay: px['#replay-canvas'][0], chartCount: await page.evaluate(() => window.rmpcReport.charts()) };
   // A frame alone has none; the thinnest series here has a few hundred.
   const kColoured = 100;
   // 2 Fig. 4, clearance, modes, 4 joints, 4 rates, solve times.
