@@ -188,6 +188,7 @@ TEST_CASE("a run reads back with its plans, its outcome and the summary its samp
   CHECK_THAT(json, Contains("\"controller\":\"rmpc\""));
   CHECK_THAT(json, Contains("\"title\":\"t\\u003c/script>\""));  // cannot end the script
   CHECK_THAT(json, Contains("\"solve_budget_ms\":80"));
+  CHECK_THAT(json, Contains("\"solve_budget_iterations\":0"));  // a wall-clock budget only
   CHECK_THAT(json, Contains("\"plans\":{\"sample\":[10],\"p4\":[[[1,2,3],[1,2,3.5]]]}"));
   CHECK_THAT(json, Contains("\"closest\":[{\"object\":0,"));  // object 1 is never present
 

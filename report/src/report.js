@@ -537,8 +537,11 @@ function page() {
     perRun(jrow, `${jointNames[j]} rate (rad/s)`, 'rad/s', (r) => r.u[j], [dashed('lower', '#888'), dashed('upper', '#888')], [rlo, rhi], { hooks, width: half, height: 190 });
   }
 
-  const st = section('Solve times', `Each optimisation of the RMPC (ms); dashed: the budget of ${data.solve_budget_ms} ms (RmpcSettings::solve_budget_ms), above which the plan is not used (a fallback).`);
-  perRun(st, 'solve time', 'ms', (r) => r.solve_ms, [dashed('budget', '#d62728')], [data.solve_budget_ms], {
+  const wallBudget = data.solve_budget_ms > 0;
+  const st = section('Solve times', wallBudget
+    ? `Each optimisation of the RMPC (ms); dashed: the budget of ${data.solve_budget_ms} ms, above which the plan is not used (a fallback).`
+    : `Each optimisation of the RMPC (ms, this machine's wall time). The budget is ${data.solve_budget_iterations} Ipopt iterations, not a time, so that a run does not depend on the machine; a solve over it falls back.`);
+  perRun(st, 'solve time', 'ms', (r) => r.solve_ms, wallBudget ? [dashed('budget', '#d62728')] : [], wallBudget ? [data.solve_budget_ms] : [], {
     hooks, seriesOpts: (i) => ({ paths: () => null, points: { show: true, size: 4, fill: runColors[i] } }) });
 }
 

@@ -21,6 +21,7 @@
 #include "rmpc/report/report_assets.h"
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
+#include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
 #include "scenario_source.h"
@@ -136,8 +137,11 @@ int report(const Arguments& args) {
   // The objects the runs met (drawn again from their seed, for runs of rmpc simulate --seed).
   const sim::Scenario sc = sim::scenario_of_run(file_scenario, loaded.front().run);
   options.title = fmt::format("rmpc report: {}", sc.name);
-  const control::RmpcSettings rmpc_settings;  // the settings rmpc simulate runs with
-  options.solve_budget_ms = rmpc_settings.solve_budget_ms;
+  const control::RmpcSettings rmpc_settings = sim::rmpc_settings(sc);  // as rmpc simulate runs
+  if (rmpc_settings.budget == control::SolveBudget::kWallClock)
+    options.solve_budget_ms = rmpc_settings.solve_budget_ms;
+  else
+    options.solve_budget_iterations = rmpc_settings.solve_budget_iterations;
   options.footprint_margin = rmpc_settings.margin;
   set_activity(fmt::format("making the report of {} runs", loaded.size()));
   const std::string json = report::report_json(sc, loaded, options);

@@ -222,6 +222,7 @@ std::string report_json(const sim::Scenario& sc, std::span<const ReportRun> runs
   w.field("detection_radius", sc.detection_radius);
   w.field("link_radius", sc.link_radius);
   w.field("solve_budget_ms", options.solve_budget_ms);
+  w.field("solve_budget_iterations", options.solve_budget_iterations);
   w.field("footprint_margin", options.footprint_margin);
   w.key("arm");
   w.begin_object();

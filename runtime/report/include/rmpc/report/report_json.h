@@ -17,7 +17,10 @@ struct ReportOptions {
   std::string title;
   // Instants (s) of the side and top views; empty: each object's closest approach to the arm.
   std::vector<double> instants;
-  double solve_budget_ms = 0.0;  // drawn on the solve times
+  // The RMPC's solve budget: in milliseconds, drawn on the solve times, where it is wall-clock;
+  // in Ipopt iterations where it is counted so (as in simulation). 0: not that kind.
+  double solve_budget_ms = 0.0;
+  int solve_budget_iterations = 0;
   // An object counts as under the arm, for the tightened floor of Fig. 4, where its disc grown
   // by the link radius and this margin (the RMPC's footprint margin) touches the arm's links
   // projected on the floor.
