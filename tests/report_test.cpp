@@ -81,7 +81,8 @@ RunResult synthetic_run(const rmpc::sim::Scenario& sc) {
     for (std::size_t i = 0; i < r.object_count; ++i)
       r.objects.push_back({sc.objects[i].position(s.t), sc.objects[i].height, i == 0});
   }
-  r.plans.push_back({10, {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3.5)}});
+  for (std::size_t k = 10; k < 15; ++k)  // a plan at each solve the run used
+    r.plans.push_back({k, {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3.5)}});
   // The outcome, as the simulator would have counted it (the first line carries it).
   r.summary.task_done = true;
   r.summary.cycles_done = sc.task.cycles;
@@ -170,7 +171,7 @@ TEST_CASE("a run reads back with its plans, its outcome and the summary its samp
   const ReportRun run = load_report_run(f.csv, f.sc);
   REQUIRE(run.run.samples.size() == 30);
   CHECK(run.plan_file == rmpc::sim::plan_csv_path(f.csv));
-  REQUIRE(run.run.plans.size() == 1);
+  REQUIRE(run.run.plans.size() == 5);
   CHECK(run.run.plans[0].sample == 10);
   CHECK(run.run.plans[0].p4.size() == 2);
   CHECK(run.run.summary.task_done);
@@ -189,7 +190,7 @@ TEST_CASE("a run reads back with its plans, its outcome and the summary its samp
   CHECK_THAT(json, Contains("\"title\":\"t\\u003c/script>\""));  // cannot end the script
   CHECK_THAT(json, Contains("\"solve_budget_ms\":80"));
   CHECK_THAT(json, Contains("\"solve_budget_iterations\":0"));  // a wall-clock budget only
-  CHECK_THAT(json, Contains("\"plans\":{\"sample\":[10],\"p4\":[[[1,2,3],[1,2,3.5]]]}"));
+  CHECK_THAT(json, Contains("\"plans\":{\"sample\":[10,11,12,13,14],\"p4\":[[[1,2,3],[1,2,3.5]],"));
   CHECK_THAT(json, Contains("\"closest\":[{\"object\":0,"));  // object 1 is never present
 
   rmpc::report::ReportAssets assets;

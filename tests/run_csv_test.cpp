@@ -73,7 +73,7 @@ std::string joined_cells(const std::vector<std::string>& cells, const std::strin
 }
 
 // A run of the short scenario by the SSM baseline (no solver package needed), with plans of
-// three steps at samples 10, 11, 12 and 40 added as the RMPC would report them.
+// three steps at samples 10, 11, 12 and 40 added as the RMPC would report them (with their solves).
 struct GoodRun {
   rmpc::sim::Scenario sc;
   RunResult run;
@@ -91,6 +91,8 @@ const GoodRun& good() {
     g.run = rmpc::sim::Simulator(g.sc).run(ssm);
     for (std::size_t k : {10, 11, 12, 40}) {
       rmpc::sim::PlanRecord plan{k, {}};
+      g.run.samples[k].solved = true;
+      g.run.samples[k].iterations = 5;
       for (int j = 1; j <= 3; ++j)
         plan.p4.push_back(g.run.samples[k].p4 + Eigen::Vector3d(0.01 * j, 0.0, 0.0));
       g.run.plans.push_back(plan);
@@ -435,7 +437,10 @@ TEST_CASE("the plan file: every plan at a sample, in order, with steps 1..N of o
   CHECK_THAT(plan_error(g.plan_text.substr(0, g.plan_text.size() - 1)),
              Contains(plan_at(13) + "the last line has no line end"));
   CHECK_THAT(plan_error(""), Contains(kBadPlan.string() + ": empty file"));
-  CHECK(plan_error("t,step,p4x,p4y,p4z\n") == "no error");  // a run without plans
+  // Cut exactly where a plan ends, or a plan removed: a solve the run used has no plan.
+  CHECK_THAT(plan_error(joined({lines.begin(), lines.end() - 3})),
+             Contains(kBadPlan.string() + ": no plan at t = 4 s, where the run used a solve"));
+  CHECK_THAT(plan_error("t,step,p4x,p4y,p4z\n"), Contains("no plan at t = 1 s"));
 }
 
 TEST_CASE("columns of a trajectory file: finite, in range, inf only where allowed") {

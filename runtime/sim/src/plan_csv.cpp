@@ -1,5 +1,6 @@
 // read_plan_csv: the RMPC's plans of a run (write_plan_csv in run_csv.cpp), read back as data a
-// program wrote: every plan at a sample of the run, in time order, steps 1..N with one N.
+// program wrote: every plan at a sample of the run, in time order, steps 1..N with one N, one at
+// each sample whose solve the run used.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -49,6 +50,21 @@ void check_plan_length(const CsvLineReader& in, const RunResult& r) {
         r.samples[plan.sample].t, plan.p4.size(), n));
 }
 
+// Every sample whose solve the RMPC used (its iterations recorded, no fallback) has its plan: a
+// file cut where a plan ends, or a plan removed, is found here. (A solve of no iteration, its
+// warm start already optimal, reads back as none, so a plan alone proves nothing.)
+void check_plans_cover_solves(const CsvLineReader& in, const RunResult& r) {
+  std::size_t next = 0;  // the first plan not yet matched
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const bool has = next < r.plans.size() && r.plans[next].sample == k;
+    if (r.samples[k].solved && !r.samples[k].fallback && !has)
+      in.fail_file(
+          fmt::format("no plan at t = {} s, where the run used a solve (the file cut or changed?)",
+                      r.samples[k].t));
+    if (has) ++next;
+  }
+}
+
 }  // namespace
 
 void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
@@ -75,6 +91,7 @@ void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
                     in.number_in(f[4], "column p4z", limits::kCoordinate));
   }
   if (!r.plans.empty()) check_plan_length(in, r);
+  check_plans_cover_solves(in, r);
 }
 
 }  // namespace rmpc::sim
