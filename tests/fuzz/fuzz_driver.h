@@ -104,3 +104,19 @@ int fuzz_main(int argc, char** argv, const std::vector<std::string_view>& extra_
               const std::function<FuzzTarget(const FuzzDriver&)>& make_target);
 
 }  // namespace rmpc::fuzz
+
+// A fuzz program's entry point: libFuzzer's LLVMFuzzerTestOneInput when built for it
+// (RMPC_LIBFUZZER), else a main that runs fuzz_main with the program's extra flags.
+#ifdef RMPC_LIBFUZZER_TARGET
+#define RMPC_FUZZ_ENTRY(make_target, ...)                                             \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    static const rmpc::fuzz::FuzzTarget target =                                      \
+        make_target(rmpc::fuzz::FuzzDriver(0, nullptr, {}));                          \
+    return rmpc::fuzz::run_libfuzzer_input(target, data, size);                       \
+  }
+#else
+#define RMPC_FUZZ_ENTRY(make_target, ...)                                 \
+  int main(int argc, char** argv) {                                       \
+    return rmpc::fuzz::fuzz_main(argc, argv, {__VA_ARGS__}, make_target); \
+  }
+#endif

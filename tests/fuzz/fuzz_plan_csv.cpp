@@ -40,13 +40,4 @@ rmpc::fuzz::FuzzTarget make_target(const rmpc::fuzz::FuzzDriver& driver) {
 
 }  // namespace
 
-#ifdef RMPC_LIBFUZZER_TARGET
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const rmpc::fuzz::FuzzTarget target = make_target(rmpc::fuzz::FuzzDriver(0, nullptr, {}));
-  return rmpc::fuzz::run_libfuzzer_input(target, data, size);
-}
-#else
-int main(int argc, char** argv) {
-  return rmpc::fuzz::fuzz_main(argc, argv, {"--run"}, make_target);
-}
-#endif
+RMPC_FUZZ_ENTRY(make_target, "--run")
