@@ -60,3 +60,19 @@ export async function colouredPixels(page, selectors) {
     return Object.fromEntries(sels.map((s) => [s, of(s)]));
   }, selectors);
 }
+
+// A test's checks: check(ok, what) prints each as it goes; finish() exits with 1 if any failed.
+export function checks() {
+  const failures = [];
+  return {
+    check: (ok, what) => {
+      console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+      if (!ok) failures.push(what);
+    },
+    finish: () => {
+      if (!failures.length) return;
+      console.error(`${failures.length} check(s) failed`);
+      process.exit(1);
+    },
+  };
+}

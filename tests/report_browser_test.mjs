@@ -10,15 +10,10 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 
 const [rmpc, scenario, work, reportDir] = process.argv.slice(2);
-const failures = [];
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures.push(what);
-};
-
 if (!existsSync(join(reportDir, 'node_modules', 'playwright-core')))
   throw new Error(`${reportDir}/node_modules/playwright-core missing: run bash tools/install-deps.sh`);
-const { openReport, colouredPixels } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+const { openReport, colouredPixels, checks } = await import(pathToFileURL(join(reportDir, 'browser.mjs')).href);
+const { check, finish } = checks();
 
 mkdirSync(work, { recursive: true });
 const run = (...args) => execFileSync(rmpc, args, { stdio: ['ignore', 'pipe', 'inherit'] }).toString();
@@ -80,8 +75,5 @@ try {
 } finally {
   await close();
 }
-if (failures.length) {
-  console.error(`${failures.length} check(s) failed`);
-  process.exit(1);
-}
+finish();
 console.log(`screenshots in ${work}`);
