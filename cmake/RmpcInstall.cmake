@@ -38,11 +38,11 @@ rmpc_install_component(codegen rmpc_io rmpc_codegen rmpc_nlp)
 rmpc_install_component(solver rmpc_solver)
 rmpc_install_component(builder rmpc_builder)
 rmpc_install_component(control rmpc_control)
-rmpc_install_component(sim rmpc_sim)
+rmpc_install_component(sim rmpc_safety rmpc_sim)
 set(RMPC_INSTALLED_COMPONENTS config codegen solver builder control sim)
 set(header_dirs codegen/include codegen/io/include codegen/nlp/include runtime/config/include
                 runtime/solver/include runtime/builder/include runtime/control/include
-                runtime/sim/include)
+                runtime/safety/include runtime/sim/include)
 if(RMPC_BUILD_CLI)
   rmpc_install_component(validate rmpc_actuator_models rmpc_validate)
   rmpc_install_component(campaign rmpc_campaign)

@@ -54,6 +54,9 @@ foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test run_
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The safety monitor, against the simulator's exact clearance.
+rmpc_add_test(safety_monitor_test LIBS rmpc::safety rmpc::sim)
+
 # The firmware example on an emulated Cortex-M4F (QEMU mps2-an386) against the host; skipped
 # (status 77) without arm-none-eabi-gcc, newlib or qemu-system-arm (tools/install-deps.sh).
 add_executable(firmware_qemu_test firmware_qemu_test.cpp)

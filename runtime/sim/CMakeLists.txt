@@ -28,5 +28,5 @@ target_include_directories(rmpc_sim
   PRIVATE src)
 target_compile_features(rmpc_sim PUBLIC cxx_std_20)
 target_link_libraries(rmpc_sim
-  PUBLIC rmpc::config rmpc::model rmpc::control
+  PUBLIC rmpc::config rmpc::model rmpc::control rmpc::safety
   PRIVATE rmpc::config_toml_reader tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)

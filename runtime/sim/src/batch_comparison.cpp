@@ -21,7 +21,7 @@ double mean(const std::vector<double>& v) {
 // A figure of either controller, over the batch.
 struct Column {
   int done = 0, collisions = 0, with_collision = 0, struck = 0, with_struck = 0, fallbacks = 0;
-  int unavoidable = 0, stops = 0, faults = 0, rejected = 0, predictions = 0;
+  int unavoidable = 0, stops = 0, faults = 0, rejected = 0, predictions = 0, interventions = 0;
   int stops_at_base = 0, stops_critical = 0, stops_lost = 0, stops_never_valid = 0;
   int fallbacks_failed = 0, fallbacks_over = 0, fallbacks_injected = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
@@ -48,6 +48,7 @@ Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
     c.faults += s.faults_injected;
     c.rejected += s.measurements_rejected;
     c.predictions += s.predictions;
+    c.interventions += s.monitor_interventions;
     c.fallbacks_failed += s.fallbacks_failed;
     c.fallbacks_over += s.fallbacks_over_time + s.fallbacks_over_iterations;
     c.fallbacks_injected += s.fallbacks_injected;
@@ -119,6 +120,8 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
   row("measurements rejected", fmt::format("{}", r.rejected), fmt::format("{}", s.rejected));
   row("objects predicted (object-samples)", fmt::format("{}", r.predictions),
       fmt::format("{}", s.predictions));
+  row("monitor interventions", fmt::format("{}", r.interventions),
+      fmt::format("{}", s.interventions));
   fmt::print(out,
              "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
              "worst {:.3f} (the paper: 0.603)\n",

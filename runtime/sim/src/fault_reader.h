@@ -1,4 +1,4 @@
-// The scenario's optional tables [faults], [guard] and [solver] (scenario.h), read with the same
+// The scenario's optional tables [faults], [guard], [solver] and [monitor] (scenario.h), read with the same
 // located, range-checked errors as the rest of the file.
 #pragma once
 
@@ -7,7 +7,7 @@
 
 namespace rmpc::sim {
 
-// Reads whichever of the three tables `top` holds into s (s.detection_radius already read).
+// Reads whichever of the four tables `top` holds into s (s.detection_radius already read).
 void read_optional_tables(const config::toml_reader::Reader& r,
                           const config::toml_reader::Table& top, Scenario& s);
 

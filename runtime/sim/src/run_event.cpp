@@ -5,9 +5,9 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::array<std::string_view, 10> kNames = {"dropout", "missed",  "invalid",  "outlier",
-                                                     "frozen",  "late",    "rejected", "predicted",
-                                                     "stop",    "fallback"};
+constexpr std::array<std::string_view, 11> kNames = {
+    "dropout",  "missed",    "invalid", "outlier",  "frozen",      "late",
+    "rejected", "predicted", "stop",    "fallback", "intervention"};
 // The names of control::guard_event_name (but "predicted", an event of its own),
 // control::stop_cause_name and control::fallback_cause_name, but "none".
 constexpr std::array<std::string_view, 4> kRejectedCauses = {"non-finite", "too old",

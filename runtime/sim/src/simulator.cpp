@@ -13,6 +13,7 @@
 
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/control/arm_envelope.h"
+#include "rmpc/safety/safety_monitor.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/fault_injector.h"
 #include "rmpc/sim/plant.h"
@@ -121,6 +122,8 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   if (s.faults.plant.actuator != model::ActuatorModel::kZeroOrderHold)
     plant.emplace(s.faults.plant, x0);
   const ArmClearance arm(s.arm.links, s.link_radius);
+  std::optional<safety::SafetyMonitor> monitor;
+  if (s.monitor) monitor.emplace(s.arm.links, s.link_radius, dt, s.detection_radius, *s.monitor);
   control::Measurement m;
   m.objects.reserve(n);
   ContactTracker contacts{std::vector<char>(n, 0), std::vector<std::size_t>(n, 0), &r.collisions};
@@ -152,8 +155,14 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     if (faults) faults->apply(m, r.events);
     const control::Command cmd = controller.step(m);
     record_reactions(t, cmd, r.samples.empty() ? nullptr : &r.samples.back(), r.events);
-    // The one place where the controller's command reaches the arm.
-    const model::Joints<double> u = cmd.u;
+    // The one place where the controller's command reaches the arm: through the monitor, if any,
+    // which sees what the controller saw.
+    model::Joints<double> u = cmd.u;
+    if (monitor) {
+      const safety::MonitorVerdict v = monitor->check(m, cmd.u);
+      u = v.u;
+      if (v.intervened) r.events.push_back(RunEvent{t, v.object, RunEventKind::kIntervention, {}});
+    }
     if (!within(s.arm.rate_bounds, u)) ++r.summary.rate_bound_violations;
 
     Sample& sample = r.samples.emplace_back();

@@ -10,7 +10,7 @@
 namespace rmpc::sim {
 
 void count_events(std::span<const RunEvent> events, RunSummary& s) {
-  s.faults_injected = s.measurements_rejected = s.predictions = 0;
+  s.faults_injected = s.measurements_rejected = s.predictions = s.monitor_interventions = 0;
   for (const RunEvent& e : events) {
     switch (e.kind) {
       case RunEventKind::kRejected:
@@ -18,6 +18,9 @@ void count_events(std::span<const RunEvent> events, RunSummary& s) {
         break;
       case RunEventKind::kPredicted:
         ++s.predictions;
+        break;
+      case RunEventKind::kIntervention:
+        ++s.monitor_interventions;
         break;
       case RunEventKind::kStop:
       case RunEventKind::kFallback:

@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 29;
+constexpr std::size_t kRows = 30;
 
 struct Row {
   const char* figure;
@@ -77,6 +77,7 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"faults injected", fmt::format("{}", s.faults_injected)},
       {"measurements rejected", fmt::format("{}", s.measurements_rejected)},
       {"objects predicted", fmt::format("{} object-samples", s.predictions)},
+      {"monitor interventions", fmt::format("{}", s.monitor_interventions)},
       {"time in RMPC mode", seconds(s.time_rmpc)},
       {"solves", fmt::format("{}", s.solves)},
       {"solve iterations median", fmt::format("{}", s.iterations_median)},

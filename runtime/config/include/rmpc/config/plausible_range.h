@@ -57,6 +57,8 @@ inline constexpr PlausibleRange kFraction{0.0, 1.0, false, ""};
 // rmpc validate's continuous actuator models: the lag's time constant, the second-order rate
 // loop's natural frequency, damping ratio and acceleration limit.
 inline constexpr PlausibleRange kActuatorTimeConstant{1e-3, 10.0, false, "s"};
+// An actuator lag the safety monitor assumes: 0 for an arm that follows its command at once.
+inline constexpr PlausibleRange kActuatorLag{0.0, 10.0, false, "s"};
 inline constexpr PlausibleRange kNaturalFrequency{0.1, 1e3, false, "rad/s"};
 inline constexpr PlausibleRange kDampingRatio{0.01, 10.0, false, ""};
 inline constexpr PlausibleRange kAcceleration{0.01, 1e4, false, "rad/s^2"};

@@ -32,7 +32,7 @@ struct BatchComparison {
 // scenario (median, mean, worst), collisions and contacts with a standing arm (totals, and the
 // scenarios with any), the worst clearance, time stopped and in RMPC mode, solve times pooled
 // (median, p99, max), fallbacks (and by cause), unavoidable contacts, stops (and by cause), the
-// faults injected, measurements rejected and objects predicted, and the batch's real-time factor.
+// faults injected, measurements rejected, objects predicted and monitor interventions, and the batch's real-time factor.
 void print_batch_table(std::FILE* out, const BatchComparison& batch);
 
 // One row per scenario: seed, then for rmpc and ssm: done, completion time, min clearance,

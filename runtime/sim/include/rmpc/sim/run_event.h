@@ -22,10 +22,12 @@ enum class RunEventKind {
   kPredicted,  // an object predicted instead of measured
   kStop,       // a stop begins (object -1); cause: control::stop_cause_name
   kFallback,   // a solve not used (object -1); cause: control::fallback_cause_name
+  // The safety monitor (safety::SafetyMonitor).
+  kIntervention,  // a command replaced by a stop; object: the one whose reachable set decided
 };
 
 // "dropout", "missed", "invalid", "outlier", "frozen", "late", "rejected", "predicted", "stop",
-// "fallback"; and the kind of a name (nullopt for any other).
+// "fallback", "intervention"; and the kind of a name (nullopt for any other).
 std::string_view run_event_name(RunEventKind k);
 std::optional<RunEventKind> run_event_from_name(std::string_view name);
 // The causes an event of kind k may carry (empty: none, written "-").

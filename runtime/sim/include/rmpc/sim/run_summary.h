@@ -35,6 +35,7 @@ struct RunSummary {
   int faults_injected = 0;
   int measurements_rejected = 0;
   int predictions = 0;
+  int monitor_interventions = 0;  // commands the safety monitor replaced by a stop
   double time_rmpc = 0.0;  // (s) in Mode::kRmpc or Mode::kRejoin
 
   // Solver effort over the samples that solved (all 0 when none did): Ipopt iterations (the

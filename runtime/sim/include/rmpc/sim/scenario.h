@@ -5,10 +5,11 @@
 // Every number lies in its plausible range (config::limits, given in the message), and the
 // loader checks what the physics needs across keys (the task reachable, the detection circle
 // enclosing the reach, drawn traffic that can be seen, a run's work within the limits).
-// Three tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
+// Four tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
 // controllers' measurement guard, control::GuardSettings; without it they take every
-// measurement as it comes) and [solver] (the RMPC's solve budget; without it the defaults of
-// control::RmpcSettings).
+// measurement as it comes), [solver] (the RMPC's solve budget; without it the defaults of
+// control::RmpcSettings) and [monitor] (the safety monitor between controller and arm,
+// safety::MonitorSettings; without it every command reaches the arm).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "rmpc/control/pick_and_place_task.h"
 #include "rmpc/control/solve_budget.h"
 #include "rmpc/control/ssm_parameters.h"
+#include "rmpc/safety/monitor_settings.h"
 #include "rmpc/sim/cylinder.h"
 #include "rmpc/sim/fault_settings.h"
 
@@ -78,6 +80,7 @@ struct Scenario {
   FaultSettings faults;
   std::optional<control::GuardSettings> guard;  // detection_radius set to the scenario's
   SolveSettings solve;
+  std::optional<safety::MonitorSettings> monitor;
   // The arm's joints at t = 0: the start of the task's nominal trajectory (task.home with the
   // gripper vertical, control::NominalTrajectory::start_state()).
   model::Joints<double> x0 = model::Joints<double>::Zero();

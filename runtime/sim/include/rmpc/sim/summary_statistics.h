@@ -12,7 +12,8 @@ namespace rmpc::sim {
 // The counts of r.events too (count_events).
 void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, double dt);
 
-// faults_injected, measurements_rejected and predictions of s from a run's events.
+// faults_injected, measurements_rejected, predictions and monitor_interventions of s from a run's
+// events.
 void count_events(std::span<const RunEvent> events, RunSummary& s);
 
 }  // namespace rmpc::sim
