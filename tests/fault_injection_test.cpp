@@ -44,16 +44,24 @@ predict_limit = 1.0
 position_tolerance = 0.1
 )";
 
-std::string short_text() {
-  std::ifstream in(kScenarios / "short.toml");
+constexpr std::string_view kMonitor = R"(
+[monitor]
+object_speed = 1.6
+lag = 0.0
+margin = 0.1
+position_tolerance = 0.1
+)";
+
+std::string scenario_text(const char* file = "short.toml") {
+  std::ifstream in(kScenarios / file);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-// short.toml with `tables` appended.
-Scenario with(std::string_view tables) {
-  return rmpc::sim::parse_scenario(short_text() + std::string(tables), "short-faults.toml",
+// short.toml (or `file`) with `tables` appended.
+Scenario with(std::string_view tables, const char* file = "short.toml") {
+  return rmpc::sim::parse_scenario(scenario_text(file) + std::string(tables), "with-faults.toml",
                                    kScenarios);
 }
 
@@ -303,6 +311,43 @@ TEST_CASE("a faulty run is a function of its scenario and seed") {
   }
   const RunResult c = run("ssm", rmpc::sim::reseeded(sc, 99));
   CHECK(count(c, RunEventKind::kInvalid) != count(a, RunEventKind::kInvalid));
+}
+
+TEST_CASE("the safety monitor stops a baseline fooled by old frames before it strikes") {
+  // Every frame of paper.toml 10 s late, no guard: the baseline steers by where the objects were
+  // and drives into one. The monitor grows each reachable set by the frames' age and stops it.
+  const std::string late = "\n[faults.late]\nrate = 1.0\nextra = 10.0\n";
+  const RunResult blind = run("ssm", with(late, "paper.toml"));
+  CHECK(blind.summary.collisions > 0);
+  CHECK(blind.summary.monitor_interventions == 0);
+  const RunResult watched = run("ssm", with(late + std::string(kMonitor), "paper.toml"));
+  CHECK(watched.summary.collisions == 0);
+  CHECK(watched.summary.task_done);
+  CHECK(watched.summary.monitor_interventions > 0);
+  CHECK(watched.summary.monitor_interventions == count(watched, RunEventKind::kIntervention));
+  for (const auto& e : watched.events)
+    if (e.kind == RunEventKind::kIntervention) {
+      CHECK(e.object >= 0);
+      CHECK(static_cast<std::size_t>(e.object) < watched.object_count);
+    }
+  // Read back from the events file, with the objects they name.
+  const auto dir = std::filesystem::temp_directory_path() / "rmpc_fault_injection_monitor";
+  std::filesystem::create_directories(dir);
+  rmpc::sim::write_run_csv(dir / "run.csv", watched);
+  rmpc::sim::write_events_csv(dir / "run.events.csv", watched);
+  RunResult back = rmpc::sim::read_run_csv(dir / "run.csv");
+  rmpc::sim::read_events_csv(dir / "run.events.csv", back);
+  CHECK(back.summary.monitor_interventions == watched.summary.monitor_interventions);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("with clean measurements and slow walkers, the monitor does not get in the way") {
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult a = run(controller, with("")), b = run(controller, with(kMonitor));
+    CHECK(b.summary.monitor_interventions == 0);
+    CHECK(same_rows(a, b));
+  }
 }
 
 TEST_CASE("the events file is written beside the run and read back, or refused") {

@@ -657,6 +657,12 @@ position_tolerance = 0.15
 budget = "wall-clock"
 iterations = 120
 milliseconds = 60.0
+
+[monitor]
+object_speed = 1.8
+lag = 0.05
+margin = 0.2
+position_tolerance = 0.12
 )";
 
 std::string with_faults() {
@@ -685,17 +691,18 @@ void check_fault_error(std::string_view old, std::string_view text, const std::s
 
 }  // namespace
 
-TEST_CASE("without [faults], [guard] and [solver] the scenario has none of them") {
+TEST_CASE("without [faults], [guard], [solver] and [monitor] the scenario has none of them") {
   const Scenario s = parse(std::string(kValid));
   CHECK_FALSE(s.faults.any);
   CHECK_FALSE(s.guard);
+  CHECK_FALSE(s.monitor);
   CHECK(s.solve.budget == rmpc::control::SolveBudget::kIterations);
   CHECK(s.solve.iterations == rmpc::control::kDefaultSolveBudgetIterations);
   CHECK(s.faults.error_factor == 1.0);
   CHECK(s.faults.plant.actuator == rmpc::model::ActuatorModel::kZeroOrderHold);
 }
 
-TEST_CASE("every fault, the guard and the solve budget are read") {
+TEST_CASE("every fault, the guard, the solve budget and the monitor are read") {
   const Scenario s = parse(with_faults());
   const auto& f = s.faults;
   CHECK(f.any);
@@ -729,6 +736,11 @@ TEST_CASE("every fault, the guard and the solve budget are read") {
   CHECK(s.solve.budget == rmpc::control::SolveBudget::kWallClock);
   CHECK(s.solve.iterations == 120);
   CHECK(s.solve.milliseconds == 60.0);
+  REQUIRE(s.monitor);
+  CHECK(s.monitor->object_speed == 1.8);
+  CHECK(s.monitor->lag == 0.05);
+  CHECK(s.monitor->margin == 0.2);
+  CHECK(s.monitor->position_tolerance == 0.12);
   CHECK(s.warnings.empty());
 
   const Scenario lag = parse(std::string(kValid) +
@@ -795,6 +807,14 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
                     "0 is outside the allowed range [1, 100000]");
   check_fault_error("milliseconds = 60.0", "milliseconds = 0", "solver.milliseconds",
                     "not positive");
+  check_fault_error("object_speed = 1.8", "object_speed = 0", "monitor.object_speed",
+                    "not positive");
+  check_fault_error("lag = 0.05", "lag = -0.1", "monitor.lag", outside + "[0, 10] s");
+  check_fault_error("margin = 0.2", "margin = inf", "monitor.margin", "not a finite number");
+  check_fault_error("position_tolerance = 0.12", "position_tolerance = -1",
+                    "monitor.position_tolerance", outside + "[0, 100] m");
+  check_fault_error("lag = 0.05", "lag = 0.05\nlatency = 0.1", "monitor.latency", "unknown key",
+                    1);
   check_fault_error("[faults.missed]", "[faults.mised]", "faults.mised", "unknown key");
   check_fault_error("rate = 0.02", "rate = 0.02\nsamples = 3", "faults.missed.samples",
                     "unknown key", 1);
