@@ -102,7 +102,13 @@ TEST_CASE("a command that lets the arm stop clear passes; one that does not beco
     const auto w = fast.check(at(0.0, {object_at(2.9)}), alpha_rate(-2.0));  // 0.5 m closer
     CHECK(w.intervened);
     CHECK(w.object == 0);
-    CHECK(w.u.isZero());
+    CHECK(w.scale == 0.25);  // 0.125 m closer passes, 0.25 m does not
+    CHECK(w.u == 0.25 * alpha_rate(-2.0));
+    SafetyMonitor faster = monitor();
+    const auto x = faster.check(at(0.0, {object_at(2.9)}), alpha_rate(-8.0));  // 2 m closer
+    CHECK(x.intervened);
+    CHECK(x.scale == 0.0);  // not even an eighth of it
+    CHECK(x.u.isZero());
   }
   SECTION("inside a reachable set already: moving out passes, moving in does not") {
     SafetyMonitor out = monitor();

@@ -16,6 +16,8 @@ constexpr int kPointsPerPhase = 16;
 // The stop through a lag is followed until no point of the arm can move more than this (m); that
 // much is left as slack.
 constexpr double kStopResidual = 0.01;
+// The fractions of a command that fails the check tried, in order, before a stop.
+constexpr std::array<double, 3> kSlowerScales = {0.5, 0.25, 0.125};
 
 double distance_to_segment(const Eigen::Vector2d& c, const Eigen::Vector2d& a,
                            const Eigen::Vector2d& b) {
@@ -182,23 +184,37 @@ double SafetyMonitor::least_clearance(const Path& p, int j, int* object) const {
   return least;
 }
 
+bool SafetyMonitor::passes(const control::Measurement& m, const Joints& u, const Path& stopping,
+                           int* object) const {
+  const Path moving = path(m.x, u, m.t);
+  for (int j = 0; j < moving.size; ++j) {
+    const double c = least_clearance(moving, j, object);
+    // Clear even where the arm may be between the checked points; or, where not, clearer (at the
+    // checked point) than the arm that stops now.
+    if (c - moving.slack[j] <= 0.0 && !(c > least_clearance(stopping, j, nullptr))) return false;
+  }
+  return true;
+}
+
 MonitorVerdict SafetyMonitor::check(const control::Measurement& m, const Joints& u) {
   update_tracks(m);
   MonitorVerdict v;
   v.u = u;
   if (!u.isZero() && !tracks_.empty()) {
-    const Path moving = path(m.x, u, m.t);
     const Path stopping = path(m.x, Joints::Zero(), m.t);
-    for (int j = 0; j < moving.size && !v.intervened; ++j) {
-      int object = -1;
-      const double c = least_clearance(moving, j, &object);
-      // Clear even where the arm may be between the checked points; or, where not, clearer
-      // (at the checked point) than the arm that stops now.
-      if (c - moving.slack[j] > 0.0) continue;
-      if (c > least_clearance(stopping, j, nullptr)) continue;
+    int object = -1;
+    if (!passes(m, u, stopping, &object)) {
+      // The command's own direction, slower, before a stop: as the speed-and-separation
+      // monitoring of ISO/TS 15066 slows before it stops.
       v.intervened = true;
       v.object = object;
-      v.u = Joints::Zero();
+      v.scale = 0.0;
+      for (const double s : kSlowerScales)
+        if (passes(m, s * u, stopping, nullptr)) {
+          v.scale = s;
+          break;
+        }
+      v.u = v.scale * u;
     }
   }
   const double tau = settings_.lag;

@@ -14,6 +14,7 @@ constexpr std::array<std::string_view, 4> kRejectedCauses = {"non-finite", "too 
                                                              "impossible jump", "stale"};
 constexpr std::array<std::string_view, 4> kStopCauses = {"object at base", "critical region",
                                                          "object lost", "no valid measurement"};
+constexpr std::array<std::string_view, 2> kInterventionCauses = {"slowed", "stopped"};
 constexpr std::array<std::string_view, 5> kFallbackCauses = {"solve failed", "over time budget",
                                                              "over iteration budget", "injected",
                                                              "injected over budget"};
@@ -38,6 +39,8 @@ std::span<const std::string_view> run_event_causes(RunEventKind k) {
       return kStopCauses;
     case RunEventKind::kFallback:
       return kFallbackCauses;
+    case RunEventKind::kIntervention:
+      return kInterventionCauses;
     default:
       return {};
   }

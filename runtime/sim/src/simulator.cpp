@@ -161,7 +161,10 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     if (monitor) {
       const safety::MonitorVerdict v = monitor->check(m, cmd.u);
       u = v.u;
-      if (v.intervened) r.events.push_back(RunEvent{t, v.object, RunEventKind::kIntervention, {}});
+      if (v.intervened)
+        r.events.push_back(
+            RunEvent{t, v.object, RunEventKind::kIntervention,
+                     run_event_causes(RunEventKind::kIntervention)[v.scale > 0.0 ? 0 : 1]});
     }
     if (!within(s.arm.rate_bounds, u)) ++r.summary.rate_bound_violations;
 

@@ -4,7 +4,8 @@
 // MonitorSettings::object_speed, whatever velocity was measured. A command passes if the arm,
 // moving by it for one sample and then stopping (through the assumed actuator lag), stays clear
 // of every reachable set until it stands; or if, wherever it does not, it stays clearer than
-// stopping now would. Otherwise the monitor replaces the command by a stop.
+// stopping now would. Otherwise the monitor slows the command (to a half, a quarter or an eighth
+// of it) where that passes, and replaces it by a stop where nothing does.
 //
 // An object no longer measured is kept until its reachable set reaches beyond the detection
 // circle: then it may have left, which a working sensor cannot tell from a dropout.
@@ -25,7 +26,8 @@ namespace rmpc::safety {
 
 struct MonitorVerdict {
   model::Joints<double> u = model::Joints<double>::Zero();  // the command to apply
-  bool intervened = false;  // u is a stop in place of the controller's command
+  bool intervened = false;  // u is not the controller's command but scale times it
+  double scale = 1.0;       // 0.5, 0.25 or 0.125 when slowed, 0 when stopped
   int object = -1;          // the object whose reachable set decided it, when intervened
 };
 
@@ -61,6 +63,9 @@ class SafetyMonitor {
   void update_tracks(const control::Measurement& m);
   void take(const control::ObjectMeasurement& o, double t_measured);
   Path path(const model::Joints<double>& x, const model::Joints<double>& u, double t) const;
+  // Whether the command u passes (see above); object: the track deciding where it does not.
+  bool passes(const control::Measurement& m, const model::Joints<double>& u, const Path& stopping,
+              int* object) const;
   // The least clearance bound over the tracks at the path's point j, and the track deciding it.
   double least_clearance(const Path& p, int j, int* object) const;
 

@@ -23,7 +23,8 @@ enum class RunEventKind {
   kStop,       // a stop begins (object -1); cause: control::stop_cause_name
   kFallback,   // a solve not used (object -1); cause: control::fallback_cause_name
   // The safety monitor (safety::SafetyMonitor).
-  kIntervention,  // a command replaced by a stop; object: the one whose reachable set decided
+  kIntervention,  // a command slowed or replaced by a stop (cause "slowed", "stopped"); object:
+                  // the one whose reachable set decided
 };
 
 // "dropout", "missed", "invalid", "outlier", "frozen", "late", "rejected", "predicted", "stop",
