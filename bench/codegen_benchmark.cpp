@@ -134,7 +134,7 @@ void print_reference_problem_operations() {
       {"f", 325}, {"grad_f", 327}, {"g", 1770}, {"jac_g", 2362}, {"hess_l", 5305}};
   const auto arm = rmpc::config::load_arm_config(RMPC_DEFAULT_ARM);
   const auto package = rmpc::nlp::solver_package(
-      rmpc::nlp::make_nlp(rmpc::nlp::Formulation::kPaperRmpc, arm, 20), "ops", {});
+      rmpc::nlp::make_nlp(rmpc::nlp::Formulation::kPaperRmpc, arm.rmpc_options(20)), "ops", {});
   fmt::print(
       "\npaper-rmpc, default arm, N = 20: what is emitted per function against CasADi 3.7.2's SX "
       "instructions for the same NLP (target: no more). CasADi counts its input, output and "

@@ -33,13 +33,15 @@ if(RMPC_BUILD_CLI)
   list(APPEND tools rmpc)
 endif()
 rmpc_install_component(Targets ${tools})
-rmpc_install_component(config rmpc_model rmpc_config rmpc_config_toml_reader)
-rmpc_install_component(codegen rmpc_io rmpc_codegen rmpc_nlp)
+# The generator (codegen, with the arm model) needs nothing of the runtime: config fills its
+# options.
+rmpc_install_component(codegen rmpc_model rmpc_io rmpc_codegen rmpc_nlp)
+rmpc_install_component(config rmpc_config rmpc_config_toml_reader)
 rmpc_install_component(solver rmpc_solver)
 rmpc_install_component(builder rmpc_builder)
 rmpc_install_component(control rmpc_control)
 rmpc_install_component(sim rmpc_sim)
-set(RMPC_INSTALLED_COMPONENTS config codegen solver builder control sim)
+set(RMPC_INSTALLED_COMPONENTS codegen config solver builder control sim)
 set(header_dirs codegen/include codegen/io/include codegen/nlp/include runtime/config/include
                 runtime/solver/include runtime/builder/include runtime/control/include
                 runtime/sim/include)

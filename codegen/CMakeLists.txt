@@ -31,11 +31,6 @@ target_link_libraries(rmpc_codegen
   PRIVATE fmt::fmt rmpc::io rmpc::compile_options)
 add_subdirectory(nlp)
 
-# rmpc-codegen: the solver-package generator.
-add_executable(rmpc-codegen tools/rmpc_codegen.cpp)
-target_link_libraries(rmpc-codegen PRIVATE rmpc::nlp rmpc::config fmt::fmt rmpc::version
-                                           rmpc::compile_options)
-
 # rmpc-actuator-codegen: the C of the continuous actuator models for rmpc::validate.
 add_executable(rmpc-actuator-codegen tools/rmpc_actuator_codegen.cpp)
 target_link_libraries(rmpc-actuator-codegen PRIVATE rmpc::codegen fmt::fmt rmpc::compile_options)

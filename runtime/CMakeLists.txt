@@ -1,4 +1,5 @@
 add_subdirectory(config)
+add_subdirectory(codegen_tool)
 add_subdirectory(solver)
 add_subdirectory(builder)
 add_subdirectory(control)

@@ -39,6 +39,44 @@ add_test(NAME generated_drift_test
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/drift
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckGenerated.cmake)
 
+# codegen/ links and includes nothing of runtime/. The links are read here, at configure time,
+# through every target a codegen target links (imported ones are not the project's).
+set(codegen_runtime_links)
+foreach(codegen_target rmpc_model rmpc_io rmpc_codegen rmpc_nlp rmpc-actuator-codegen)
+  set(todo ${codegen_target})
+  set(seen)
+  while(todo)
+    list(POP_FRONT todo t)
+    string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" t "${t}")
+    if(t IN_LIST seen OR NOT TARGET ${t})
+      continue()
+    endif()
+    list(APPEND seen ${t})
+    get_target_property(aliased ${t} ALIASED_TARGET)
+    if(aliased)
+      set(t ${aliased})
+    endif()
+    get_target_property(imported ${t} IMPORTED)
+    if(imported)
+      continue()
+    endif()
+    get_target_property(dir ${t} SOURCE_DIR)
+    if(dir MATCHES "^${PROJECT_SOURCE_DIR}/runtime(/|$)")
+      list(APPEND codegen_runtime_links "${codegen_target} -> ${t}")
+    endif()
+    foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(libraries ${t} ${property})
+      if(libraries)
+        list(APPEND todo ${libraries})
+      endif()
+    endforeach()
+  endwhile()
+endforeach()
+add_test(NAME codegen_independent_test
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 "-DRUNTIME_LINKS=${codegen_runtime_links}"
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckCodegenIndependent.cmake)
+
 # The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
           ssm_controller_test measurement_guard_test)

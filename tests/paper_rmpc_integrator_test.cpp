@@ -11,7 +11,7 @@
 TEST_CASE("RK4 and Euler dynamics constraints agree to rounding") {
   const auto arm = rmpc::config::load_arm_config(std::string(RMPC_SOURCE_DIR) +
                                                  "/examples/arms/default-arm.toml");
-  auto o = rmpc::nlp::paper_rmpc_options(arm, 5);
+  auto o = arm.rmpc_options(5);
   const auto euler = rmpc::nlp::paper_rmpc(o);
   o.integrator = rmpc::model::Integrator::kRk4;
   const auto rk4 = rmpc::nlp::paper_rmpc(o);

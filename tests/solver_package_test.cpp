@@ -143,7 +143,7 @@ TEST_CASE("generated derivatives agree with central finite differences") {
 
 TEST_CASE("the generated C matches the symbolic problem it came from") {
   const auto arm = rmpc::config::load_arm_config(RMPC_SOURCE_DIR "/examples/arms/default-arm.toml");
-  const auto nlp = rmpc::nlp::paper_rmpc(rmpc::nlp::paper_rmpc_options(arm, 20));
+  const auto nlp = rmpc::nlp::paper_rmpc(arm.rmpc_options(20));
   const rmpc::codegen::Function f("fg", {{"w", nlp.w}, {"p", nlp.p}}, {{"f", nlp.f}, {"g", nlp.g}});
   std::mt19937 rng(7);
   for (int trial = 0; trial < 10; ++trial) {

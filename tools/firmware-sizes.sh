@@ -6,7 +6,8 @@
 # format) with its work array (the largest SZ_W x sizeof(real_t), one array shared by all
 # functions), then .text and work bytes per function.
 #   tools/firmware-sizes.sh [--build DIR] [--real double|float] [--opt -Os]
-# DIR is the build directory holding codegen/rmpc-codegen (default: build/fw, else build).
+# DIR is the build directory holding runtime/codegen_tool/rmpc-codegen (default: build/fw, else
+# build).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="" real=double opt=-Os
@@ -20,10 +21,10 @@ while (($#)); do
 done
 if [[ -z $build ]]; then
   for d in "$root/build/fw" "$root/build"; do
-    [[ -x $d/codegen/rmpc-codegen ]] && build=$d && break
+    [[ -x $d/runtime/codegen_tool/rmpc-codegen ]] && build=$d && break
   done
 fi
-gen=${build:+$build/codegen/rmpc-codegen}
+gen=${build:+$build/runtime/codegen_tool/rmpc-codegen}
 [[ -n $gen && -x $gen ]] || { echo "firmware-sizes: no rmpc-codegen; build first (cmake --build build/fw)" >&2; exit 1; }
 for t in arm-none-eabi-gcc arm-none-eabi-size; do
   command -v $t >/dev/null || { echo "firmware-sizes: $t not found; run tools/install-deps.sh" >&2; exit 1; }

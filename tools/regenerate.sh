@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
 for formulation in paper-rmpc whole-arm-rmpc; do
-  "$build/codegen/rmpc-codegen" --config examples/arms/default-arm.toml --horizon 20 \
+  "$build/runtime/codegen_tool/rmpc-codegen" --config examples/arms/default-arm.toml --horizon 20 \
     --formulation "$formulation" --out generated/default-arm
 done

@@ -5,4 +5,4 @@ add_library(rmpc_nlp src/nlp.cpp src/paper_rmpc.cpp src/solver_package.cpp src/w
 add_library(rmpc::nlp ALIAS rmpc_nlp)
 target_include_directories(rmpc_nlp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:include>)
-target_link_libraries(rmpc_nlp PUBLIC rmpc::codegen rmpc::config PRIVATE rmpc::compile_options)
+target_link_libraries(rmpc_nlp PUBLIC rmpc::codegen PRIVATE rmpc::compile_options)

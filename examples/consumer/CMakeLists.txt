@@ -11,7 +11,7 @@ set(RMPC_SOURCE_DIR "" CACHE PATH "rmpc's source tree, to build it here instead 
 if(RMPC_SOURCE_DIR)
   add_subdirectory(${RMPC_SOURCE_DIR} rmpc EXCLUDE_FROM_ALL)
 else()
-  find_package(rmpc 0.1 REQUIRED COMPONENTS solver codegen)
+  find_package(rmpc 0.1 REQUIRED COMPONENTS solver codegen config)  # config: the arm file
 endif()
 
 rmpc_add_solver_package(my_arm_pkg CONFIG arms/my-arm.toml NAME my_arm)

@@ -19,10 +19,7 @@ Formulation parse_formulation(std::string_view name) {
                               "' (paper-rmpc or whole-arm-rmpc)");
 }
 
-Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon,
-             model::Integrator integrator) {
-  PaperRmpcOptions options = paper_rmpc_options(arm, horizon);
-  options.integrator = integrator;
+Nlp make_nlp(Formulation f, const model::RmpcOptions& options) {
   return f == Formulation::kPaperRmpc ? paper_rmpc(options) : whole_arm_rmpc(options);
 }
 

@@ -7,26 +7,14 @@ namespace rmpc::nlp {
 
 using codegen::Expr;
 
-model::Joints<Expr> dynamics(const PaperRmpcOptions& o, const model::Joints<Expr>& x,
+model::Joints<Expr> dynamics(const model::RmpcOptions& o, const model::Joints<Expr>& x,
                              const model::Joints<Expr>& u) {
   if (o.integrator == model::Integrator::kEuler) return model::euler_step<Expr>(x, u, o.dt);
   const auto rates = [](const model::Joints<Expr>&, const model::Joints<Expr>& v) { return v; };
   return model::rk4_discretisation(rates, x, u, o.dt);
 }
 
-PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon) {
-  PaperRmpcOptions o;
-  o.links = arm.links;
-  o.feasible = arm.feasible_set();
-  o.dt = arm.dt;
-  o.horizon = horizon;
-  o.weights = arm.weights;
-  o.slack_max = arm.eps_max;
-  o.progress_weight = arm.w_theta;
-  return o;
-}
-
-Nlp paper_rmpc(const PaperRmpcOptions& o) {
+Nlp paper_rmpc(const model::RmpcOptions& o) {
   Nlp nlp = stage_problem("paper_rmpc", o, kPaperStageW, kPaperStageG);
   const int n = o.horizon;
 
@@ -52,7 +40,7 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
   return nlp;
 }
 
-StageTemplate paper_rmpc_stage(const PaperRmpcOptions& o) {
+StageTemplate paper_rmpc_stage(const model::RmpcOptions& o) {
   check_options("paper_rmpc", o);
   // The equations of one stage of paper_rmpc(), in the same order.
   StageTemplate t;

@@ -18,7 +18,7 @@ namespace rmpc::nlp {
 
 // Throws std::invalid_argument, naming the problem, for a horizon below 1 or a non-positive
 // sample time.
-inline void check_options(const std::string& name, const PaperRmpcOptions& o) {
+inline void check_options(const std::string& name, const model::RmpcOptions& o) {
   if (o.horizon < 1)
     throw std::invalid_argument(fmt::format("{}: horizon {} is below 1", name, o.horizon));
   if (!(o.dt > 0))
@@ -26,7 +26,7 @@ inline void check_options(const std::string& name, const PaperRmpcOptions& o) {
 }
 
 // An empty problem `name` at the options' horizon, with its stage sizes (check_options first).
-inline Nlp stage_problem(const std::string& name, const PaperRmpcOptions& o, int stage_w,
+inline Nlp stage_problem(const std::string& name, const model::RmpcOptions& o, int stage_w,
                          int stage_g) {
   check_options(name, o);
   Nlp nlp;
@@ -45,7 +45,7 @@ class RmpcStages {
   };
 
   // Starts the stages at the parameter x0 of `nlp` (whose p the caller has laid out).
-  RmpcStages(Nlp& nlp, const PaperRmpcOptions& o, const model::Joints<codegen::Expr>& x0)
+  RmpcStages(Nlp& nlp, const model::RmpcOptions& o, const model::Joints<codegen::Expr>& x0)
       : nlp_(nlp), o_(o), x_(x0), x0_(x0) {
     nlp_.f = 0.0;
   }
@@ -95,7 +95,7 @@ class RmpcStages {
   }
 
   Nlp& nlp_;
-  const PaperRmpcOptions& o_;
+  const model::RmpcOptions& o_;
   model::Joints<codegen::Expr> x_, x0_;
 };
 

@@ -15,7 +15,7 @@ Expr horizontal_sq(const model::Vec3<Expr>& p) {
 
 }  // namespace
 
-Nlp whole_arm_rmpc(const PaperRmpcOptions& o) {
+Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   Nlp nlp = stage_problem("whole_arm_rmpc", o, kWholeArmStageW, kWholeArmStageG);
   const int n = o.horizon;
 

@@ -55,7 +55,7 @@ BuiltPackage build_package(const config::ArmConfig& arm, const PackageBuildOptio
   cg.note = {fmt::format("Built at run time by rmpc::builder: {} for arm '{}', horizon {}.",
                          nlp::formulation_name(options.formulation), arm.name, horizon)};
   const auto package =
-      nlp::solver_package(nlp::make_nlp(options.formulation, arm, horizon), name, cg);
+      nlp::solver_package(nlp::make_nlp(options.formulation, arm.rmpc_options(horizon)), name, cg);
   const std::string header = package.header(), source = package.source();
   const std::uint64_t hash = config::Fnv1a().update(header).update(source).value();
   const std::string build_id = fmt::format("{} {:016x}", name, hash);

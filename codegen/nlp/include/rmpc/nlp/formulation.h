@@ -6,8 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "rmpc/config/arm_config.h"
-#include "rmpc/model/discretisation.h"
+#include "rmpc/model/rmpc_options.h"
 #include "rmpc/nlp/nlp.h"
 
 namespace rmpc::nlp {
@@ -18,9 +17,8 @@ std::string_view formulation_name(Formulation f);  // "paper-rmpc", "whole-arm-r
 // Throws std::invalid_argument naming the accepted names.
 Formulation parse_formulation(std::string_view name);
 
-// The problem for an arm file and horizon, its dynamics by the given integrator.
-Nlp make_nlp(Formulation f, const config::ArmConfig& arm, int horizon,
-             model::Integrator integrator = model::Integrator::kEuler);
+// The problem f for the options (which the runtime fills from an arm file).
+Nlp make_nlp(Formulation f, const model::RmpcOptions& options);
 
 // The default file name and C prefix of a package: package_name(arm, horizon) for paper-rmpc
 // (e.g. default_arm_n20), with "_whole" before the horizon for whole-arm-rmpc

@@ -33,6 +33,6 @@ inline constexpr int kWholeArmStageG = 18;
 inline constexpr double kRateWeightGrowth = 0.02;  // per stage, on c1..c3
 
 // Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
-Nlp whole_arm_rmpc(const PaperRmpcOptions& options);
+Nlp whole_arm_rmpc(const model::RmpcOptions& options);
 
 }  // namespace rmpc::nlp

@@ -12,6 +12,7 @@
 #include "rmpc/model/arm_kinematics.h"
 #include "rmpc/model/disturbance_set.h"
 #include "rmpc/model/feasible_set.h"
+#include "rmpc/model/rmpc_options.h"
 
 namespace rmpc::config {
 
@@ -51,6 +52,18 @@ struct ArmConfig {
     return {joint_bounds.as_array(), rate_bounds.as_array(), r_arm, z_min, z_max};
   }
   model::DisturbanceSet disturbance_set() const { return {delta_v, delta_z}; }
+  // The generator's options for this arm at horizon N (Euler dynamics).
+  model::RmpcOptions rmpc_options(int n) const {
+    model::RmpcOptions o;
+    o.links = links;
+    o.feasible = feasible_set();
+    o.dt = dt;
+    o.horizon = n;
+    o.weights = weights;
+    o.slack_max = eps_max;
+    o.progress_weight = w_theta;
+    return o;
+  }
 };
 
 // Reads and checks an arm file. Throws ConfigError (naming the file, line and key) when the file

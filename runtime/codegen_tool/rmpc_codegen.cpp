@@ -181,13 +181,13 @@ int main(int argc, char** argv) {
         fmt::format("Problem {} for arm '{}' (config FNV-1a {:016x}).", problem, arm.name,
                     file_hash(args.config))};
     doing = fmt::format("generating the {}-stage problem {}", n, name);
-    auto options = rmpc::nlp::paper_rmpc_options(arm, n);
+    rmpc::model::RmpcOptions options = arm.rmpc_options(n);
     options.integrator = args.integrator;
     const auto package =
-        args.loop ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
-                                                   rmpc::nlp::paper_rmpc_stage(options), name, cg)
-                  : rmpc::nlp::solver_package(
-                        rmpc::nlp::make_nlp(args.formulation, arm, n, args.integrator), name, cg);
+        args.loop
+            ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
+                                             rmpc::nlp::paper_rmpc_stage(options), name, cg)
+            : rmpc::nlp::solver_package(rmpc::nlp::make_nlp(args.formulation, options), name, cg);
     doing = fmt::format("writing {}", args.out.string());
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());
