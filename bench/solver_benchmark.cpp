@@ -367,8 +367,8 @@ int main(int argc, char** argv) {
       }
       previous = tuned.solution();
       previous_mumps = mumps_warm.solution();
-      x0.assign(cold_w.begin() + rmpc::solver::kFirstStateOffset,
-                cold_w.begin() + rmpc::solver::kFirstStateOffset + 4);
+      const int x1 = tuned.package().w_block("x").at(0);  // x_1, the first planned state
+      x0.assign(cold_w.begin() + x1, cold_w.begin() + x1 + 4);
     }
   }
   fmt::print("\nReceding horizon, N = 20, {} sequences of {} steps\n", sequences, steps - 1);

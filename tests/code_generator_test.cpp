@@ -1111,6 +1111,23 @@ TEST_CASE("invalid names throw std::invalid_argument") {
   CHECK_NOTHROW(bare.add(fn("arm_f")));
 }
 
+TEST_CASE("indexed defines are function-like macros; no two data define the same macro") {
+  CodeGenerator gen("pkg", CodeGenOptions{"p_", CodeGenOptions::Real::kDouble, {}});
+  gen.add_indexed_define("w_u", 0, 12, "u_k (rad/s)");
+  gen.add_indexed_define("p_z", 5, 1);
+  gen.add_define("w_u_size", 4);
+  const std::string h = gen.header();
+  CHECK_THAT(h, Catch::Contains("/* u_k (rad/s) */\n#define P_W_U(k) (0 + 12 * (k))\n"));
+  CHECK_THAT(h, Catch::Contains("#define P_P_Z(k) (5 + (k))\n"));
+  CHECK_THAT(gen.source(), !Catch::Contains("w_u"));
+  // The array x's size macro is X_SIZE: a define of that name would hide it, and the other way.
+  gen.add_array("x", std::vector<int>{1, 2});
+  CHECK_THROWS_WITH(gen.add_define("x_size", 2), Catch::Contains("'P_X_SIZE'"));
+  CHECK_THROWS_WITH(gen.add_array("w_u", std::vector<int>{1}), Catch::Contains("added twice"));
+  CHECK_NOTHROW(gen.add_array("w", std::vector<int>{1}));  // P_W_SIZE is free
+  CHECK_THROWS_WITH(gen.add_indexed_define("W_U", 0, 1), Catch::Contains("added twice"));
+}
+
 TEST_CASE("free text cannot break out of comments and strings") {
   // Banner notes and input/output names are free text: "*/" must not end a comment, two
   // question marks must not start a trigraph, "/*" must not nest.

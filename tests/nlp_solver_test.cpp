@@ -110,8 +110,8 @@ TEST_CASE("a warm start never needs more iterations than a cold start on the rec
         cold_total += cold.iterations;
       }
       previous = solver.solution();
-      x0.assign(cold_w.begin() + rmpc::solver::kFirstStateOffset,
-                cold_w.begin() + rmpc::solver::kFirstStateOffset + 4);
+      const int x1 = solver.package().w_block("x").at(0);  // x_1, the first planned state
+      x0.assign(cold_w.begin() + x1, cold_w.begin() + x1 + 4);
     }
   }
   WARN("receding horizon: " << warm_total << " warm iterations against " << cold_total << " cold");

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "default_arm_n20.h"
 #include "default_arm_whole_n20.h"
@@ -297,12 +298,68 @@ TEST_CASE("the default iteration budget keeps the paper's case free of fallbacks
   CHECK(again.summary.min_clearance == r.summary.min_clearance);
 }
 
+namespace {
+
+// The whole-arm package's symbols, its tables as given.
+rmpc::solver::PackageSymbols whole_arm_symbols(const char* const* p_names, const int* w_blocks) {
+  return {RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, f),
+          RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, grad_f),
+          RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, g),
+          RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, jac_g),
+          RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, hess_l),
+          RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_whole_n20_, w0),
+          default_arm_whole_n20_lbw,
+          default_arm_whole_n20_ubw,
+          default_arm_whole_n20_lbg,
+          default_arm_whole_n20_ubg,
+          default_arm_whole_n20_dims,
+          default_arm_whole_n20_w_block_names,
+          w_blocks,
+          default_arm_whole_n20_g_block_names,
+          default_arm_whole_n20_g_blocks,
+          p_names,
+          default_arm_whole_n20_p_blocks};
+}
+
+}  // namespace
+
+TEST_CASE("the controller finds its blocks by name and refuses a package without one, naming it") {
+  const auto sc = paper();
+  const rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
+  // The same package with its p block theta_hi under another name.
+  std::vector<const char*> names(
+      default_arm_whole_n20_p_block_names,
+      default_arm_whole_n20_p_block_names + DEFAULT_ARM_WHOLE_N20_P_BLOCK_NAMES_SIZE);
+  REQUIRE(std::string(names.back()) == "theta_hi");
+  names.back() = "theta_max";
+  const rmpc::solver::SolverPackage renamed(
+      "renamed", whole_arm_symbols(names.data(), default_arm_whole_n20_w_blocks));
+  CHECK_THROWS_WITH(rmpc::control::RmpcController(sc.arm, trajectory, renamed),
+                    Catch::Contains("package 'renamed' is not a whole-arm-rmpc package") &&
+                        Catch::Contains("no p block 'theta_hi'"));
+  // And with u of 3 values a stage: the name is there, its shape is not.
+  std::vector<int> w_blocks(default_arm_whole_n20_w_blocks,
+                            default_arm_whole_n20_w_blocks + DEFAULT_ARM_WHOLE_N20_W_BLOCKS_SIZE);
+  REQUIRE(std::string(default_arm_whole_n20_w_block_names[0]) == "u");
+  w_blocks[2] = 3;
+  const rmpc::solver::SolverPackage narrow(
+      "narrow", whole_arm_symbols(default_arm_whole_n20_p_block_names, w_blocks.data()));
+  CHECK_THROWS_WITH(rmpc::control::RmpcController(sc.arm, trajectory, narrow),
+                    Catch::Contains("w block 'u' has 3 values per stage, not 4 per stage"));
+  // The package as generated is taken.
+  CHECK_NOTHROW(rmpc::control::RmpcController(
+      sc.arm, trajectory,
+      rmpc::solver::SolverPackage("whole", whole_arm_symbols(default_arm_whole_n20_p_block_names,
+                                                             default_arm_whole_n20_w_blocks))));
+}
+
 TEST_CASE("a controller made for another problem is refused") {
   const auto sc = paper();
   CHECK_THROWS_WITH(
       rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                     RMPC_SOLVER_PACKAGE(default_arm_n20_)),
-      Catch::Contains("not the whole-arm problem"));
+      Catch::Contains("package 'default_arm_n20_' is not a whole-arm-rmpc package") &&
+          Catch::Contains("no p block 'R_in'"));
   rmpc::control::RmpcSettings bad;
   bad.solve_budget_ms = 0.0;
   CHECK_THROWS_WITH(

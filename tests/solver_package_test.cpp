@@ -54,11 +54,10 @@ TEST_CASE("the reference problem has the spec's dimensions and sparsity") {
   // augmented system that an independent implementation of the same NLP reports.
   CHECK(pkg.jac_g().nnz() == 696);
   CHECK(pkg.hess_l().nnz() == 200);
-  CHECK(pkg.parameter("x0").offset == 0);
-  CHECK(pkg.parameter("theta_ref").offset == 4);
-  CHECK(pkg.parameter("z_req").size == 20);
-  CHECK(pkg.parameter("R_eff").offset == 25);
-  CHECK_THROWS_WITH(pkg.parameter("nope"), Catch::Contains("nope"));
+  CHECK(pkg.p_block("x0").offset == 0);
+  CHECK(pkg.p_block("theta_ref").offset == 4);
+  CHECK(pkg.p_block("z_req").at(19) == 24);
+  CHECK(pkg.p_block("R_eff").offset == 25);
   // Bounds in the spec's order: u, s, eps, x per stage.
   CHECK(pkg.lbw()[0] == -0.8);
   CHECK(pkg.ubw()[3] == 1.0);
@@ -72,6 +71,72 @@ TEST_CASE("the reference problem has the spec's dimensions and sparsity") {
   CHECK(std::isinf(pkg.lbg()[4]));
   CHECK(pkg.lbg()[11] == 0.0);
   CHECK(std::isinf(pkg.ubg()[11]));
+}
+
+TEST_CASE("SolverPackage looks up w, g and p blocks by name, as the header's macros place them") {
+  const auto& pkg = package();
+  const rmpc::solver::LayoutBlock& u = pkg.w_block("u");
+  CHECK(u.per_stage());
+  CHECK(u.size == DEFAULT_ARM_N20_W_U_SIZE);
+  CHECK(u.stages == 20);
+  for (int k : {0, 7, 19}) {
+    CHECK(u.at(k) == DEFAULT_ARM_N20_W_U(k));
+    CHECK(pkg.w_block("x").at(k, 3) == DEFAULT_ARM_N20_W_X(k) + 3);
+    CHECK(pkg.g_block("floor").at(k) == DEFAULT_ARM_N20_G_FLOOR(k));
+    CHECK(pkg.p_block("z_req").at(k) == DEFAULT_ARM_N20_P_Z_REQ(k));
+  }
+  CHECK(pkg.w_block("x").at(0) == 8);  // x_1 after u_0, s_0 and eps_0 (the spec's order)
+  const rmpc::solver::LayoutBlock& x0 = pkg.p_block("x0");
+  CHECK_FALSE(x0.per_stage());
+  CHECK(x0.at(0, 3) == DEFAULT_ARM_N20_P_X0 + 3);
+  CHECK(pkg.p_block("R_eff").at(0) == DEFAULT_ARM_N20_P_R_EFF);
+  // The blocks cover each vector: their sizes add up to its length.
+  for (const auto* blocks : {&pkg.w_blocks(), &pkg.g_blocks(), &pkg.p_blocks()}) {
+    int n = 0;
+    for (const auto& b : *blocks) n += b.size * b.stages;
+    const int length = blocks == &pkg.w_blocks()   ? pkg.n_w()
+                       : blocks == &pkg.g_blocks() ? pkg.n_g()
+                                                   : pkg.n_p();
+    CHECK(n == length);
+  }
+  // An unknown name, or an index outside a block, is named with the package and what it has.
+  CHECK_THROWS_WITH(pkg.w_block("nope"),
+                    Catch::Contains("solver package 'default_arm_n20_' has no w block 'nope'") &&
+                        Catch::Contains("u, s, eps, x"));
+  CHECK_THROWS_WITH(pkg.p_block("R_in"), Catch::Contains("no p block 'R_in'"));
+  CHECK_THROWS_WITH(pkg.g_block("u"), Catch::Contains("no g block 'u'"));
+  CHECK_THROWS_AS(pkg.p_block("nope"), std::out_of_range);
+  CHECK_THROWS_WITH(u.at(20), Catch::Contains("w block 'u': stage 20 is outside 0 .. 19"));
+  CHECK_THROWS_WITH(u.at(0, 4), Catch::Contains("element 4 is outside 0 .. 3"));
+  CHECK_THROWS_WITH(x0.at(1), Catch::Contains("stage 1 is outside 0 .. 0"));
+}
+
+TEST_CASE("a package whose layout table reaches outside its vector is refused, naming the block") {
+  rmpc::solver::PackageSymbols s = {RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, f),
+                                    RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, grad_f),
+                                    RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, g),
+                                    RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, jac_g),
+                                    RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, hess_l),
+                                    RMPC_SOLVER_PACKAGE_FUNCTION(default_arm_n20_, w0),
+                                    default_arm_n20_lbw,
+                                    default_arm_n20_ubw,
+                                    default_arm_n20_lbg,
+                                    default_arm_n20_ubg,
+                                    default_arm_n20_dims,
+                                    default_arm_n20_w_block_names,
+                                    default_arm_n20_w_blocks,
+                                    default_arm_n20_g_block_names,
+                                    default_arm_n20_g_blocks,
+                                    default_arm_n20_p_block_names,
+                                    default_arm_n20_p_blocks};
+  std::vector<int> w_blocks(default_arm_n20_w_blocks,
+                            default_arm_n20_w_blocks + DEFAULT_ARM_N20_W_BLOCKS_SIZE);
+  w_blocks[9 + 2] = 5;  // x: 5 values per stage, past the end of w at the last stage
+  s.w_blocks = w_blocks.data();
+  CHECK_THROWS_WITH(SolverPackage("bad", s),
+                    Catch::Contains("solver package 'bad': w block 'x' lies outside w"));
+  s.w_blocks = nullptr;
+  CHECK_THROWS_WITH(SolverPackage("bad", s), Catch::Contains("layout missing"));
 }
 
 TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x0") {

@@ -312,9 +312,15 @@ std::string CodeGenerator::data_type(Data::Kind kind) const {
     case Data::Kind::kString:
       return "char* const";
     case Data::Kind::kDefine:
+    case Data::Kind::kIndexed:
       break;
   }
   return "";
+}
+
+std::string CodeGenerator::macro(const Data& d) const {
+  const bool array = d.kind != Data::Kind::kDefine && d.kind != Data::Kind::kIndexed;
+  return upper(options_.prefix + d.name) + (array ? "_SIZE" : "");
 }
 
 void CodeGenerator::add_data(Data d) {
@@ -328,7 +334,11 @@ void CodeGenerator::add_data(Data d) {
   // The array and its macro must not clash with C, the package's own names or a function's.
   const std::string& prefix = options_.prefix;
   const std::string id = prefix + d.name;
-  const std::string macro = upper(id) + (d.kind == Data::Kind::kDefine ? "" : "_SIZE");
+  const std::string macro = this->macro(d);
+  for (const auto& e : data_)  // e.g. the define X_SIZE and the array x's size
+    if (this->macro(e) == macro)
+      throw std::invalid_argument("CodeGenerator: data '" + d.name + "' would define '" + macro +
+                                  "', which data '" + e.name + "' defines too");
   auto fail = [&](const std::string& why) {
     throw std::invalid_argument("CodeGenerator: data '" + d.name + "' would define '" + id + "', " +
                                 why);
@@ -367,6 +377,11 @@ void CodeGenerator::add_strings(const std::string& name, const std::vector<std::
 
 void CodeGenerator::add_define(const std::string& name, long value, const std::string& comment) {
   add_data({name, comment, Data::Kind::kDefine, {std::to_string(value)}});
+}
+
+void CodeGenerator::add_indexed_define(const std::string& name, long offset, long stride,
+                                       const std::string& comment) {
+  add_data({name, comment, Data::Kind::kIndexed, {std::to_string(offset), std::to_string(stride)}});
 }
 
 std::string CodeGenerator::header() const {
@@ -410,6 +425,11 @@ std::string CodeGenerator::header() const {
     if (!d.comment.empty()) fmt::format_to(it, "/* {} */\n", comment_text(d.comment));
     if (d.kind == Data::Kind::kDefine) {
       fmt::format_to(it, "#define {} {}\n", m, d.items.front());
+      continue;
+    }
+    if (d.kind == Data::Kind::kIndexed) {
+      const std::string step = d.items[1] == "1" ? "" : d.items[1] + " * ";
+      fmt::format_to(it, "#define {}(k) ({} + {}(k))\n", m, d.items[0], step);
       continue;
     }
     fmt::format_to(it, "#define {}_SIZE {}\nextern const {} {}{}[{}];\n", m, d.items.size(),
@@ -471,7 +491,7 @@ std::string CodeGenerator::source() const {
     fmt::format_to(it, "\n");
   }
   for (const Data& d : data_) {
-    if (d.kind == Data::Kind::kDefine) continue;
+    if (d.kind == Data::Kind::kDefine || d.kind == Data::Kind::kIndexed) continue;
     fmt::format_to(it, "const {} {}{}[{}] = {{{}}};\n", data_type(d.kind), options_.prefix, d.name,
                    d.items.size(), fmt::join(d.items, ", "));
   }

@@ -22,9 +22,9 @@ typedef fw_real_t real_t;
 #endif
 
 #define MAX2(a, b) ((a) > (b) ? (a) : (b))
-#define NLP_SZ_W                                                                   \
-  MAX2(MAX2(MAX2(DEFAULT_ARM_N20_F_SZ_W, DEFAULT_ARM_N20_GRAD_F_SZ_W),             \
-            MAX2(DEFAULT_ARM_N20_G_SZ_W, DEFAULT_ARM_N20_JAC_G_SZ_W)),             \
+#define NLP_SZ_W                                                       \
+  MAX2(MAX2(MAX2(DEFAULT_ARM_N20_F_SZ_W, DEFAULT_ARM_N20_GRAD_F_SZ_W), \
+            MAX2(DEFAULT_ARM_N20_G_SZ_W, DEFAULT_ARM_N20_JAC_G_SZ_W)), \
        DEFAULT_ARM_N20_HESS_L_SZ_W)
 #define FW_SZ_W MAX2(MAX2(FW_ARM_POINTS_SZ_W, FW_CONSTRAINTS_SZ_W), FW_SAFETY_SZ_W)
 #define SZ_W MAX2(NLP_SZ_W, FW_SZ_W)
@@ -34,6 +34,11 @@ typedef fw_real_t real_t;
 #define N_P DEFAULT_ARM_N20_N_P
 #define NNZ_JAC DEFAULT_ARM_N20_JAC_G_NNZ_OUT_0
 #define NNZ_HESS DEFAULT_ARM_N20_HESS_L_NNZ_OUT_0
+
+#define P_X0 DEFAULT_ARM_N20_P_X0
+#define P_THETA_REF DEFAULT_ARM_N20_P_THETA_REF
+#define P_Z_REQ(k) DEFAULT_ARM_N20_P_Z_REQ(k)
+#define P_R_EFF DEFAULT_ARM_N20_P_R_EFF
 
 static real_t work[SZ_W];
 static real_t nlp_w[N_W], nlp_p[N_P], nlp_lambda[N_G];
@@ -97,10 +102,12 @@ static int nlp(void) {
   /* Fixed inputs from integers, so that both platforms start from the same values. */
   for (i = 0; i < N_W; ++i) nlp_w[i] = R(0.01) * (real_t)((i * 37) % 101 - 50);
   for (i = 0; i < N_G; ++i) nlp_lambda[i] = R(0.02) * (real_t)((i * 53) % 97 - 48);
-  nlp_p[0] = R(0.1), nlp_p[1] = R(-0.2), nlp_p[2] = R(0.3), nlp_p[3] = R(0.4); /* x0 */
-  nlp_p[4] = R(1.0);                                                             /* theta_ref */
-  for (i = 0; i < DEFAULT_ARM_N20_HORIZON; ++i) nlp_p[5 + i] = R(0.5) + R(0.01) * (real_t)i;
-  nlp_p[5 + DEFAULT_ARM_N20_HORIZON] = R(3.2); /* R_eff */
+  /* p by the package's named blocks (x0, theta_ref, z_req_k, R_eff). */
+  nlp_p[P_X0 + 0] = R(0.1), nlp_p[P_X0 + 1] = R(-0.2);
+  nlp_p[P_X0 + 2] = R(0.3), nlp_p[P_X0 + 3] = R(0.4);
+  nlp_p[P_THETA_REF] = R(1.0);
+  for (i = 0; i < DEFAULT_ARM_N20_HORIZON; ++i) nlp_p[P_Z_REQ(i)] = R(0.5) + R(0.01) * (real_t)i;
+  nlp_p[P_R_EFF] = R(3.2);
   {
     const real_t* arg[4];
     real_t* res[1];
@@ -121,8 +128,37 @@ static int nlp(void) {
   return 0;
 }
 
+static int same_name(const char* a, const char* b) {
+  while (*a && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+
+/* The layout table agrees with the macros: the block named there sits where its macro says. */
+static int layout(void) {
+  static const struct {
+    const char* name;
+    int offset, stride, size;
+  } expected[] = {{"u", DEFAULT_ARM_N20_W_U(0), DEFAULT_ARM_N20_W_U(1) - DEFAULT_ARM_N20_W_U(0),
+                   DEFAULT_ARM_N20_W_U_SIZE},
+                  {"x", DEFAULT_ARM_N20_W_X(0), DEFAULT_ARM_N20_W_X(1) - DEFAULT_ARM_N20_W_X(0),
+                   DEFAULT_ARM_N20_W_X_SIZE}};
+  int b, e;
+  for (e = 0; e < 2; ++e) {
+    for (b = 0; b < DEFAULT_ARM_N20_W_BLOCK_NAMES_SIZE; ++b)
+      if (same_name(default_arm_n20_w_block_names[b], expected[e].name)) break;
+    if (b == DEFAULT_ARM_N20_W_BLOCK_NAMES_SIZE) return 1;
+    if (default_arm_n20_w_blocks[3 * b] != expected[e].offset ||
+        default_arm_n20_w_blocks[3 * b + 1] != expected[e].stride ||
+        default_arm_n20_w_blocks[3 * b + 2] != expected[e].size)
+      return 1;
+  }
+  printf(FMT, "w_x", 0, (double)DEFAULT_ARM_N20_W_X(0));
+  printf(FMT, "p_z_req", 0, (double)P_Z_REQ(0));
+  return 0;
+}
+
 int main(void) {
-  if (kinematics() || nlp()) return 2;
+  if (layout() || kinematics() || nlp()) return 2;
   printf("done %d %d\n", (int)sizeof(real_t), (int)(sizeof work));
   return 0;
 }

@@ -120,9 +120,9 @@ const int* default_arm_n20_w0_sparsity_out(int i);
 #define DEFAULT_ARM_N20_STAGE_W 12
 /* constraints per stage */
 #define DEFAULT_ARM_N20_STAGE_G 13
-/* n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks */
-#define DEFAULT_ARM_N20_DIMS_SIZE 7
-extern const int default_arm_n20_dims[7];
+/* n_w, n_g, n_p, horizon, stage_w, stage_g, blocks of w, of g and of p */
+#define DEFAULT_ARM_N20_DIMS_SIZE 9
+extern const int default_arm_n20_dims[9];
 /* variable bounds */
 #define DEFAULT_ARM_N20_LBW_SIZE 240
 extern const default_arm_n20_real_t default_arm_n20_lbw[240];
@@ -133,13 +133,60 @@ extern const default_arm_n20_real_t default_arm_n20_ubw[240];
 extern const default_arm_n20_real_t default_arm_n20_lbg[260];
 #define DEFAULT_ARM_N20_UBG_SIZE 260
 extern const default_arm_n20_real_t default_arm_n20_ubg[260];
-/* parameter layout: block names, offsets and sizes in p */
-#define DEFAULT_ARM_N20_P_NAMES_SIZE 4
-extern const char* const default_arm_n20_p_names[4];
-#define DEFAULT_ARM_N20_P_OFFSETS_SIZE 4
-extern const int default_arm_n20_p_offsets[4];
-#define DEFAULT_ARM_N20_P_SIZES_SIZE 4
-extern const int default_arm_n20_p_sizes[4];
+/* w block u, per stage k = 0 .. 19: u_k, the joint rates held over stage k (alpha', beta', gamma', theta'); u_0 is the command (rad/s); 4 values */
+#define DEFAULT_ARM_N20_W_U(k) (0 + 12 * (k))
+#define DEFAULT_ARM_N20_W_U_SIZE 4
+/* w block s, per stage k = 0 .. 19: s_k, the bounds on |u_k| of alpha, beta, gamma (epigraph variables) (rad/s); 3 values */
+#define DEFAULT_ARM_N20_W_S(k) (4 + 12 * (k))
+#define DEFAULT_ARM_N20_W_S_SIZE 3
+/* w block eps, per stage k = 0 .. 19: eps_k, the slack of stage k's floor constraints (m); 1 value */
+#define DEFAULT_ARM_N20_W_EPS(k) (7 + 12 * (k))
+#define DEFAULT_ARM_N20_W_EPS_SIZE 1
+/* w block x, per stage k = 0 .. 19: x_{k+1}, the joint angles (alpha, beta, gamma, theta) at the end of stage k (rad); 4 values */
+#define DEFAULT_ARM_N20_W_X(k) (8 + 12 * (k))
+#define DEFAULT_ARM_N20_W_X_SIZE 4
+/* w's blocks by name, and their offset, stride and size in w_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_N20_W_BLOCK_NAMES_SIZE 4
+extern const char* const default_arm_n20_w_block_names[4];
+#define DEFAULT_ARM_N20_W_BLOCKS_SIZE 12
+extern const int default_arm_n20_w_blocks[12];
+/* g block dynamics, per stage k = 0 .. 19: x_{k+1} - F(x_k, u_k) = 0, per joint (rad); 4 values */
+#define DEFAULT_ARM_N20_G_DYNAMICS(k) (0 + 13 * (k))
+#define DEFAULT_ARM_N20_G_DYNAMICS_SIZE 4
+/* g block abs_u, per stage k = 0 .. 19: u_k,i - s_k,i <= 0 and -u_k,i - s_k,i <= 0 for alpha, beta, gamma, in pairs (rad/s); 6 values */
+#define DEFAULT_ARM_N20_G_ABS_U(k) (4 + 13 * (k))
+#define DEFAULT_ARM_N20_G_ABS_U_SIZE 6
+/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - R_eff^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
+#define DEFAULT_ARM_N20_G_REACH(k) (10 + 13 * (k))
+#define DEFAULT_ARM_N20_G_REACH_SIZE 1
+/* g block floor, per stage k = 0 .. 19: z + eps_k - z_req_k >= 0 at P4 (end of stage k) (m); 1 value */
+#define DEFAULT_ARM_N20_G_FLOOR(k) (11 + 13 * (k))
+#define DEFAULT_ARM_N20_G_FLOOR_SIZE 1
+/* g block ceiling, per stage k = 0 .. 19: z - z_max <= 0 at P4 (end of stage k) (m); 1 value */
+#define DEFAULT_ARM_N20_G_CEILING(k) (12 + 13 * (k))
+#define DEFAULT_ARM_N20_G_CEILING_SIZE 1
+/* g's blocks by name, and their offset, stride and size in g_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_N20_G_BLOCK_NAMES_SIZE 5
+extern const char* const default_arm_n20_g_block_names[5];
+#define DEFAULT_ARM_N20_G_BLOCKS_SIZE 15
+extern const int default_arm_n20_g_blocks[15];
+/* p block x0, once: x_0, the joint angles (alpha, beta, gamma, theta) the arm is at now (rad); 4 values */
+#define DEFAULT_ARM_N20_P_X0 0
+#define DEFAULT_ARM_N20_P_X0_SIZE 4
+/* p block theta_ref, once: theta_ref, the base rotation the progress term tracks (rad); 1 value */
+#define DEFAULT_ARM_N20_P_THETA_REF 4
+#define DEFAULT_ARM_N20_P_THETA_REF_SIZE 1
+/* p block z_req, per stage k = 0 .. 19: z_req_k, the floor the end effector clears at the end of stage k (z_min, or an object's height + delta_z) (m); 1 value */
+#define DEFAULT_ARM_N20_P_Z_REQ(k) (5 + (k))
+#define DEFAULT_ARM_N20_P_Z_REQ_SIZE 1
+/* p block R_eff, once: R_eff, the tightened reach radius R_arm - delta_v dt (m); 1 value */
+#define DEFAULT_ARM_N20_P_R_EFF 25
+#define DEFAULT_ARM_N20_P_R_EFF_SIZE 1
+/* p's blocks by name, and their offset, stride and size in p_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_N20_P_BLOCK_NAMES_SIZE 4
+extern const char* const default_arm_n20_p_block_names[4];
+#define DEFAULT_ARM_N20_P_BLOCKS_SIZE 12
+extern const int default_arm_n20_p_blocks[12];
 
 #ifdef __cplusplus
 }

@@ -120,9 +120,9 @@ const int* default_arm_whole_n20_w0_sparsity_out(int i);
 #define DEFAULT_ARM_WHOLE_N20_STAGE_W 12
 /* constraints per stage */
 #define DEFAULT_ARM_WHOLE_N20_STAGE_G 18
-/* n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks */
-#define DEFAULT_ARM_WHOLE_N20_DIMS_SIZE 7
-extern const int default_arm_whole_n20_dims[7];
+/* n_w, n_g, n_p, horizon, stage_w, stage_g, blocks of w, of g and of p */
+#define DEFAULT_ARM_WHOLE_N20_DIMS_SIZE 9
+extern const int default_arm_whole_n20_dims[9];
 /* variable bounds */
 #define DEFAULT_ARM_WHOLE_N20_LBW_SIZE 240
 extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbw[240];
@@ -133,13 +133,75 @@ extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubw[240];
 extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbg[360];
 #define DEFAULT_ARM_WHOLE_N20_UBG_SIZE 360
 extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubg[360];
-/* parameter layout: block names, offsets and sizes in p */
-#define DEFAULT_ARM_WHOLE_N20_P_NAMES_SIZE 7
-extern const char* const default_arm_whole_n20_p_names[7];
-#define DEFAULT_ARM_WHOLE_N20_P_OFFSETS_SIZE 7
-extern const int default_arm_whole_n20_p_offsets[7];
-#define DEFAULT_ARM_WHOLE_N20_P_SIZES_SIZE 7
-extern const int default_arm_whole_n20_p_sizes[7];
+/* w block u, per stage k = 0 .. 19: u_k, the joint rates held over stage k (alpha', beta', gamma', theta'); u_0 is the command (rad/s); 4 values */
+#define DEFAULT_ARM_WHOLE_N20_W_U(k) (0 + 12 * (k))
+#define DEFAULT_ARM_WHOLE_N20_W_U_SIZE 4
+/* w block s, per stage k = 0 .. 19: s_k, the bounds on |u_k| of alpha, beta, gamma (epigraph variables) (rad/s); 3 values */
+#define DEFAULT_ARM_WHOLE_N20_W_S(k) (4 + 12 * (k))
+#define DEFAULT_ARM_WHOLE_N20_W_S_SIZE 3
+/* w block eps, per stage k = 0 .. 19: eps_k, the slack of stage k's floor constraints (m); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_W_EPS(k) (7 + 12 * (k))
+#define DEFAULT_ARM_WHOLE_N20_W_EPS_SIZE 1
+/* w block x, per stage k = 0 .. 19: x_{k+1}, the joint angles (alpha, beta, gamma, theta) at the end of stage k (rad); 4 values */
+#define DEFAULT_ARM_WHOLE_N20_W_X(k) (8 + 12 * (k))
+#define DEFAULT_ARM_WHOLE_N20_W_X_SIZE 4
+/* w's blocks by name, and their offset, stride and size in w_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_WHOLE_N20_W_BLOCK_NAMES_SIZE 4
+extern const char* const default_arm_whole_n20_w_block_names[4];
+#define DEFAULT_ARM_WHOLE_N20_W_BLOCKS_SIZE 12
+extern const int default_arm_whole_n20_w_blocks[12];
+/* g block dynamics, per stage k = 0 .. 19: x_{k+1} - F(x_k, u_k) = 0, per joint (rad); 4 values */
+#define DEFAULT_ARM_WHOLE_N20_G_DYNAMICS(k) (0 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_DYNAMICS_SIZE 4
+/* g block abs_u, per stage k = 0 .. 19: u_k,i - s_k,i <= 0 and -u_k,i - s_k,i <= 0 for alpha, beta, gamma, in pairs (rad/s); 6 values */
+#define DEFAULT_ARM_WHOLE_N20_G_ABS_U(k) (4 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_ABS_U_SIZE 6
+/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - R_out_k^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_G_REACH(k) (10 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_REACH_SIZE 1
+/* g block disk, per stage k = 0 .. 19: x^2 + y^2 - R_in_k^2 <= 0 at P3, then at P2 (m^2); 2 values */
+#define DEFAULT_ARM_WHOLE_N20_G_DISK(k) (11 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_DISK_SIZE 2
+/* g block floor, per stage k = 0 .. 19: z + eps_k - z_req_k >= 0 at P4, then at P3 (m); 2 values */
+#define DEFAULT_ARM_WHOLE_N20_G_FLOOR(k) (13 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_FLOOR_SIZE 2
+/* g block ceiling, per stage k = 0 .. 19: z - z_max <= 0 at P4 (m); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_G_CEILING(k) (15 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_CEILING_SIZE 1
+/* g block theta, per stage k = 0 .. 19: theta_{k+1} - theta_hi_k <= 0, then theta_lo_k - theta_{k+1} <= 0 (rad); 2 values */
+#define DEFAULT_ARM_WHOLE_N20_G_THETA(k) (16 + 18 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_THETA_SIZE 2
+/* g's blocks by name, and their offset, stride and size in g_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_WHOLE_N20_G_BLOCK_NAMES_SIZE 7
+extern const char* const default_arm_whole_n20_g_block_names[7];
+#define DEFAULT_ARM_WHOLE_N20_G_BLOCKS_SIZE 21
+extern const int default_arm_whole_n20_g_blocks[21];
+/* p block x0, once: x_0, the joint angles (alpha, beta, gamma, theta) the arm is at now (rad); 4 values */
+#define DEFAULT_ARM_WHOLE_N20_P_X0 0
+#define DEFAULT_ARM_WHOLE_N20_P_X0_SIZE 4
+/* p block theta_ref, once: theta_ref, the base rotation the progress term tracks (rad); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_REF 4
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_REF_SIZE 1
+/* p block z_req, per stage k = 0 .. 19: z_req_k, the floor P3 and P4 clear at the end of stage k (m); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_Z_REQ(k) (5 + (k))
+#define DEFAULT_ARM_WHOLE_N20_P_Z_REQ_SIZE 1
+/* p block R_in, per stage k = 0 .. 19: R_in_k, the radius about the base P2 and P3 stay within (m); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_R_IN(k) (25 + (k))
+#define DEFAULT_ARM_WHOLE_N20_P_R_IN_SIZE 1
+/* p block R_out, per stage k = 0 .. 19: R_out_k, the radius about the base P4 stays within (m); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_R_OUT(k) (45 + (k))
+#define DEFAULT_ARM_WHOLE_N20_P_R_OUT_SIZE 1
+/* p block theta_lo, per stage k = 0 .. 19: theta_lo_k, the least base rotation at the end of stage k (rad); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_LO(k) (65 + (k))
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_LO_SIZE 1
+/* p block theta_hi, per stage k = 0 .. 19: theta_hi_k, the greatest base rotation at the end of stage k (rad); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_HI(k) (85 + (k))
+#define DEFAULT_ARM_WHOLE_N20_P_THETA_HI_SIZE 1
+/* p's blocks by name, and their offset, stride and size in p_blocks (stride 0: held once; else stage k's at offset + stride k) */
+#define DEFAULT_ARM_WHOLE_N20_P_BLOCK_NAMES_SIZE 7
+extern const char* const default_arm_whole_n20_p_block_names[7];
+#define DEFAULT_ARM_WHOLE_N20_P_BLOCKS_SIZE 21
+extern const int default_arm_whole_n20_p_blocks[21];
 
 #ifdef __cplusplus
 }

@@ -26,7 +26,19 @@ Nlp paper_rmpc(const model::RmpcOptions& o) {
   nlp.p.push_back(theta_ref);
   for (int k = 0; k < n; ++k) nlp.p.push_back(z_req[k]);
   nlp.p.push_back(r_eff);
-  nlp.p_layout = {{"x0", 0, 4}, {"theta_ref", 4, 1}, {"z_req", 5, n}, {"R_eff", 5 + n, 1}};
+  nlp.p_layout = state_parameters();
+  nlp.p_layout.push_back({"z_req", 5, 1, 1,
+                          "z_req_k, the floor the end effector clears at the end of stage k "
+                          "(z_min, or an object's height + delta_z)",
+                          "m"});
+  nlp.p_layout.push_back(
+      {"R_eff", 5 + n, 0, 1, "R_eff, the tightened reach radius R_arm - delta_v dt", "m"});
+  nlp.g_layout.push_back(
+      {"reach", 10, kPaperStageG, 1, "x^2 + y^2 - R_eff^2 <= 0 at P4 (end of stage k)", "m^2"});
+  nlp.g_layout.push_back(
+      {"floor", 11, kPaperStageG, 1, "z + eps_k - z_req_k >= 0 at P4 (end of stage k)", "m"});
+  nlp.g_layout.push_back(
+      {"ceiling", 12, kPaperStageG, 1, "z - z_max <= 0 at P4 (end of stage k)", "m"});
 
   RmpcStages stages(nlp, o, x0);
   for (int k = 0; k < n; ++k) {

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rmpc/codegen/expr_num_traits.h"
 #include "rmpc/model/arm_kinematics.h"
@@ -25,7 +26,8 @@ inline void check_options(const std::string& name, const model::RmpcOptions& o) 
     throw std::invalid_argument(fmt::format("{}: sample time must be positive", name));
 }
 
-// An empty problem `name` at the options' horizon, with its stage sizes (check_options first).
+// An empty problem `name` at the options' horizon, with its stage sizes (check_options first),
+// the layout of a stage's variables and of its first 10 constraints (RmpcStages::next).
 inline Nlp stage_problem(const std::string& name, const model::RmpcOptions& o, int stage_w,
                          int stage_g) {
   check_options(name, o);
@@ -34,7 +36,27 @@ inline Nlp stage_problem(const std::string& name, const model::RmpcOptions& o, i
   nlp.horizon = o.horizon;
   nlp.stage_w = stage_w;
   nlp.stage_g = stage_g;
+  nlp.w_layout = {
+      {"u", 0, stage_w, 4,
+       "u_k, the joint rates held over stage k (alpha', beta', gamma', theta'); u_0 is the command",
+       "rad/s"},
+      {"s", 4, stage_w, 3, "s_k, the bounds on |u_k| of alpha, beta, gamma (epigraph variables)",
+       "rad/s"},
+      {"eps", 7, stage_w, 1, "eps_k, the slack of stage k's floor constraints", "m"},
+      {"x", 8, stage_w, 4,
+       "x_{k+1}, the joint angles (alpha, beta, gamma, theta) at the end of stage k", "rad"}};
+  nlp.g_layout = {
+      {"dynamics", 0, stage_g, 4, "x_{k+1} - F(x_k, u_k) = 0, per joint", "rad"},
+      {"abs_u", 4, stage_g, 6,
+       "u_k,i - s_k,i <= 0 and -u_k,i - s_k,i <= 0 for alpha, beta, gamma, in pairs", "rad/s"}};
   return nlp;
+}
+
+// The parameters both formulations start p with.
+inline std::vector<Block> state_parameters() {
+  return {
+      {"x0", 0, 0, 4, "x_0, the joint angles (alpha, beta, gamma, theta) the arm is at now", "rad"},
+      {"theta_ref", 4, 0, 1, "theta_ref, the base rotation the progress term tracks", "rad"}};
 }
 
 class RmpcStages {

@@ -27,6 +27,35 @@ std::string package_name(const std::string& arm_name, int horizon) {
 
 namespace {
 
+// A vector's blocks: a macro each for where it starts (of k for a per-stage block) and one for its
+// size, with its meaning and unit, then the table <v>_block_names and <v>_blocks (offset, stride,
+// size of each) for code that looks blocks up by name.
+void add_layout(codegen::CodeGenerator& cg, const std::string& v, const std::vector<Block>& layout,
+                int horizon) {
+  std::vector<std::string> names;
+  std::vector<int> table;
+  for (const Block& b : layout) {
+    const std::string macro = v + "_" + b.name;
+    if (b.stride > 0)
+      cg.add_indexed_define(
+          macro, b.offset, b.stride,
+          fmt::format("{} block {}, per stage k = 0 .. {}: {} ({}); {} value{}", v, b.name,
+                      horizon - 1, b.meaning, b.unit, b.size, b.size == 1 ? "" : "s"));
+    else
+      cg.add_define(macro, b.offset,
+                    fmt::format("{} block {}, once: {} ({}); {} value{}", v, b.name, b.meaning,
+                                b.unit, b.size, b.size == 1 ? "" : "s"));
+    cg.add_define(macro + "_size", b.size);
+    names.push_back(b.name);
+    table.insert(table.end(), {b.offset, b.stride, b.size});
+  }
+  cg.add_strings(v + "_block_names", names,
+                 fmt::format("{}'s blocks by name, and their offset, stride and size in {}_blocks "
+                             "(stride 0: held once; else stage k's at offset + stride k)",
+                             v, v));
+  cg.add_array(v + "_blocks", table);
+}
+
 void add_data(codegen::CodeGenerator& cg, const Nlp& nlp) {
   cg.add_define("n_w", nlp.n_w(), "decision variables");
   cg.add_define("n_g", nlp.n_g(), "constraints");
@@ -34,24 +63,19 @@ void add_data(codegen::CodeGenerator& cg, const Nlp& nlp) {
   cg.add_define("horizon", nlp.horizon, "stages; w and g are stored stage by stage");
   cg.add_define("stage_w", nlp.stage_w, "variables per stage");
   cg.add_define("stage_g", nlp.stage_g, "constraints per stage");
-  cg.add_array("dims",
-               std::vector<int>{nlp.n_w(), nlp.n_g(), nlp.n_p(), nlp.horizon, nlp.stage_w,
-                                nlp.stage_g, static_cast<int>(nlp.p_layout.size())},
-               "n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks");
+  cg.add_array(
+      "dims",
+      std::vector<int>{nlp.n_w(), nlp.n_g(), nlp.n_p(), nlp.horizon, nlp.stage_w, nlp.stage_g,
+                       static_cast<int>(nlp.w_layout.size()), static_cast<int>(nlp.g_layout.size()),
+                       static_cast<int>(nlp.p_layout.size())},
+      "n_w, n_g, n_p, horizon, stage_w, stage_g, blocks of w, of g and of p");
   cg.add_array("lbw", nlp.lbw, "variable bounds");
   cg.add_array("ubw", nlp.ubw);
   cg.add_array("lbg", nlp.lbg, "constraint bounds");
   cg.add_array("ubg", nlp.ubg);
-  std::vector<std::string> names;
-  std::vector<int> offsets, sizes;
-  for (const Block& b : nlp.p_layout) {
-    names.push_back(b.name);
-    offsets.push_back(b.offset);
-    sizes.push_back(b.size);
-  }
-  cg.add_strings("p_names", names, "parameter layout: block names, offsets and sizes in p");
-  cg.add_array("p_offsets", offsets);
-  cg.add_array("p_sizes", sizes);
+  add_layout(cg, "w", nlp.w_layout, nlp.horizon);
+  add_layout(cg, "g", nlp.g_layout, nlp.horizon);
+  add_layout(cg, "p", nlp.p_layout, nlp.horizon);
 }
 
 }  // namespace

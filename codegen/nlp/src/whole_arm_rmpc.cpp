@@ -30,13 +30,28 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   nlp.p.push_back(theta_ref);
   for (const auto* block : {&z_req, &r_in, &r_out, &theta_lo, &theta_hi})
     for (int k = 0; k < n; ++k) nlp.p.push_back((*block)[k]);
-  nlp.p_layout = {{"x0", 0, 4},
-                  {"theta_ref", 4, 1},
-                  {"z_req", 5, n},
-                  {"R_in", 5 + n, n},
-                  {"R_out", 5 + 2 * n, n},
-                  {"theta_lo", 5 + 3 * n, n},
-                  {"theta_hi", 5 + 4 * n, n}};
+  nlp.p_layout = state_parameters();
+  const auto stage_parameter = [&](const char* name, int block, const char* meaning,
+                                   const char* unit) {
+    nlp.p_layout.push_back({name, 5 + block * n, 1, 1, meaning, unit});
+  };
+  stage_parameter("z_req", 0, "z_req_k, the floor P3 and P4 clear at the end of stage k", "m");
+  stage_parameter("R_in", 1, "R_in_k, the radius about the base P2 and P3 stay within", "m");
+  stage_parameter("R_out", 2, "R_out_k, the radius about the base P4 stays within", "m");
+  stage_parameter("theta_lo", 3, "theta_lo_k, the least base rotation at the end of stage k",
+                  "rad");
+  stage_parameter("theta_hi", 4, "theta_hi_k, the greatest base rotation at the end of stage k",
+                  "rad");
+  const auto stage_constraint = [&](const char* name, int offset, int size, const char* meaning,
+                                    const char* unit) {
+    nlp.g_layout.push_back({name, offset, kWholeArmStageG, size, meaning, unit});
+  };
+  stage_constraint("reach", 10, 1, "x^2 + y^2 - R_out_k^2 <= 0 at P4 (end of stage k)", "m^2");
+  stage_constraint("disk", 11, 2, "x^2 + y^2 - R_in_k^2 <= 0 at P3, then at P2", "m^2");
+  stage_constraint("floor", 13, 2, "z + eps_k - z_req_k >= 0 at P4, then at P3", "m");
+  stage_constraint("ceiling", 15, 1, "z - z_max <= 0 at P4", "m");
+  stage_constraint("theta", 16, 2,
+                   "theta_{k+1} - theta_hi_k <= 0, then theta_lo_k - theta_{k+1} <= 0", "rad");
 
   RmpcStages stages(nlp, o, x0);
   for (int k = 0; k < n; ++k) {

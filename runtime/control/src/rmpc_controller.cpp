@@ -1,5 +1,7 @@
 #include "rmpc/control/rmpc_controller.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -58,11 +60,9 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
               closed_loop_options().set("linear_solver", settings.linear_solver),
               closed_loop_warm_start()),
       settings_(settings),
-      horizon_(solver_.package().horizon()) {
+      horizon_(solver_.package().horizon()),
+      layout_(layout_of(solver_.package())) {
   const auto& pkg = solver_.package();
-  if (pkg.n_p() != 5 * horizon_ + 5 || pkg.stage_w() != 12 || pkg.stage_g() != 18)
-    throw std::invalid_argument("RmpcController: package '" + pkg.name() +
-                                "' is not the whole-arm problem whole-arm-rmpc");
   if (!(settings_.solve_budget_ms > 0) || settings_.solve_budget_iterations < 1 ||
       settings_.clear_samples < 1)
     throw std::invalid_argument(
@@ -84,6 +84,29 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
+}
+
+RmpcController::Layout RmpcController::layout_of(const solver::SolverPackage& pkg) {
+  auto need = [&](char vector, const char* name, int size, bool per_stage) {
+    try {
+      const solver::LayoutBlock& b = vector == 'w' ? pkg.w_block(name) : pkg.p_block(name);
+      if (b.size != size || b.per_stage() != per_stage)
+        throw std::invalid_argument(fmt::format("its {} block '{}' has {} value{} {}, not {} {}",
+                                                vector, name, b.size, b.size == 1 ? "" : "s",
+                                                b.per_stage() ? "per stage" : "once", size,
+                                                per_stage ? "per stage" : "once"));
+      return b;
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(
+          fmt::format("RmpcController: package '{}' is not a whole-arm-rmpc package: {}",
+                      pkg.name(), e.what()));
+    }
+  };
+  return {need('w', "u", 4, true),       need('w', "x", 4, true),
+          need('p', "x0", 4, false),     need('p', "theta_ref", 1, false),
+          need('p', "z_req", 1, true),   need('p', "R_in", 1, true),
+          need('p', "R_out", 1, true),   need('p', "theta_lo", 1, true),
+          need('p', "theta_hi", 1, true)};
 }
 
 int RmpcController::cycles_done() const {
@@ -224,13 +247,20 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   Command cmd;
   cmd.mode = Mode::kRmpc;
   const int n = horizon_;
-  for (int i = 0; i < 4; ++i) params_[static_cast<std::size_t>(i)] = m.x[i];
-  params_[4] = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the plan's base rotation ahead
-  auto next = std::copy(z_req_.begin(), z_req_.end(), params_.begin() + 5);
-  next = std::copy(r_in_.begin(), r_in_.end(), next);
-  next = std::copy(r_out_.begin(), r_out_.end(), next);
-  next = std::copy(theta_lo_.begin(), theta_lo_.end(), next);
-  std::copy(theta_hi_.begin(), theta_hi_.end(), next);
+  const Layout& l = layout_;
+  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
+    return params_[static_cast<std::size_t>(b.at(k, i))];
+  };
+  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i];
+  p(l.theta_ref, 0) = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the base rotation ahead
+  for (int k = 0; k < n; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    p(l.z_req, k) = z_req_[uk];
+    p(l.r_in, k) = r_in_[uk];
+    p(l.r_out, k) = r_out_[uk];
+    p(l.theta_lo, k) = theta_lo_[uk];
+    p(l.theta_hi, k) = theta_hi_[uk];
+  }
   // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
   // short rejoin, so that coming back into the RMPC does not cost a cold solve.
   const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;
@@ -249,11 +279,14 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   if (s.success && !over) {
     previous_ = solver_.solution();
     const auto& w = previous_.w;
+    auto joints = [&](const solver::LayoutBlock& b, int k) {
+      return Joints(
+          w[static_cast<std::size_t>(b.at(k, 0))], w[static_cast<std::size_t>(b.at(k, 1))],
+          w[static_cast<std::size_t>(b.at(k, 2))], w[static_cast<std::size_t>(b.at(k, 3))]);
+    };
     for (int k = 0; k < n; ++k) {
-      const auto base = static_cast<std::size_t>(12 * k);
-      plan_u_[static_cast<std::size_t>(k)] = Joints(w[base], w[base + 1], w[base + 2], w[base + 3]);
-      plan_x_[static_cast<std::size_t>(k)] =
-          Joints(w[base + 8], w[base + 9], w[base + 10], w[base + 11]);
+      plan_u_[static_cast<std::size_t>(k)] = joints(l.u, k);
+      plan_x_[static_cast<std::size_t>(k)] = joints(l.x, k);
     }
     have_plan_ = true;
     plan_age_ = 0;

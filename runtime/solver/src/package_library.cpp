@@ -46,9 +46,12 @@ SolverPackage load(void* handle, const std::filesystem::path& path, const std::s
   s.lbg = static_cast<const double*>(sym("lbg"));
   s.ubg = static_cast<const double*>(sym("ubg"));
   s.dims = static_cast<const int*>(sym("dims"));
-  s.p_names = static_cast<const char* const*>(sym("p_names"));
-  s.p_offsets = static_cast<const int*>(sym("p_offsets"));
-  s.p_sizes = static_cast<const int*>(sym("p_sizes"));
+  s.w_block_names = static_cast<const char* const*>(sym("w_block_names"));
+  s.w_blocks = static_cast<const int*>(sym("w_blocks"));
+  s.g_block_names = static_cast<const char* const*>(sym("g_block_names"));
+  s.g_blocks = static_cast<const int*>(sym("g_blocks"));
+  s.p_block_names = static_cast<const char* const*>(sym("p_block_names"));
+  s.p_blocks = static_cast<const int*>(sym("p_blocks"));
   return SolverPackage(prefix, s);
 }
 

@@ -1,6 +1,7 @@
 #include "rmpc/solver/solver_package.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace rmpc::solver {
@@ -27,22 +28,44 @@ PackageFunction load(const std::string& package, const char* name,
   return f;
 }
 
+// The blocks of one vector of n elements from the package's tables, each checked to lie within it.
+std::vector<LayoutBlock> load_blocks(const std::string& package, char vector, int count,
+                                     const char* const* names, const int* table, int n,
+                                     int horizon) {
+  const std::string who = "solver package '" + package + "': " + std::string(1, vector);
+  if (count < 0 || count > n) throw std::invalid_argument(who + " has a bad number of blocks");
+  std::vector<LayoutBlock> blocks;
+  for (int b = 0; b < count; ++b) {
+    if (!names[b])
+      throw std::invalid_argument(who + " block " + std::to_string(b) + " has no name");
+    LayoutBlock block{vector, std::string(names[b], strnlen(names[b], 256)), table[3 * b],
+                      table[3 * b + 1], table[3 * b + 2]};
+    block.stages = block.stride > 0 ? horizon : 1;
+    const long last = static_cast<long>(block.offset) +
+                      static_cast<long>(block.stride) * (block.stages - 1) + block.size;
+    if (block.offset < 0 || block.stride < 0 || block.size < 1 || last > n)
+      throw std::invalid_argument(who + " block '" + block.name + "' lies outside " +
+                                  std::string(1, vector));
+    blocks.push_back(std::move(block));
+  }
+  return blocks;
+}
+
 }  // namespace
 
 SolverPackage::SolverPackage(std::string name, const PackageSymbols& s) : name_(std::move(name)) {
   auto fail = [&](const std::string& why) {
     throw std::invalid_argument("solver package '" + name_ + "': " + why);
   };
-  if (!s.lbw || !s.ubw || !s.lbg || !s.ubg || !s.dims || !s.p_names || !s.p_offsets || !s.p_sizes)
-    fail("bounds, dimensions or parameter layout missing");
+  if (!s.lbw || !s.ubw || !s.lbg || !s.ubg || !s.dims || !s.w_block_names || !s.w_blocks ||
+      !s.g_block_names || !s.g_blocks || !s.p_block_names || !s.p_blocks)
+    fail("bounds, dimensions or layout missing");
   n_w_ = s.dims[0];
   n_g_ = s.dims[1];
   n_p_ = s.dims[2];
   horizon_ = s.dims[3];
   stage_w_ = s.dims[4];
   stage_g_ = s.dims[5];
-  for (int b = 0; b < s.dims[6]; ++b)
-    parameters_.push_back({s.p_names[b], s.p_offsets[b], s.p_sizes[b]});
   lbw_ = s.lbw;
   ubw_ = s.ubw;
   lbg_ = s.lbg;
@@ -66,16 +89,34 @@ SolverPackage::SolverPackage(std::string name, const PackageSymbols& s) : name_(
   dims(w0_, "w0", n_w_, 1);
   if (horizon_ < 1 || horizon_ * stage_w_ != n_w_ || horizon_ * stage_g_ != n_g_)
     fail("stage sizes do not match the horizon");
+  w_blocks_ = load_blocks(name_, 'w', s.dims[6], s.w_block_names, s.w_blocks, n_w_, horizon_);
+  g_blocks_ = load_blocks(name_, 'g', s.dims[7], s.g_block_names, s.g_blocks, n_g_, horizon_);
+  p_blocks_ = load_blocks(name_, 'p', s.dims[8], s.p_block_names, s.p_blocks, n_p_, horizon_);
   for (int c = 0; c < n_w_; ++c)
     for (int k = hess_l_.colind[c]; k < hess_l_.colind[c + 1]; ++k)
       if (hess_l_.row[k] < c) fail("hess_l is not lower triangular");
 }
 
-const ParameterBlock& SolverPackage::parameter(std::string_view name) const {
-  for (const auto& b : parameters_)
+const LayoutBlock& SolverPackage::block(const std::vector<LayoutBlock>& blocks, char vector,
+                                        std::string_view name) const {
+  std::string have;
+  for (const auto& b : blocks) {
     if (b.name == name) return b;
-  throw std::out_of_range("solver package '" + name_ + "' has no parameter '" + std::string(name) +
-                          "'");
+    have += (have.empty() ? "" : ", ") + b.name;
+  }
+  throw std::out_of_range("solver package '" + name_ + "' has no " + std::string(1, vector) +
+                          " block '" + std::string(name) + "' (it has " +
+                          (have.empty() ? "none" : have) + ")");
+}
+
+const LayoutBlock& SolverPackage::w_block(std::string_view name) const {
+  return block(w_blocks_, 'w', name);
+}
+const LayoutBlock& SolverPackage::g_block(std::string_view name) const {
+  return block(g_blocks_, 'g', name);
+}
+const LayoutBlock& SolverPackage::p_block(std::string_view name) const {
+  return block(p_blocks_, 'p', name);
 }
 
 int SolverPackage::max_work_size() const {

@@ -47,6 +47,10 @@ class CodeGenerator {
   void add_strings(const std::string& name, const std::vector<std::string>& values,
                    const std::string& comment = "");
   void add_define(const std::string& name, long value, const std::string& comment = "");
+  // A function-like macro <PREFIX><NAME>(k) for (offset + stride * (k)): where the k-th repeat
+  // of a block starts, e.g. a stage's variables in w.
+  void add_indexed_define(const std::string& name, long offset, long stride,
+                          const std::string& comment = "");
 
   std::string header() const;
   std::string source() const;
@@ -69,10 +73,11 @@ class CodeGenerator {
   std::vector<Custom> custom_;  // parallel to functions_; empty definition: generated body
   struct Data {
     std::string name, comment;
-    enum class Kind { kReal, kInt, kString, kDefine } kind;
+    enum class Kind { kReal, kInt, kString, kDefine, kIndexed } kind;
     std::vector<std::string> items;  // C spellings of the values
   };
   void add_data(Data d);
+  std::string macro(const Data& d) const;  // the macro d defines: <NAME>, <NAME>_SIZE or <NAME>(k)
   std::string data_type(Data::Kind kind) const;
   std::vector<Data> data_;
 };

@@ -13,11 +13,16 @@ namespace rmpc::nlp {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A named slice of a vector: parameters, or the variables of one stage.
+// A named block of w, g or p. Per stage (stride > 0), its element i of stage k = 0 .. N-1 is at
+// offset + stride k + i; held once (stride 0), at offset + i. The generated header names it, with
+// its meaning and unit, so that code using a package reads u_0 or sets z_req_k by name.
 struct Block {
-  std::string name;
+  std::string name;  // a C identifier, unique within its vector
   int offset = 0;
+  int stride = 0;
   int size = 0;
+  std::string meaning;  // one line
+  std::string unit;     // e.g. "rad/s", "m", "1"
 };
 
 struct Nlp {
@@ -28,15 +33,16 @@ struct Nlp {
   std::vector<codegen::Expr> g;
   std::vector<double> lbw, ubw, lbg, ubg;  // +-infinity where unbounded
   std::vector<codegen::Expr> w0;           // initial guess, a function of p
-  std::vector<Block> p_layout;             // in order, covering p
-  int horizon = 0;                         // stages; w and g are stage by stage
-  int stage_w = 0;                         // variables per stage
-  int stage_g = 0;                         // constraints per stage
+  // Every element of w, g and p in exactly one block of its layout.
+  std::vector<Block> w_layout, g_layout, p_layout;
+  int horizon = 0;  // stages; w and g are stage by stage
+  int stage_w = 0;  // variables per stage
+  int stage_g = 0;  // constraints per stage
 
   int n_w() const { return static_cast<int>(w.size()); }
   int n_g() const { return static_cast<int>(g.size()); }
   int n_p() const { return static_cast<int>(p.size()); }
-  // Throws std::logic_error if sizes disagree or the layout does not cover p.
+  // Throws std::logic_error if sizes disagree or a layout does not cover its vector once.
   void check() const;
 };
 

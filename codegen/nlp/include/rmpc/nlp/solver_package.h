@@ -8,8 +8,11 @@
 //                              lower triangle of the Hessian of sigma f + lambda' g
 //   w0(p) -> w0                the initial guess
 // Data: the macros N_W, N_G, N_P, HORIZON, STAGE_W, STAGE_G and the same in the array dims
-// (with the number of parameter blocks last); the arrays lbw, ubw, lbg, ubg (INFINITY where
-// unbounded); the parameter layout p_names, p_offsets, p_sizes.
+// (with the numbers of blocks of w, g and p last); the arrays lbw, ubw, lbg, ubg (INFINITY where
+// unbounded); the layouts of w, g and p (Nlp::w_layout ...), each block as a macro with its
+// meaning and unit, W_<NAME>(k) where stage k's starts (P_<NAME> for a block held once) and
+// W_<NAME>_SIZE, and as the tables w_block_names and w_blocks (offset, stride, size), the same
+// for g and p.
 #pragma once
 
 #include <string>

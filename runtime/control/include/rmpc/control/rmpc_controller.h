@@ -79,7 +79,9 @@ struct RmpcSettings {
 class RmpcController final : public Controller {
  public:
   // package: the whole-arm-rmpc solver package for this arm (linked, or built at run time with
-  // rmpc::builder). Throws std::invalid_argument if its horizon or sizes do not fit.
+  // rmpc::builder). Throws std::invalid_argument, naming the package and the block, if it lacks a
+  // block the controller reads or sets (w: u, x; p: x0, theta_ref, z_req, R_in, R_out, theta_lo,
+  // theta_hi) or one has another shape.
   RmpcController(const config::ArmConfig& arm, NominalTrajectory trajectory,
                  solver::SolverPackage package, const RmpcSettings& settings = {});
 
@@ -122,11 +124,18 @@ class RmpcController final : public Controller {
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
+  // The package's blocks the controller reads (w) and sets (p), looked up by name once.
+  struct Layout {
+    solver::LayoutBlock u, x, x0, theta_ref, z_req, r_in, r_out, theta_lo, theta_hi;
+  };
+  static Layout layout_of(const solver::SolverPackage& package);
+
   config::ArmConfig arm_;
   NominalTrajectory trajectory_;
   solver::NlpSolver solver_;
   RmpcSettings settings_;
   int horizon_;
+  Layout layout_;
   double s_ = 0.0, s_switch_ = 0.0, d_min_ = 0.0;
   enum class State { kNominal, kRmpc, kRejoin, kStopped } state_ = State::kNominal;
   StopCause stop_cause_ = StopCause::kNone;  // why it entered State::kStopped

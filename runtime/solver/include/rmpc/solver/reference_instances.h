@@ -25,7 +25,4 @@ std::vector<double> reference_instance(int i, const ReferenceInstanceSettings& s
 std::vector<double> receding_horizon_step(int i, int t, const std::vector<double>& x0,
                                           const ReferenceInstanceSettings& settings = {});
 
-// Where x_1, the first planned state, sits in a paper-rmpc solution: after u_0, s_0 and eps_0.
-inline constexpr int kFirstStateOffset = 8;
-
 }  // namespace rmpc::solver

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rmpc/solver/layout_block.h"
+
 namespace rmpc::solver {
 
 // The symbols of a package, as the generated C names them after its prefix.
@@ -26,10 +28,15 @@ struct PackageSymbols {
   const double* ubw = nullptr;
   const double* lbg = nullptr;
   const double* ubg = nullptr;
-  const int* dims = nullptr;  // n_w, n_g, n_p, horizon, stage_w, stage_g, parameter blocks
-  const char* const* p_names = nullptr;
-  const int* p_offsets = nullptr;
-  const int* p_sizes = nullptr;
+  // n_w, n_g, n_p, horizon, stage_w, stage_g, and the numbers of blocks of w, g and p
+  const int* dims = nullptr;
+  // Each vector's blocks: their names, and their offset, stride and size in turn.
+  const char* const* w_block_names = nullptr;
+  const int* w_blocks = nullptr;
+  const char* const* g_block_names = nullptr;
+  const int* g_blocks = nullptr;
+  const char* const* p_block_names = nullptr;
+  const int* p_blocks = nullptr;
 };
 
 // One generated function: its entry point, work size and the pattern of its (only) output.
@@ -42,16 +49,10 @@ struct PackageFunction {
   int n_in = 0;
 };
 
-struct ParameterBlock {
-  std::string name;
-  int offset = 0;
-  int size = 0;
-};
-
 class SolverPackage {
  public:
-  // Checks that every symbol is present and that the dimensions agree; throws
-  // std::invalid_argument naming the package and what is wrong.
+  // Checks that every symbol is present, that the dimensions agree and that every block lies
+  // within its vector; throws std::invalid_argument naming the package and what is wrong.
   SolverPackage(std::string name, const PackageSymbols& symbols);
 
   const std::string& name() const { return name_; }
@@ -65,8 +66,15 @@ class SolverPackage {
   const double* ubw() const { return ubw_; }
   const double* lbg() const { return lbg_; }
   const double* ubg() const { return ubg_; }
-  const std::vector<ParameterBlock>& parameters() const { return parameters_; }
-  const ParameterBlock& parameter(std::string_view name) const;  // throws naming it
+  // The named blocks of w, g and p (LayoutBlock), in their order in the vector.
+  const std::vector<LayoutBlock>& w_blocks() const { return w_blocks_; }
+  const std::vector<LayoutBlock>& g_blocks() const { return g_blocks_; }
+  const std::vector<LayoutBlock>& p_blocks() const { return p_blocks_; }
+  // The block of that name, e.g. w_block("u").at(0) is where u_0 starts. Throws
+  // std::out_of_range naming the package and the block, and listing the blocks it has.
+  const LayoutBlock& w_block(std::string_view name) const;
+  const LayoutBlock& g_block(std::string_view name) const;
+  const LayoutBlock& p_block(std::string_view name) const;
 
   const PackageFunction& f() const { return f_; }
   const PackageFunction& grad_f() const { return grad_f_; }
@@ -81,7 +89,9 @@ class SolverPackage {
   std::string name_;
   int n_w_ = 0, n_g_ = 0, n_p_ = 0, horizon_ = 0, stage_w_ = 0, stage_g_ = 0;
   const double *lbw_ = nullptr, *ubw_ = nullptr, *lbg_ = nullptr, *ubg_ = nullptr;
-  std::vector<ParameterBlock> parameters_;
+  std::vector<LayoutBlock> w_blocks_, g_blocks_, p_blocks_;
+  const LayoutBlock& block(const std::vector<LayoutBlock>& blocks, char vector,
+                           std::string_view name) const;
   PackageFunction f_, grad_f_, g_, jac_g_, hess_l_, w0_;
 };
 
@@ -93,12 +103,13 @@ class SolverPackage {
   }
 
 // The package whose C symbols start with prefix, linked into this program.
-#define RMPC_SOLVER_PACKAGE(prefix)                                                               \
-  ::rmpc::solver::SolverPackage(                                                                  \
-      #prefix,                                                                                    \
-      ::rmpc::solver::PackageSymbols{                                                             \
-          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, f), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, grad_f),  \
-          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, g), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, jac_g),   \
-          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, hess_l), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, w0), \
-          prefix##lbw, prefix##ubw, prefix##lbg, prefix##ubg, prefix##dims, prefix##p_names,      \
-          prefix##p_offsets, prefix##p_sizes})
+#define RMPC_SOLVER_PACKAGE(prefix)                                                                \
+  ::rmpc::solver::SolverPackage(                                                                   \
+      #prefix,                                                                                     \
+      ::rmpc::solver::PackageSymbols{                                                              \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, f), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, grad_f),   \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, g), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, jac_g),    \
+          RMPC_SOLVER_PACKAGE_FUNCTION(prefix, hess_l), RMPC_SOLVER_PACKAGE_FUNCTION(prefix, w0),  \
+          prefix##lbw, prefix##ubw, prefix##lbg, prefix##ubg, prefix##dims, prefix##w_block_names, \
+          prefix##w_blocks, prefix##g_block_names, prefix##g_blocks, prefix##p_block_names,        \
+          prefix##p_blocks})
