@@ -215,9 +215,9 @@ TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
         std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
   // Into directories it makes.
   REQUIRE(rmpc(compare + "/fresh/deeper").code == 0);
-  CHECK(names(dir / "fresh" / "deeper") ==
-        std::set<std::string>{"rmpc.csv", "rmpc.events.csv", "rmpc.plan.csv", "ssm.csv",
-                              "ssm.events.csv", "ssm.plan.csv"});
+  CHECK(names(dir / "fresh" / "deeper") == std::set<std::string>{"rmpc.csv", "rmpc.events.csv",
+                                                                 "rmpc.plan.csv", "ssm.csv",
+                                                                 "ssm.events.csv", "ssm.plan.csv"});
 }
 
 TEST_CASE("rmpc-codegen: --horizon in [1, kMaxHorizon], --config a regular file") {
@@ -323,4 +323,51 @@ TEST_CASE("the first run that builds a solver package says so and where it is ca
   const Result again = run(RMPC_BINARY, args, env);
   REQUIRE(again.code == 0);
   CHECK_THAT(again.err, !Contains("building the solver package"));
+}
+
+namespace {
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("compare and campaign announce a package's first build too, once, not per run") {
+  const std::string building = "rmpc: building the solver package default_arm_whole_n";
+  SECTION("compare") {
+    const fs::path cache = work_dir("first_build_compare");
+    const Result r =
+        run(RMPC_BINARY,
+            "compare --scenario " + (kSource / "examples/scenarios/random.toml").string() +
+                " --batch 2 --seed 3",
+            "RMPC_CACHE_DIR=" + cache.string() + " ");
+    REQUIRE(r.code == 0);
+    CHECK(count(r.err, building) == 1);
+    CHECK_THAT(r.err, Contains("cached in " + cache.string() + "/default_arm_whole_n"));
+  }
+  SECTION("campaign") {
+    const fs::path dir = work_dir("first_build_campaign");
+    write(dir / "small.toml", "name = \"small\"\nbase = \"" + kShort.string() +
+                                  "\"\nfirst_seed = 1\nseeds = 2\ncontrollers = [\"rmpc\"]\n\n"
+                                  "[[families]]\nname = \"standing\"\nkind = \"standing\"\n"
+                                  "count = [1, 1]\nstart = [0.0, 5.0]\nradius = [0.2, 0.3]\n"
+                                  "height = [1.6, 2.0]\nnear = [\"path\"]\n"
+                                  "distance = [0.5, 1.0]\nduration = [5.0, 10.0]\n");
+    const std::string args = "campaign --spec " + (dir / "small.toml").string() + " --out " +
+                             (dir / "store").string() + " --workers 2";
+    const std::string env = "RMPC_CACHE_DIR=" + (dir / "cache").string() + " ";
+    const Result first = run(RMPC_BINARY, args, env);
+    INFO(first.err);
+    REQUIRE(first.code == 0);
+    CHECK(count(first.err, building) == 1);
+    CHECK_THAT(first.err,
+               Contains("cached in " + (dir / "cache").string() + "/default_arm_whole_n"));
+    fs::remove_all(dir / "store");
+    const Result again = run(RMPC_BINARY, args, env);
+    REQUIRE(again.code == 0);
+    CHECK(count(again.err, building) == 0);
+  }
 }

@@ -25,8 +25,8 @@ target_include_directories(rmpc_campaign
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(rmpc_campaign PUBLIC cxx_std_20)
 target_link_libraries(rmpc_campaign
-  PUBLIC rmpc::sim rmpc::control rmpc::solver rmpc::config
-  PRIVATE rmpc::builder rmpc::config_toml_reader SQLite::SQLite3 Threads::Threads
+  PUBLIC rmpc::sim rmpc::control rmpc::solver rmpc::config rmpc::builder
+  PRIVATE rmpc::config_toml_reader SQLite::SQLite3 Threads::Threads
           tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)
 if(MPI_C_FOUND)
   target_sources(rmpc_campaign PRIVATE src/mpi_campaign.cpp)

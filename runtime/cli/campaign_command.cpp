@@ -24,6 +24,7 @@
 #include "rmpc/campaign/result_store.h"
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/io/output_files.h"
+#include "run_scenario.h"
 
 namespace rmpc::cli {
 namespace {
@@ -111,7 +112,7 @@ void set_up(const CampaignOptions& o, bool holds_store, CampaignSetup& s) {
                                                campaign::code_fingerprint()},
                     o.spec_file);
   }
-  s.runner.emplace(s.spec);
+  s.runner.emplace(s.spec, announced_build_options());
 }
 
 void print_plan(const CampaignOptions& o, const CampaignSetup& s, const std::string& workers) {

@@ -37,19 +37,27 @@ void print_warnings(const sim::Scenario& sc) {
 
 }  // namespace
 
-sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc) {
-  print_warnings(sc);
-  if (controller != "rmpc") return campaign::closed_loop_run(controller, sc, nullptr);
+builder::PackageBuildOptions announced_build_options() {
   builder::PackageBuildOptions build;
   build.formulation = nlp::Formulation::kWholeArmRmpc;
   build.on_build = [](const std::string& name, const std::filesystem::path& dir, bool rebuild) {
-    if (!rebuild)
-      fmt::print(stderr,
-                 "rmpc: building the solver package {} (first use of this arm and horizon), "
-                 "cached in {}\n",
-                 name, dir.string());
+    // Runs may be made on several threads; the cache's lock lets one of them build.
+    static std::mutex mutex;
+    static std::set<std::string> announced;
+    const std::lock_guard lock(mutex);
+    if (rebuild || !announced.insert(dir.string()).second) return;
+    fmt::print(stderr,
+               "rmpc: building the solver package {} (first use of this arm and horizon), "
+               "cached in {}\n",
+               name, dir.string());
   };
-  const builder::BuiltPackage package = builder::build_package(sc.arm, build);
+  return build;
+}
+
+sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc) {
+  print_warnings(sc);
+  if (controller != "rmpc") return campaign::closed_loop_run(controller, sc, nullptr);
+  const builder::BuiltPackage package = builder::build_package(sc.arm, announced_build_options());
   if (!package.rebuilt_because.empty())
     fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",
                package.rebuilt_because);

@@ -6,10 +6,15 @@
 #include <cstdio>
 #include <string_view>
 
+#include "rmpc/builder/package_builder.h"
 #include "rmpc/sim/run_result.h"
 #include "rmpc/sim/scenario.h"
 
 namespace rmpc::cli {
+
+// The package builder's options for the commands: a build says so on stderr, once per package
+// and process, and where it is cached (the first use of an arm and horizon takes seconds).
+builder::PackageBuildOptions announced_build_options();
 
 // Throws std::invalid_argument for an unknown controller name.
 sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& scenario);

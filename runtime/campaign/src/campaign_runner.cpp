@@ -15,11 +15,10 @@ struct CampaignRunner::Impl {
   std::optional<builder::BuiltPackage> package;  // when the spec runs the RMPC
 };
 
-CampaignRunner::CampaignRunner(const CampaignSpec& spec)
+CampaignRunner::CampaignRunner(const CampaignSpec& spec, builder::PackageBuildOptions build)
     : spec_(spec), impl_(std::make_unique<Impl>()) {
   if (std::find(spec.controllers.begin(), spec.controllers.end(), "rmpc") == spec.controllers.end())
     return;
-  builder::PackageBuildOptions build;
   build.formulation = nlp::Formulation::kWholeArmRmpc;
   impl_->package.emplace(builder::build_package(spec.base.arm, build));
 }

@@ -34,8 +34,9 @@ struct PackageBuildOptions {
   // Called before a compilation (which takes seconds), with the package's name, the cache
   // directory it is built in, and whether a cached build was there but unusable; e.g. to tell
   // the user why the first run waits. Not called when the cached package loads.
-  std::function<void(const std::string& name, const std::filesystem::path& dir, bool rebuild)>
-      on_build;
+  using OnBuild =
+      std::function<void(const std::string& name, const std::filesystem::path& dir, bool rebuild)>;
+  OnBuild on_build;
 };
 
 struct BuiltPackage {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "rmpc/builder/package_builder.h"
 #include "rmpc/campaign/campaign_spec.h"
 #include "rmpc/campaign/run_record.h"
 
@@ -15,7 +16,9 @@ namespace rmpc::campaign {
 
 class CampaignRunner {
  public:
-  explicit CampaignRunner(const CampaignSpec& spec);
+  // build: where and how the package is built (its formulation is whole-arm-rmpc), e.g. with an
+  // on_build that tells the user why the first run waits.
+  explicit CampaignRunner(const CampaignSpec& spec, builder::PackageBuildOptions build = {});
   ~CampaignRunner();
   CampaignRunner(const CampaignRunner&) = delete;
   CampaignRunner& operator=(const CampaignRunner&) = delete;
