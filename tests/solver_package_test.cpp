@@ -10,6 +10,7 @@
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/nlp/paper_rmpc.h"
+#include "rmpc/nlp/whole_arm_rmpc.h"
 #include "rmpc/solver/reference_instances.h"
 #include "rmpc/solver/solver_package.h"
 
@@ -137,6 +138,22 @@ TEST_CASE("a package whose layout table reaches outside its vector is refused, n
                     Catch::Contains("solver package 'bad': w block 'x' lies outside w"));
   s.w_blocks = nullptr;
   CHECK_THROWS_WITH(SolverPackage("bad", s), Catch::Contains("layout missing"));
+}
+
+TEST_CASE("a formulation's layout covers w, g and p once; one that does not is refused") {
+  const auto arm = rmpc::config::load_arm_config(RMPC_SOURCE_DIR "/examples/arms/default-arm.toml");
+  const auto whole = rmpc::nlp::whole_arm_rmpc(arm.rmpc_options(3));
+  CHECK_NOTHROW(whole.check());
+  CHECK(whole.g_layout.back().name == "theta");
+  auto broken = rmpc::nlp::paper_rmpc(arm.rmpc_options(3));
+  broken.w_layout[2].size = 2;  // eps over x's first element
+  CHECK_THROWS_WITH(broken.check(), Catch::Contains("w layout: block 'x' overlaps another"));
+  broken = rmpc::nlp::paper_rmpc(arm.rmpc_options(3));
+  broken.p_layout.pop_back();  // R_eff in no block
+  CHECK_THROWS_WITH(broken.check(), Catch::Contains("p layout: element 8 is in no block"));
+  broken = rmpc::nlp::paper_rmpc(arm.rmpc_options(3));
+  broken.g_layout[0].unit.clear();
+  CHECK_THROWS_WITH(broken.check(), Catch::Contains("block 'dynamics' needs"));
 }
 
 TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x0") {
