@@ -1,6 +1,6 @@
 // The README's "Solve it with Ipopt", complete: a package generated for the arm at build time,
 // solved cold and then warm one sample later, with p filled by its named blocks and the command
-// u_0 read from the solution.
+// u_0 read from the solution by name.
 // Targets: the package (rmpc_add_solver_package(my_arm_pkg CONFIG ... NAME my_arm)) and
 // rmpc::solver (find_package(rmpc COMPONENTS solver codegen)).
 // tests/CMakeLists.txt compiles and runs it; the README shows the part between the markers.
@@ -17,10 +17,9 @@ int main() {
   rmpc::solver::NlpSolver solver(RMPC_SOLVER_PACKAGE(my_arm_), rmpc::solver::IpoptOptions::tuned());
   const rmpc::solver::SolverPackage& pkg = solver.package();
 
-  // p, block by block (docs/reference-problem.md): where the arm is, where the base should turn,
-  // the floor the end effector must clear at each stage, the tightened reach.
-  // Each block is named (my_arm.h lists them with their meaning and unit); at(k) is where
-  // stage k's starts.
+  // p, block by block, each found by name (my_arm.h lists them with their meaning and unit; at(k)
+  // is where stage k's starts): where the arm is, where the base should turn, the floor the end
+  // effector must clear at each stage, the tightened reach.
   std::vector<double> p(pkg.n_p());
   auto at = [&](const char* block, int k = 0) { return p.begin() + pkg.p_block(block).at(k); };
   const std::array<double, 4> x0 = {-0.3, 0.4, 1.2, -0.5};  // alpha, beta, gamma, theta (rad)
