@@ -7,26 +7,14 @@ namespace rmpc::nlp {
 
 using codegen::Expr;
 
-model::Joints<Expr> dynamics(const PaperRmpcOptions& o, const model::Joints<Expr>& x,
+model::Joints<Expr> dynamics(const model::RmpcOptions& o, const model::Joints<Expr>& x,
                              const model::Joints<Expr>& u) {
   if (o.integrator == model::Integrator::kEuler) return model::euler_step<Expr>(x, u, o.dt);
   const auto rates = [](const model::Joints<Expr>&, const model::Joints<Expr>& v) { return v; };
   return model::rk4_discretisation(rates, x, u, o.dt);
 }
 
-PaperRmpcOptions paper_rmpc_options(const config::ArmConfig& arm, int horizon) {
-  PaperRmpcOptions o;
-  o.links = arm.links;
-  o.feasible = arm.feasible_set();
-  o.dt = arm.dt;
-  o.horizon = horizon;
-  o.weights = arm.weights;
-  o.slack_max = arm.eps_max;
-  o.progress_weight = arm.w_theta;
-  return o;
-}
-
-Nlp paper_rmpc(const PaperRmpcOptions& o) {
+Nlp paper_rmpc(const model::RmpcOptions& o) {
   Nlp nlp = stage_problem("paper_rmpc", o, kPaperStageW, kPaperStageG);
   const int n = o.horizon;
 
@@ -38,7 +26,19 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
   nlp.p.push_back(theta_ref);
   for (int k = 0; k < n; ++k) nlp.p.push_back(z_req[k]);
   nlp.p.push_back(r_eff);
-  nlp.p_layout = {{"x0", 0, 4}, {"theta_ref", 4, 1}, {"z_req", 5, n}, {"R_eff", 5 + n, 1}};
+  nlp.p_layout = state_parameters();
+  nlp.p_layout.push_back({"z_req", 5, 1, 1,
+                          "z_req_k, the floor the end effector clears at the end of stage k "
+                          "(z_min, or an object's height + delta_z)",
+                          "m"});
+  nlp.p_layout.push_back(
+      {"R_eff", 5 + n, 0, 1, "R_eff, the tightened reach radius R_arm - delta_v dt", "m"});
+  nlp.g_layout.push_back(
+      {"reach", 10, kPaperStageG, 1, "x^2 + y^2 - R_eff^2 <= 0 at P4 (end of stage k)", "m^2"});
+  nlp.g_layout.push_back(
+      {"floor", 11, kPaperStageG, 1, "z + eps_k - z_req_k >= 0 at P4 (end of stage k)", "m"});
+  nlp.g_layout.push_back(
+      {"ceiling", 12, kPaperStageG, 1, "z - z_max <= 0 at P4 (end of stage k)", "m"});
 
   RmpcStages stages(nlp, o, x0);
   for (int k = 0; k < n; ++k) {
@@ -52,7 +52,7 @@ Nlp paper_rmpc(const PaperRmpcOptions& o) {
   return nlp;
 }
 
-StageTemplate paper_rmpc_stage(const PaperRmpcOptions& o) {
+StageTemplate paper_rmpc_stage(const model::RmpcOptions& o) {
   check_options("paper_rmpc", o);
   // The equations of one stage of paper_rmpc(), in the same order.
   StageTemplate t;
