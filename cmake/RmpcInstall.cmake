@@ -38,7 +38,7 @@ rmpc_install_component(codegen rmpc_io rmpc_codegen rmpc_nlp)
 rmpc_install_component(solver rmpc_solver)
 rmpc_install_component(builder rmpc_builder)
 rmpc_install_component(control rmpc_control)
-rmpc_install_component(sim rmpc_sim)
+rmpc_install_component(sim rmpc_sim rmpc_sim_fault_reader)
 set(RMPC_INSTALLED_COMPONENTS config codegen solver builder control sim)
 set(header_dirs codegen/include codegen/io/include codegen/nlp/include runtime/config/include
                 runtime/solver/include runtime/builder/include runtime/control/include

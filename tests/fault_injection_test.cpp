@@ -259,6 +259,42 @@ TEST_CASE("errors beyond the bound: the sensor draws within error_factor times d
   CHECK(sensor.height_error_bound() == Approx(3.0 * sc.sensor.error_scale * sc.arm.delta_z));
 }
 
+TEST_CASE("speed_factor: the objects walk the same stretch of their line that much faster") {
+  Scenario sc = with("");
+  sc.objects[0].t_start = 2.0;
+  sc.objects[0].t_end = 8.0;
+  sc.faults.speed_factor = 2.0;
+  const auto moving = rmpc::sim::moving_objects(sc);
+  REQUIRE(moving.size() == sc.objects.size());
+  CHECK(moving[0].v == 2.0 * sc.objects[0].v);
+  CHECK(moving[0].t_start == 2.0);
+  CHECK(moving[0].t_end == 5.0);
+  CHECK(moving[0].position(5.0) == sc.objects[0].position(8.0));
+  CHECK(std::isinf(moving[1].t_end));
+  sc.faults.speed_factor = 1.0;
+  CHECK(rmpc::sim::moving_objects(sc)[0].v == sc.objects[0].v);
+}
+
+TEST_CASE("objects faster than the scenario says: refused as impossible jumps, then a stop") {
+  // 0.6 and 0.5 m/s listed, 3.6 and 3.0 m/s walked: beyond the guard's 2 m/s, which the
+  // controllers keep assuming.
+  const Scenario sc = with(std::string(kGuard) + "\n[faults]\nspeed_factor = 6.0\n");
+  REQUIRE(sc.faults.speed_factor == 6.0);
+  for (const char* controller : {"ssm", "rmpc"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    for (const std::size_t k : {std::size_t{0}, std::size_t{10}, std::size_t{20}}) {
+      const double t = r.samples[k].t;
+      CHECK((r.object(k, 0).position - (sc.objects[0].p0 + 6.0 * t * sc.objects[0].v)).norm() <
+            1e-12);
+    }
+    CHECK(count(r, RunEventKind::kRejected, "impossible jump") > 10);
+    CHECK(count(r, RunEventKind::kStop, "object lost") >= 1);
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.task_done);
+  }
+}
+
 TEST_CASE("position and joint noise stay within their bounds; missed detections are dropped") {
   Scenario sc = with(
       "\n[faults]\nposition_noise = 0.05\n[faults.missed]\nrate = 0.2\n"

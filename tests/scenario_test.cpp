@@ -611,6 +611,7 @@ constexpr std::string_view kFaultTables = R"(
 [faults]
 error_factor = 1.5
 position_noise = 0.05
+speed_factor = 2.0
 
 [faults.dropout]
 rate = 0.01
@@ -692,6 +693,7 @@ TEST_CASE("without [faults], [guard] and [solver] the scenario has none of them"
   CHECK(s.solve.budget == rmpc::control::SolveBudget::kIterations);
   CHECK(s.solve.iterations == rmpc::control::kDefaultSolveBudgetIterations);
   CHECK(s.faults.error_factor == 1.0);
+  CHECK(s.faults.speed_factor == 1.0);
   CHECK(s.faults.plant.actuator == rmpc::model::ActuatorModel::kZeroOrderHold);
 }
 
@@ -701,6 +703,7 @@ TEST_CASE("every fault, the guard and the solve budget are read") {
   CHECK(f.any);
   CHECK(f.error_factor == 1.5);
   CHECK(f.position_noise == 0.05);
+  CHECK(f.speed_factor == 2.0);
   CHECK(f.dropout.rate == 0.01);
   CHECK(f.dropout.samples == 20);
   CHECK(f.dropout.object == -1);
@@ -749,6 +752,10 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
                     outside + "[0, 100]");
   check_fault_error("position_noise = 0.05", "position_noise = -1", "faults.position_noise",
                     outside + "[0, 100] m");
+  check_fault_error("speed_factor = 2.0", "speed_factor = 0.5", "faults.speed_factor",
+                    outside + "[1, 10]");
+  check_fault_error("speed_factor = 2.0", "speed_factor = 11", "faults.speed_factor",
+                    outside + "[1, 10]");
   check_fault_error("rate = 0.01", "rate = 1.5", "faults.dropout.rate", outside + "[0, 1]");
   check_fault_error("samples = 20", "samples = 0", "faults.dropout.samples",
                     "0 is outside the allowed range [1, 1000000]");

@@ -26,7 +26,7 @@ target_include_directories(rmpc_campaign
 target_compile_features(rmpc_campaign PUBLIC cxx_std_20)
 target_link_libraries(rmpc_campaign
   PUBLIC rmpc::sim rmpc::control rmpc::solver rmpc::config
-  PRIVATE rmpc::builder rmpc::config_toml_reader SQLite::SQLite3 Threads::Threads
+  PRIVATE rmpc::builder rmpc::config_toml_reader rmpc::sim_fault_reader SQLite::SQLite3 Threads::Threads
           tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)
 if(MPI_C_FOUND)
   target_sources(rmpc_campaign PRIVATE src/mpi_campaign.cpp)

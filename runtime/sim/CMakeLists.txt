@@ -25,8 +25,16 @@ add_library(rmpc_sim
 add_library(rmpc::sim ALIAS rmpc_sim)
 target_include_directories(rmpc_sim
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE src)
+  PRIVATE src internal)
 target_compile_features(rmpc_sim PUBLIC cxx_std_20)
 target_link_libraries(rmpc_sim
   PUBLIC rmpc::config rmpc::model rmpc::control
   PRIVATE rmpc::config_toml_reader tomlplusplus::tomlplusplus fmt::fmt rmpc::compile_options)
+
+# rmpc::sim_fault_reader: the [faults] table's reader (internal/rmpc/sim/fault_reader.h), for the
+# campaign specs' fault families. Link it PRIVATE: it brings toml++.
+add_library(rmpc_sim_fault_reader INTERFACE)
+add_library(rmpc::sim_fault_reader ALIAS rmpc_sim_fault_reader)
+target_include_directories(rmpc_sim_fault_reader
+  INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>)
+target_link_libraries(rmpc_sim_fault_reader INTERFACE rmpc::sim rmpc::config_toml_reader)

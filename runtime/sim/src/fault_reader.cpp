@@ -1,4 +1,4 @@
-#include "fault_reader.h"
+#include "rmpc/sim/fault_reader.h"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -83,13 +83,14 @@ void read_plant(const Reader& r, const Table& tb, PlantFault& p) {
   p.joint_noise = r.number_in(tb, "joint_noise", limits::kJointNoise);
 }
 
-void read_faults(const Reader& r, const Table& top, FaultSettings& f) {
-  const Table tb = r.table(top, "faults");
-  r.expect_keys(tb, {"error_factor", "position_noise", "missed", "invalid", "dropout", "frozen",
-                     "outlier", "late", "solver", "plant"});
+void read_faults(const Reader& r, const Table& tb, FaultSettings& f) {
+  r.expect_keys(tb, {"error_factor", "position_noise", "speed_factor", "missed", "invalid",
+                     "dropout", "frozen", "outlier", "late", "solver", "plant"});
   f.any = true;
   if (has(tb, "error_factor"))
     f.error_factor = r.number_in(tb, "error_factor", limits::kErrorFactor);
+  if (has(tb, "speed_factor"))
+    f.speed_factor = r.number_in(tb, "speed_factor", limits::kSpeedFactor);
   if (has(tb, "position_noise"))
     f.position_noise = r.number_in(tb, "position_noise", limits::kNonNegativeLength);
   const auto rate_table = [&](std::string_view key, double& rate) {
@@ -157,18 +158,31 @@ void read_solver(const Reader& r, const Table& top, SolveSettings& v) {
 }  // namespace
 
 void read_optional_tables(const Reader& r, const Table& top, Scenario& s) {
-  if (has(top, "faults")) read_faults(r, top, s.faults);
+  if (has(top, "faults")) s.faults = read_fault_table(r, r.table(top, "faults"));
   if (has(top, "guard")) read_guard(r, top, s);
   if (has(top, "solver")) read_solver(r, top, s.solve);
 }
 
-void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
-  const int object = s.faults.dropout.object;
-  if (!s.faults.any || object < 0 || static_cast<std::size_t>(object) < s.objects.size()) return;
-  const Table dropout = r.table(r.table(top, "faults"), "dropout");
+FaultSettings read_fault_table(const Reader& r, const Table& tb) {
+  FaultSettings f;
+  read_faults(r, tb, f);
+  return f;
+}
+
+void check_fault_object(const Reader& r, const Table& tb, const FaultSettings& f,
+                        std::size_t objects, std::string_view whose) {
+  const int object = f.dropout.object;
+  if (!f.any || object < 0 || static_cast<std::size_t>(object) < objects) return;
+  const Table dropout = r.table(tb, "dropout");
+  const std::string ids = objects == 0 ? std::string("none; -1: all")
+                                       : fmt::format("ids 0 to {}; -1: all", objects - 1);
   r.fail(Reader::line(dropout, "object"), join(dropout.path, "object"),
-         fmt::format("object {} is not one of the scenario's {} objects (ids 0 to {}; -1: all)",
-                     object, s.objects.size(), s.objects.size() - 1));
+         fmt::format("object {} is not one of {} {} objects ({})", object, whose, objects, ids));
+}
+
+void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
+  if (!s.faults.any) return;
+  check_fault_object(r, r.table(top, "faults"), s.faults, s.objects.size(), "the scenario's");
 }
 
 }  // namespace rmpc::sim

@@ -16,13 +16,13 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "fault_reader.h"
 #include "object_generator.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/config/toml_reader.h"
 #include "rmpc/control/arm_inverse_kinematics.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/sim/fault_reader.h"
 
 namespace rmpc::sim {
 namespace {
@@ -376,6 +376,17 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source_name
 
 Scenario load_scenario(const std::filesystem::path& path) {
   return parse_scenario(config::toml_reader::read_file(path), path.string(), path.parent_path());
+}
+
+std::vector<Cylinder> moving_objects(const Scenario& s) {
+  const double k = s.faults.speed_factor;
+  std::vector<Cylinder> out = s.objects;
+  if (k == 1.0) return out;
+  for (Cylinder& c : out) {
+    c.v *= k;
+    if (std::isfinite(c.t_end)) c.t_end = c.t_start + (c.t_end - c.t_start) / k;
+  }
+  return out;
 }
 
 std::int64_t max_samples(const Scenario& s) {

@@ -84,7 +84,11 @@ void record_reactions(double t, const control::Command& cmd, const Sample* previ
 
 }  // namespace
 
-Simulator::Simulator(Scenario scenario) : scenario_(std::move(scenario)) {}
+Simulator::Simulator(Scenario scenario) : scenario_(std::move(scenario)) {
+  // The truth moves at [faults] speed_factor; held as 1 after, so that scenario() is what runs.
+  scenario_.objects = moving_objects(scenario_);
+  scenario_.faults.speed_factor = 1.0;
+}
 
 RunResult Simulator::run(control::Controller& controller) const {
   return run(controller, scenario_.x0);

@@ -64,6 +64,8 @@ inline constexpr PlausibleRange kAcceleration{0.01, 1e4, false, "rad/s^2"};
 // assume), and the noise on measured joint angles.
 inline constexpr PlausibleRange kErrorFactor{0.0, 100.0, false, ""};
 inline constexpr PlausibleRange kJointNoise{0.0, 1.0, false, "rad"};
+// Objects moving this many times faster than the scenario says (1: as it says).
+inline constexpr PlausibleRange kSpeedFactor{1.0, 10.0, false, ""};
 // The RMPC's solve budgets: Ipopt iterations, and wall-clock time per solve.
 inline constexpr int kMaxSolveIterations = 100000;
 inline constexpr PlausibleRange kSolveBudgetMs{0.0, 60000.0, true, "ms"};

@@ -67,6 +67,11 @@ struct FaultSettings {
   // The sensor's velocity and height errors drawn within error_factor times delta_v and delta_z
   // (times [sensor] error_scale): above 1, beyond the bound the controllers assume.
   double error_factor = 1.0;
+  // Every object moves speed_factor times faster than listed or drawn, along the same path (its
+  // time in the scene shortened alike), while the controllers keep the scenario's speeds: their
+  // robust invariant set Z and the guard's max_speed assume what the file says. The simulator
+  // applies it (moving_objects, scenario.h).
+  double speed_factor = 1.0;
   LateFault late;
   SolverFault solver;
   PlantFault plant;

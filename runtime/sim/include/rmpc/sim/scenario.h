@@ -95,6 +95,11 @@ std::int64_t max_samples(const Scenario& scenario);
 // such a scenario at simulation.max_time; the simulator before it starts.
 std::optional<std::string> run_limit_excess(const Scenario& scenario);
 
+// The objects as the simulator moves them: the scenario's, each faults.speed_factor times faster
+// along the same line, present from its t_start over its span divided by the factor (so it walks
+// the same stretch of path).
+std::vector<Cylinder> moving_objects(const Scenario& scenario);
+
 // Throws config::ConfigError naming the file, line and key (as the arm loader does), also for
 // errors in the arm file it names. The task is checked by building its nominal trajectory: a
 // task point out of reach (with the gripper vertical) is reported at its key, any other

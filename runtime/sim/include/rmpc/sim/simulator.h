@@ -30,6 +30,8 @@ class Simulator {
   RunResult run(control::Controller& controller) const;
   RunResult run(control::Controller& controller, const model::Joints<double>& x0) const;
 
+  // The scenario as simulated: its objects already moving at [faults] speed_factor
+  // (moving_objects), the factor then 1.
   const Scenario& scenario() const { return scenario_; }
 
  private:

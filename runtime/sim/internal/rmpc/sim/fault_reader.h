@@ -1,0 +1,31 @@
+// The scenario's optional tables [faults], [guard] and [solver] (scenario.h), read with the same
+// located, range-checked errors as the rest of the file. The [faults] reader is also a campaign
+// family's `faults` table (rmpc::campaign), which takes exactly the same keys.
+#pragma once
+
+#include <cstddef>
+
+#include "rmpc/config/toml_reader.h"
+#include "rmpc/sim/fault_settings.h"
+#include "rmpc/sim/scenario.h"
+
+namespace rmpc::sim {
+
+// Reads whichever of the three tables `top` holds into s (s.detection_radius already read).
+void read_optional_tables(const config::toml_reader::Reader& r,
+                          const config::toml_reader::Table& top, Scenario& s);
+
+// The keys of one [faults] table `tb` (every sub-table optional) into a fresh FaultSettings.
+FaultSettings read_fault_table(const config::toml_reader::Reader& r,
+                               const config::toml_reader::Table& tb);
+
+// The object a dropout of the [faults] table `tb` names must be below `objects`, the number of
+// objects every run has; `whose` says where they come from, for the message.
+void check_fault_object(const config::toml_reader::Reader& r, const config::toml_reader::Table& tb,
+                        const FaultSettings& f, std::size_t objects, std::string_view whose);
+
+// The object a dropout names must be one of the scenario's (once its objects are known).
+void check_fault_objects(const config::toml_reader::Reader& r,
+                         const config::toml_reader::Table& top, const Scenario& s);
+
+}  // namespace rmpc::sim
