@@ -262,6 +262,71 @@ TEST_CASE("a bad campaign spec is a located error") {
              Contains("spec.toml:7: families[0]: no path in the miss_distance range keeps 50 m"));
 }
 
+namespace {
+
+// tiny_spec with a faults table on its last family ("late", one object per run).
+constexpr const char* kFamilyFaults =
+    "\n[families.faults]\nerror_factor = 2.0\nspeed_factor = 4.0\n"
+    "\n[families.faults.dropout]\nrate = 0.0\nsamples = 5\nobject = 0\ntimes = [3.0]\n";
+
+}  // namespace
+
+TEST_CASE("a family's faults table: the scenario's keys, applied to each of its runs") {
+  const std::string text = tiny_spec(2) + kFamilyFaults;
+  const CampaignSpec spec = parse(text);
+  REQUIRE(spec.families.size() == 2);
+  CHECK_FALSE(spec.families[0].faults);
+  REQUIRE(spec.families[1].faults);
+  CHECK(spec.families[1].faults->any);
+  CHECK(spec.families[1].faults->speed_factor == 4.0);
+  CHECK(spec.families[1].faults->dropout.times == std::vector<double>{3.0});
+  // On top of the family's objects; the other family keeps the base's (none).
+  const rmpc::sim::Scenario faulty = run_scenario(spec, spec.families[1], 3);
+  CHECK(faulty.faults.any);
+  CHECK(faulty.faults.error_factor == 2.0);
+  CHECK(faulty.objects.size() == 1);
+  CHECK_FALSE(run_scenario(spec, spec.families[0], 3).faults.any);
+  // Each run: the truth 4 times as fast as drawn, flagged beyond the speed the base assumes
+  // (short.toml: 1 m/s); the dropout injected.
+  const CampaignRunner runner(spec);
+  const RunRecord r = runner.run(spec.families[1], 3, "ssm");
+  CHECK(r.fastest == Approx(4.0 * faulty.objects[0].v.norm()));
+  CHECK(r.beyond_assumed_speed == 1);
+  CHECK(r.faults_injected >= 1);
+  CHECK(runner.run(spec.families[0], 3, "ssm").faults_injected == 0);
+  // Stored with the results: a store made with another faults table is refused.
+  const fs::path dir = temp_dir("family-faults");
+  { ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml"); }
+  const CampaignSpec other = parse(replaced(text, "error_factor = 2.0", "error_factor = 3.0"));
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", identity_of(other), "spec.toml"),
+                    Contains("another campaign spec") && Contains("refusing to resume"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a bad family faults table is an error at its spec line and key") {
+  const std::string text = tiny_spec(2) + kFamilyFaults;
+  const auto line_of = [&](const std::string& t, const std::string& key) {
+    return std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.find(key)), '\n') + 1;
+  };
+  const auto check = [&](const std::string& from, const std::string& to, const std::string& key,
+                         const std::string& message) {
+    const std::string bad = replaced(text, from, to);
+    CHECK_THAT(error_of(bad),
+               Contains(fmt::format("spec.toml:{}: {}: {}", line_of(bad, to), key, message)));
+  };
+  check("speed_factor = 4.0", "speed_factor = 0.5", "families[1].faults.speed_factor",
+        "0.5 is outside the plausible range [1, 10]");
+  check("error_factor = 2.0", "error_factor = -1", "families[1].faults.error_factor",
+        "-1 is outside the plausible range [0, 100]");
+  check("samples = 5", "samples = 0", "families[1].faults.dropout.samples",
+        "0 is outside the allowed range [1, 1000000]");
+  check("object = 0", "object = 1", "families[1].faults.dropout.object",
+        "object 1 is not one of the family's 1 objects (ids 0 to 0; -1: all)");
+  check("[families.faults.dropout]", "[families.faults.dropot]", "families[1].faults.dropot",
+        "unknown key");
+  check("[families.faults]", "[families.fault]", "families[1].fault", "unknown key");
+}
+
 TEST_CASE("each family kind draws by its rule, the same for the same seed") {
   const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/default.toml");
   REQUIRE(spec.families.size() == 9);

@@ -13,6 +13,7 @@
 #include "rmpc/config/fnv1a.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/config/toml_reader.h"
+#include "rmpc/sim/fault_reader.h"
 #include "rmpc/sim/random_stream.h"
 
 namespace rmpc::campaign {
@@ -115,30 +116,32 @@ FamilyKind read_kind(const Reader& r, const Table& tb) {
                      kind));
 }
 
-// Each kind's keys, the optional sensor settings included.
+// Each kind's keys, the optional sensor settings and faults included.
 void expect_family_keys(const Reader& r, const Table& tb, FamilyKind kind) {
   switch (kind) {
     case FamilyKind::kCrossing:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "station_clearance", "sensor_delay", "sensor_error_scale"});
+               "station_clearance", "sensor_delay", "sensor_error_scale", "faults"});
     case FamilyKind::kCrowd:
-      return r.expect_keys(tb, {"name", "kind", "count", "start", "radius", "height", "speed",
-                                "miss_distance", "spread", "sensor_delay", "sensor_error_scale"});
+      return r.expect_keys(
+          tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
+               "spread", "sensor_delay", "sensor_error_scale", "faults"});
     case FamilyKind::kTall:
       return r.expect_keys(tb, {"name", "kind", "count", "start", "radius", "height_above", "speed",
-                                "miss_distance", "sensor_delay", "sensor_error_scale"});
+                                "miss_distance", "sensor_delay", "sensor_error_scale", "faults"});
     case FamilyKind::kStanding:
-      return r.expect_keys(tb, {"name", "kind", "count", "start", "radius", "height", "near",
-                                "distance", "duration", "sensor_delay", "sensor_error_scale"});
+      return r.expect_keys(
+          tb, {"name", "kind", "count", "start", "radius", "height", "near", "distance", "duration",
+               "sensor_delay", "sensor_error_scale", "faults"});
     case FamilyKind::kLate:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "appear_radius", "sensor_delay", "sensor_error_scale"});
+               "appear_radius", "sensor_delay", "sensor_error_scale", "faults"});
     case FamilyKind::kPhased:
       return r.expect_keys(
           tb, {"name", "kind", "count", "radius", "height", "speed", "miss_distance", "phase",
-               "offset", "sensor_delay", "sensor_error_scale"});
+               "offset", "sensor_delay", "sensor_error_scale", "faults"});
   }
 }
 
@@ -183,6 +186,17 @@ void read_kind_keys(const Reader& r, const Table& tb, const sim::Scenario& base,
   }
 }
 
+// The scenario's [faults] reader; a dropout's object must be one that every run draws.
+sim::FaultSettings read_family_faults(const Reader& r, const Table& family,
+                                      const sim::ObjectFamily& objects) {
+  const Table tb = r.table(family, "faults");
+  sim::FaultSettings f = sim::read_fault_table(r, tb);
+  const bool fixed = objects.count_min == objects.count_max;
+  sim::check_fault_object(r, tb, f, static_cast<std::size_t>(objects.count_min),
+                          fixed ? "the family's" : "the family's (at fewest)");
+  return f;
+}
+
 bool valid_name(std::string_view name) {
   return !name.empty() && name.size() <= limits::kMaxNameLength &&
          std::all_of(name.begin(), name.end(), [](char c) {
@@ -209,6 +223,7 @@ Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
     f.sensor_delay = range_in(r, tb, "sensor_delay", limits::kDuration);
   if (tb.t.get("sensor_error_scale") != nullptr)
     f.sensor_error_scale = r.number_in(tb, "sensor_error_scale", limits::kFraction);
+  if (tb.t.get("faults") != nullptr) f.faults = read_family_faults(r, tb, f.objects);
   // A drawing the ranges do not allow (a station clearance no path keeps), or a run beyond the
   // limits with the most objects the family may draw, is found here, at the family, rather than
   // in a run of some later seed.
@@ -307,6 +322,7 @@ sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::
     sc.sensor.delay_max = family.sensor_delay->upper;
   }
   if (family.sensor_error_scale) sc.sensor.error_scale = *family.sensor_error_scale;
+  if (family.faults) sc.faults = *family.faults;
   return sc;
 }
 

@@ -1,8 +1,9 @@
 // CampaignSpec: a Monte-Carlo campaign read from a TOML file (examples/campaigns/*.toml): a base
 // scenario (the arm, the task, the detection circle, the sensor, the baseline and the
 // simulation), the seeds and controllers, and the families of situations (sim::ObjectFamily,
-// with optional sensor settings). Every run is a pure function of (family, seed, controller)
-// and the base scenario's files. Errors name the file, line and key (config::ConfigError).
+// with optional sensor settings and faults). Every run is a pure function of (family, seed,
+// controller) and the base scenario's files. Errors name the file, line and key
+// (config::ConfigError).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,9 @@ struct Family {
   sim::ObjectFamily objects;
   std::optional<model::Interval> sensor_delay;  // (s) replaces the base's delay range
   std::optional<double> sensor_error_scale;     // replaces the base's error scale
+  // The family's `faults` table, the keys of a scenario's [faults]: replaces the base's [faults]
+  // in each of its runs (the base's [guard] and [solver] stay).
+  std::optional<sim::FaultSettings> faults;
 };
 
 struct CampaignSpec {
@@ -51,7 +55,7 @@ inline constexpr const char* kReferenceFamily = "(no objects)";
 const Family& reference_family();
 
 // The scenario of one run: the base with the family's objects drawn from the seed and the
-// sensor's errors from it too (and the family's sensor settings).
+// sensor's errors (and faults) from it too, and the family's sensor settings and faults.
 sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed);
 
 }  // namespace rmpc::campaign

@@ -21,7 +21,7 @@ struct RunRecord {
   std::string controller;
   // What was drawn.
   long objects = 0;
-  double fastest = 0.0;           // the fastest object (m/s)
+  double fastest = 0.0;           // the fastest object as it moved (m/s, speed_factor included)
   long beyond_assumed_speed = 0;  // 1: faster than CampaignSpec::assumed_max_speed
   // The run.
   long done = 0;
