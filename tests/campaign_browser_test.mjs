@@ -1,8 +1,9 @@
 // The campaign report in a real browser: runs a small campaign (rmpc campaign on the CI spec),
 // writes its report (rmpc report --campaign), opens it from file:// in headless Chromium and
 // checks that every distribution chart drew data in colour, that the statistics and runs tables
-// hold every family and run with its replay commands, that filtering and sorting the runs work,
-// and that nothing was logged as an error. A screenshot goes to the work folder. Fails (never
+// hold every family and run with its replay commands, that the table of contacts, stops and
+// fallbacks by cause has a row per family and controller, that filtering and sorting the runs
+// work, and that nothing was logged as an error. A screenshot goes to the work folder. Fails (never
 // skips) without Chromium or the report's node_modules.
 //   node campaign_browser_test.mjs RMPC SPEC WORK_DIR REPORT_DIR
 import { execFileSync } from 'node:child_process';
@@ -44,6 +45,13 @@ try {
   check(statRows === 1 + (data.families.length + 1) * data.controllers.length, `statistics: a row per family and controller (${statRows - 1})`);
   const statText = await page.locator('#statistics').textContent();
   for (const f of data.families) check(statText.includes(f), `statistics show family ${f}`);
+
+  // The contacts, stops and fallbacks by cause: the same rows, each cause a column.
+  const causeRows = await page.locator('#causes tr').count();
+  check(causeRows === statRows, `causes: a row per family and controller (${causeRows - 1})`);
+  const causeHeads = (await page.locator('#causes th').allTextContents()).join(' | ');
+  for (const want of ['unavoidable', 'monitor stops', 'object lost', 'over iterations', 'injected'])
+    check(causeHeads.includes(want), `causes show "${want}"`);
 
   const rows = page.locator('#runs tbody tr');
   const expected = (data.families.length * data.seeds + 1) * data.controllers.length;

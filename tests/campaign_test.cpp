@@ -327,6 +327,73 @@ TEST_CASE("a bad family faults table is an error at its spec line and key") {
   check("[families.faults]", "[families.fault]", "families[1].fault", "unknown key");
 }
 
+TEST_CASE("the statistics count contacts, stops and fallbacks by cause, and interventions") {
+  const CampaignSpec spec = parse(tiny_spec(2));
+  RunRecord a;
+  a.family = "crossings", a.seed = 3, a.controller = "rmpc";
+  a.done = 1, a.completion_time = 30.0, a.min_clearance = 0.2;
+  a.collisions = 2, a.unavoidable_contacts = 1, a.struck_while_stopped = 1;
+  a.stops_at_base = 1, a.stops_critical = 2, a.stops_object_lost = 3, a.stops_never_valid = 4;
+  a.fallbacks_failed = 1, a.fallbacks_over_time = 2, a.fallbacks_over_iterations = 3;
+  a.fallbacks_injected = 4, a.monitor_interventions = 5;
+  a.faults_injected = 6, a.measurements_rejected = 7;
+  RunRecord b = a;
+  b.seed = 4, b.collisions = 0, b.unavoidable_contacts = 2, b.struck_while_stopped = 0;
+  b.monitor_interventions = 1, b.done = 0;
+  const auto stats = campaign_statistics(spec, {a, b});
+  const auto row = std::find_if(stats.begin(), stats.end(), [](const FamilyStatistics& s) {
+    return s.family == "crossings" && s.controller == "rmpc";
+  });
+  REQUIRE(row != stats.end());
+  CHECK(row->runs == 2);
+  CHECK(row->collided == 1);
+  CHECK(row->collisions == 2);
+  CHECK(row->unavoidable == 3);
+  CHECK(row->struck == 1);
+  CHECK(row->stops_by.at_base == 2);
+  CHECK(row->stops_by.critical == 4);
+  CHECK(row->stops_by.object_lost == 6);
+  CHECK(row->stops_by.never_valid == 8);
+  CHECK(row->fallbacks_by.failed == 2);
+  CHECK(row->fallbacks_by.over_time == 4);
+  CHECK(row->fallbacks_by.over_iterations == 6);
+  CHECK(row->fallbacks_by.injected == 8);
+  CHECK(row->monitor_interventions == 6);
+  CHECK(row->faults_injected == 12);
+  CHECK(row->measurements_rejected == 14);
+  CHECK(row->unfinished == 1);
+  // Printed in a table of their own, per family and controller.
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  print_causes_table(f, stats);
+  std::rewind(f);
+  std::string printed;
+  for (int c; (c = std::fgetc(f)) != EOF;) printed += static_cast<char>(c);
+  std::fclose(f);
+  CHECK_THAT(printed, Contains("unavoid") && Contains("monitor") && Contains("object lost"));
+  CHECK_THAT(printed, Contains("crossings"));
+  // Stored per run: the record's bytes, the store's column, and the run's summary.
+  CHECK(decode_record(encode_record(a)).monitor_interventions == 5);
+  const fs::path dir = temp_dir("causes");
+  {
+    ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml");
+    store.insert(a);
+    REQUIRE(store.records().size() == 1);
+    CHECK(store.records()[0].monitor_interventions == 5);
+    CHECK(store.records()[0].unavoidable_contacts == 1);
+  }
+  sql(dir / "r.sqlite", "ALTER TABLE runs DROP COLUMN monitor_interventions");
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "r.sqlite"),
+                    Contains("not the results of rmpc campaign (no such column: "
+                             "monitor_interventions)"));
+  rmpc::sim::RunResult run;
+  run.controller = "rmpc";
+  run.summary.monitor_interventions = 3;
+  CHECK(make_record("crossings", 3, run, spec.base, spec.assumed_max_speed).monitor_interventions ==
+        3);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("each family kind draws by its rule, the same for the same seed") {
   const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/default.toml");
   REQUIRE(spec.families.size() == 9);

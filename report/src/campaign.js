@@ -96,6 +96,45 @@
     s.append(el('div', { class: 'scroll' }, table));
   }
 
+  function causes() {
+    const s = section('Contacts, stops and fallbacks by cause',
+      'As rmpc campaign prints them, summed over each family\'s runs. Collisions: runs with a ' +
+      'collision of the moving arm, and its contact episodes; unavoidable: contacts no stop could ' +
+      'avoid (the object inside the column about the base, or touching sooner after it could be ' +
+      'seen than the sensor\'s delay and a sample); monitor stops: commands the safety monitor ' +
+      'replaced by a stop; faults injected and measurements the guard refused; ratio: the median ' +
+      'completion time over the baseline\'s.');
+    const columns = [
+      { label: 'family', value: (r) => r.family },
+      { label: 'controller', value: (r) => r.controller },
+      { label: 'runs', value: (r) => r.runs },
+      { label: 'collisions (runs)', value: (r) => r.collided },
+      { label: 'collisions', value: (r) => r.collisions },
+      { label: 'unavoidable', value: (r) => r.unavoidable },
+      { label: 'struck stopped', value: (r) => r.struck },
+      { label: 'monitor stops', value: (r) => r.monitor_interventions },
+      { label: 'stops: at base', value: (r) => r.stops_by.at_base },
+      { label: 'critical', value: (r) => r.stops_by.critical },
+      { label: 'object lost', value: (r) => r.stops_by.object_lost },
+      { label: 'no valid measurement', value: (r) => r.stops_by.never_valid },
+      { label: 'fallbacks: solve failed', value: (r) => r.fallbacks_by.failed },
+      { label: 'over time', value: (r) => r.fallbacks_by.over_time },
+      { label: 'over iterations', value: (r) => r.fallbacks_by.over_iterations },
+      { label: 'injected', value: (r) => r.fallbacks_by.injected },
+      { label: 'faults injected', value: (r) => r.faults_injected },
+      { label: 'refused', value: (r) => r.measurements_rejected },
+      { label: 'ratio median', value: (r) => (r.ratio ? r.ratio.median : null), digits: 3 },
+    ];
+    const table = el('table', { class: 'summary', id: 'causes' });
+    table.append(el('tr', {}, ...columns.map((c) => el('th', { text: c.label }))));
+    for (const r of data.statistics)
+      table.append(el('tr', {}, ...columns.map((c) => {
+        const v = c.value(r);
+        return el('td', { class: typeof v === 'string' ? '' : 'value', text: typeof v === 'string' ? v : fmt(v, c.digits || 0) });
+      })));
+    s.append(el('div', { class: 'scroll' }, table));
+  }
+
   // ---- Distributions --------------------------------------------------------------------------
 
   // Each family's values sorted, at x = (i + 0.5) / n: the fraction of its runs at or below.
@@ -154,6 +193,9 @@
     { key: 'min_clearance', label: 'least clearance (m)', digits: 3 },
     { key: 'collisions', label: 'collisions' },
     { key: 'struck_while_stopped', label: 'struck stopped' },
+    { key: 'unavoidable_contacts', label: 'unavoidable' },
+    { key: 'monitor_interventions', label: 'monitor stops' },
+    { key: 'faults_injected', label: 'faults' },
     { key: 'stops', label: 'stops' },
     { key: 'time_stopped', label: 'stopped (s)', digits: 1 },
     { key: 'time_rmpc', label: 'RMPC (s)', digits: 1 },
@@ -229,6 +271,7 @@
 
   header();
   statistics();
+  causes();
   distributions();
   runsTable();
   window.rmpcReport = { charts: () => charts.length, ready: true };

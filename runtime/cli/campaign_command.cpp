@@ -75,7 +75,9 @@ void finish(const CampaignOptions& o, const campaign::CampaignSpec& spec,
             const campaign::ResultStore& store, std::size_t ran, double run_s, double all_s,
             const std::string& workers) {
   const std::vector<campaign::RunRecord> records = store.records();
-  campaign::print_campaign_table(stdout, campaign::campaign_statistics(spec, records));
+  const std::vector<campaign::FamilyStatistics> stats =
+      campaign::campaign_statistics(spec, records);
+  campaign::print_campaign_table(stdout, stats);
   fmt::print(
       "runs with collision: of the moving arm; p(coll) <= 95%: the exact (Clopper-Pearson) 95% "
       "upper bound on a run's probability of one; time lost: against the same controller's run "
@@ -83,6 +85,13 @@ void finish(const CampaignOptions& o, const campaign::CampaignSpec& spec,
       "fast objs: runs with an object faster than the base scenario's {:.2f} m/s; least clear: "
       "the least whole-arm clearance (m)\n",
       spec.assumed_max_speed);
+  fmt::print("\n");
+  campaign::print_causes_table(stdout, stats);
+  fmt::print(
+      "collisions: runs with a collision of the moving arm / its contact episodes; unavoidable: "
+      "contacts no stop could avoid; struck stopped: runs; monitor stops: commands the safety "
+      "monitor replaced by a stop; stops and fallbacks summed by cause; faults injected and "
+      "measurements the guard refused; ratio: median completion over the baseline's\n");
   fmt::print("ran {} runs in {:.1f} s ({:.2f} runs/s on {}); {:.1f} s in all\n", ran, run_s,
              run_s > 0 ? static_cast<double>(ran) / run_s : 0.0, workers, all_s);
   if (!o.csv.empty()) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <tuple>
@@ -32,6 +33,22 @@ Spread spread(std::vector<double> v) {
 
 std::string number(double v, int digits) {
   return std::isnan(v) ? std::string("-") : fmt::format("{:.{}f}", v, digits);
+}
+
+void add_causes(const RunRecord& r, FamilyStatistics& s) {
+  s.collisions += r.collisions;
+  s.unavoidable += r.unavoidable_contacts;
+  s.stops_by.at_base += r.stops_at_base;
+  s.stops_by.critical += r.stops_critical;
+  s.stops_by.object_lost += r.stops_object_lost;
+  s.stops_by.never_valid += r.stops_never_valid;
+  s.fallbacks_by.failed += r.fallbacks_failed;
+  s.fallbacks_by.over_time += r.fallbacks_over_time;
+  s.fallbacks_by.over_iterations += r.fallbacks_over_iterations;
+  s.fallbacks_by.injected += r.fallbacks_injected;
+  s.monitor_interventions += r.monitor_interventions;
+  s.faults_injected += r.faults_injected;
+  s.measurements_rejected += r.measurements_rejected;
 }
 
 }  // namespace
@@ -65,6 +82,7 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
         s.unfinished += r.done ? 0 : 1;
         s.beyond_assumed_speed += r.beyond_assumed_speed ? 1 : 0;
         s.least_clearance = std::min(s.least_clearance, r.min_clearance);
+        add_causes(r, s);
         if (!r.done) continue;
         completion.push_back(r.completion_time);
         if (t_ref != reference.end()) lost.push_back(r.completion_time - t_ref->second);
@@ -106,6 +124,36 @@ void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& r
                number(s.ratio.worst, 3), number(s.lost.median, 2), number(s.lost.p90, 2),
                number(s.lost.worst, 2), s.fallbacks, s.stops, s.unfinished, s.beyond_assumed_speed,
                clear);
+  }
+}
+
+}  // namespace rmpc::campaign
+
+namespace rmpc::campaign {
+
+void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& rows) {
+  std::size_t w = 6;
+  for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
+  const auto slashed = [](std::initializer_list<long> v) {
+    std::string text;
+    for (const long x : v) text += fmt::format("{}{}", text.empty() ? "" : "/", x);
+    return text;
+  };
+  fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+             "", w, "", "", "collisions", "unavoid", "struck", "monitor", "stops at base/critical/",
+             "fallbacks failed/time/", "faults", "measures", "ratio");
+  fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+             "family", w, "ctrl", "runs", "runs/total", "-able", "stopped", "stops",
+             "object lost/never valid", "iterations/injected", "injectd", "refused", "median");
+  for (const FamilyStatistics& s : rows) {
+    const StopCounts& st = s.stops_by;
+    const FallbackCounts& fb = s.fallbacks_by;
+    fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+               s.family, w, s.controller, s.runs, slashed({s.collided, s.collisions}),
+               s.unavoidable, s.struck, s.monitor_interventions,
+               slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
+               slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}),
+               s.faults_injected, s.measurements_rejected, number(s.ratio.median, 3));
   }
 }
 

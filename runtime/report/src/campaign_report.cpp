@@ -39,6 +39,29 @@ void spread(JsonWriter& w, std::string_view key, const campaign::Spread& s) {
   w.end_object();
 }
 
+// Contacts, stops and fallbacks by cause, monitor interventions, faults (print_causes_table).
+void causes(JsonWriter& w, const campaign::FamilyStatistics& s) {
+  w.field("collisions", s.collisions);
+  w.field("unavoidable", s.unavoidable);
+  w.key("stops_by");
+  w.begin_object();
+  w.field("at_base", s.stops_by.at_base);
+  w.field("critical", s.stops_by.critical);
+  w.field("object_lost", s.stops_by.object_lost);
+  w.field("never_valid", s.stops_by.never_valid);
+  w.end_object();
+  w.key("fallbacks_by");
+  w.begin_object();
+  w.field("failed", s.fallbacks_by.failed);
+  w.field("over_time", s.fallbacks_by.over_time);
+  w.field("over_iterations", s.fallbacks_by.over_iterations);
+  w.field("injected", s.fallbacks_by.injected);
+  w.end_object();
+  w.field("monitor_interventions", s.monitor_interventions);
+  w.field("faults_injected", s.faults_injected);
+  w.field("measurements_rejected", s.measurements_rejected);
+}
+
 void statistics(JsonWriter& w, const std::vector<campaign::FamilyStatistics>& rows) {
   w.key("statistics");
   w.begin_array();
@@ -58,6 +81,7 @@ void statistics(JsonWriter& w, const std::vector<campaign::FamilyStatistics>& ro
     w.field("unfinished", s.unfinished);
     w.field("beyond_assumed_speed", s.beyond_assumed_speed);
     w.field("least_clearance", s.least_clearance);  // null: no object was ever present
+    causes(w, s);
     w.end_object();
   }
   w.end_array();

@@ -3,7 +3,9 @@
 // probability, completion time and the paired ratio to the baseline (ssm, same family and seed,
 // both done) and the time lost to the objects (against the same controller's reference run, the
 // task with no objects) as median, p90 (nearest rank) and worst, fallbacks, stops, unfinished
-// tasks, runs with an object beyond the assumed speed, and the least whole-arm clearance.
+// tasks, runs with an object beyond the assumed speed, and the least whole-arm clearance; and
+// what the fault families ask for: contacts by class, stops and fallbacks by cause, the safety
+// monitor's interventions, faults injected and measurements refused.
 #pragma once
 
 #include <cstdio>
@@ -20,6 +22,14 @@ struct Spread {
   double median = 0.0, p90 = 0.0, worst = 0.0;
 };
 
+// Summed over the runs, by control::StopCause and control::FallbackCause.
+struct StopCounts {
+  long at_base = 0, critical = 0, object_lost = 0, never_valid = 0;
+};
+struct FallbackCounts {
+  long failed = 0, over_time = 0, over_iterations = 0, injected = 0;
+};
+
 struct FamilyStatistics {
   std::string family, controller;
   int runs = 0;
@@ -33,6 +43,14 @@ struct FamilyStatistics {
   int unfinished = 0;
   int beyond_assumed_speed = 0;
   double least_clearance = 0.0;  // (m) +inf when no object was ever present
+  // Summed over the runs: contact episodes of the moving arm and those no stop could avoid,
+  // stops and fallbacks by cause, the commands the safety monitor replaced, faults injected and
+  // measurements the guard refused.
+  long collisions = 0, unavoidable = 0;
+  StopCounts stops_by;
+  FallbackCounts fallbacks_by;
+  long monitor_interventions = 0;
+  long faults_injected = 0, measurements_rejected = 0;
 };
 
 // Per family (the reference first, then the spec's order) and controller (its order), over the
@@ -41,5 +59,7 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
                                                   const std::vector<RunRecord>& records);
 
 void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
+// The contacts, causes and faults of the same rows, with the median ratio to the baseline.
+void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
 
 }  // namespace rmpc::campaign

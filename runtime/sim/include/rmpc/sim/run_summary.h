@@ -35,6 +35,9 @@ struct RunSummary {
   int faults_injected = 0;
   int measurements_rejected = 0;
   int predictions = 0;
+  // Commands a safety monitor between the controller and the arm replaced by a stop (0 without
+  // one).
+  int monitor_interventions = 0;
   double time_rmpc = 0.0;  // (s) in Mode::kRmpc or Mode::kRejoin
 
   // Solver effort over the samples that solved (all 0 when none did): Ipopt iterations (the
