@@ -23,6 +23,7 @@
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_events_csv.h"
 #include "scratch_dir.h"
 
 using Catch::Matchers::Contains;
@@ -207,6 +208,43 @@ TEST_CASE("a run without a plan file has no plans") {
   const ReportRun run = load_report_run(f.csv, f.sc);
   CHECK(run.plan_file.empty());
   CHECK(run.run.plans.empty());
+}
+
+TEST_CASE("a run's fault events join the report: from its events file, or as simulated") {
+  Fixture f("events");
+  RunResult r = synthetic_run(f.sc);
+  using rmpc::sim::RunEventKind;
+  r.events = {{r.samples[5].t, -1, RunEventKind::kDropout, {}},
+              {r.samples[6].t, 0, RunEventKind::kPredicted, {}},
+              {r.samples[16].t, -1, RunEventKind::kStop, "object lost"},
+              {r.samples[17].t, 0, RunEventKind::kRejected, "non-finite"}};
+  const std::filesystem::path events = rmpc::sim::events_csv_path(f.csv);
+  rmpc::sim::write_events_csv(events, r);
+  const ReportRun run = load_report_run(f.csv, f.sc);
+  CHECK(run.events_file == events);
+  REQUIRE(run.run.events.size() == 4);
+  CHECK(run.run.events[2].cause == "object lost");
+  const std::string kinds =
+      "\"kind\":[\"dropout\",\"predicted\",\"stop\",\"rejected\"],"
+      "\"cause\":[\"\",\"\",\"object lost\",\"non-finite\"]}";
+  const std::string json = rmpc::report::report_json(f.sc, std::span(&run, 1), {});
+  CHECK_THAT(json, Contains("\"events_file\":\"" + events.string() + "\""));
+  CHECK_THAT(json, Contains("\"object\":[-1,0,-1,0],\"kind\""));
+  CHECK_THAT(json, Contains(kinds));
+  // A report made from a fresh simulation: the events in memory, no file.
+  ReportRun fresh;
+  fresh.run = r;
+  const std::string fresh_json = rmpc::report::report_json(f.sc, std::span(&fresh, 1), {});
+  CHECK_THAT(fresh_json, Contains("\"events_file\":\"\""));
+  CHECK_THAT(fresh_json, Contains(kinds));
+  // Without the file, none; a bad one is refused at its line.
+  std::filesystem::remove(events);
+  const ReportRun none = load_report_run(f.csv, f.sc);
+  CHECK(none.events_file.empty());
+  CHECK(none.run.events.empty());
+  write(events, "t,object,event,cause\n0.5,-1,meteor,-\n");
+  CHECK_THROWS_WITH(load_report_run(f.csv, f.sc),
+                    Contains(events.string() + ":2") && Contains("meteor"));
 }
 
 TEST_CASE("bad runs are refused with the file named") {

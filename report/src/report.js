@@ -143,6 +143,10 @@ function summaryTable(parent) {
     ['solve time p99', (s) => (s.solves ? fmt(s.solve_ms_p99, 2, 'ms') : '—')],
     ['solve time max', (s) => (s.solves ? fmt(s.solve_ms_max, 2, 'ms') : '—')],
     ['fallbacks', (s) => String(s.fallbacks)],
+    ['unavoidable contacts', (s) => String(s.unavoidable_contacts)],
+    ['faults injected', (s) => String(s.faults_injected)],
+    ['measurements refused', (s) => String(s.measurements_rejected)],
+    ['object-samples predicted', (s) => String(s.predictions)],
     ['RMS jerk of P4', (s) => fmt(s.rms_jerk, 3, 'm/s³')],
     ['P4 vertical reversals', (s) => String(s.vertical_reversals)],
   ];
@@ -479,6 +483,77 @@ function replayCursor(u) {
   ctx.restore();
 }
 
+// ---- Fault events -------------------------------------------------------------------------
+
+const eventKinds = ['dropout', 'missed', 'invalid', 'outlier', 'frozen', 'late', 'rejected', 'predicted', 'stop', 'fallback'];
+const eventColors = ['#7f3c8d', '#11a579', '#f2b701', '#a0522d', '#3969ac', '#80ba5a', '#e68310', '#008695', '#d62728', '#4b4b8f'];
+const kMaxEventRows = 5000;  // per run, in the table; the chart shows them all
+
+const eventObject = (o) => (o < 0 ? 'all or none' : `object ${o}`);
+const eventText = (ev, i) => `${ev.kind[i]}${ev.cause[i] ? ': ' + ev.cause[i] : ''} (${eventObject(ev.object[i])})`;
+
+// One lane per kind, a marker at each event's time; hovering lists the events of that sample.
+function eventChart(parent, run, ri) {
+  const ev = run.events;
+  const times = [...new Set(ev.t)].sort((a, b) => a - b);
+  const at = new Map(times.map((t, i) => [t, i]));
+  const kinds = eventKinds.filter((k) => ev.kind.includes(k));
+  const columns = kinds.map(() => times.map(() => null));
+  ev.t.forEach((t, i) => { columns[kinds.indexOf(ev.kind[i])][at.get(t)] = kinds.indexOf(ev.kind[i]); });
+  const hover = el('p', { class: 'event-hover', id: `events-hover-${ri}`, text: 'Hover over the markers for the events and their causes.' });
+  const series = kinds.map((k, j) => ({
+    label: k, stroke: eventColors[eventKinds.indexOf(k)], paths: () => null,
+    points: { show: true, size: 9, fill: eventColors[eventKinds.indexOf(k)] },
+    value: (u, v) => (v === null ? '' : k),
+  }));
+  const showEvents = (u) => {
+    const idx = u.cursor.idx;
+    if (idx === null || idx === undefined) return;
+    const t = times[idx];
+    const here = ev.t.map((x, i) => i).filter((i) => ev.t[i] === t);
+    hover.textContent = `t = ${fmt(t, 2, 's')}: ` + here.map((i) => eventText(ev, i)).join('; ');
+  };
+  chart(parent, `${run.controller}: fault events`, 'event', [[times, ...columns]], series, {
+    height: Math.max(160, 40 + 22 * kinds.length),
+    yScale: { range: [-0.6, kinds.length - 0.4] },
+    yAxis: { size: 80, splits: () => kinds.map((_, j) => j), values: (u, v) => v.map((x) => kinds[x] ?? '') },
+    hooks: { draw: [replayCursor], setCursor: [showEvents] },
+  });
+  parent.append(hover);
+}
+
+function eventsTable(parent) {
+  const table = el('table', { class: 'summary events', id: 'events' });
+  table.append(el('thead', {}, el('tr', {}, ...['run', 't (s)', 'event', 'object', 'cause'].map((h) => el('th', { text: h })))));
+  const body = el('tbody');
+  table.append(body);
+  for (const run of data.runs) {
+    const ev = run.events;
+    const shown = Math.min(ev.t.length, kMaxEventRows);
+    for (let i = 0; i < shown; i++) {
+      const tr = el('tr', {}, el('td', { text: run.controller }), el('td', { class: 'value', text: fmt(ev.t[i], 2) }),
+        el('td', { text: ev.kind[i] }), el('td', { text: eventObject(ev.object[i]) }), el('td', { text: ev.cause[i] || '—' }));
+      tr.addEventListener('click', () => replay.setTime(ev.t[i]));
+      body.append(tr);
+    }
+    if (shown < ev.t.length)
+      parent.append(el('p', { class: 'note', text: `${run.controller}: the table lists the first ${shown} of its ${ev.t.length} events; the chart shows them all.` }));
+  }
+  parent.append(el('div', { class: 'scroll events' }, table));
+}
+
+function eventsSection() {
+  const source = data.runs.map((r) => `${r.controller}: ${r.events_file || (r.file ? 'no events file beside the run' : 'as simulated')}`).join('; ');
+  const s = section('Fault events',
+    'What the scenario\'s [faults] injected (dropout, missed, invalid, outlier, frozen, late), what the controller\'s guard made of it ' +
+    '(rejected with its cause, predicted), and each stop as it begins or changes cause and each fallback, with its cause. ' +
+    `On the report's time axis, one lane per kind; hover over a marker for the events of that sample; a click on a row moves the replay there. From: ${source}.`, 'fault-events');
+  const withEvents = data.runs.filter((r) => r.events.t.length > 0);
+  if (!withEvents.length) s.append(el('p', { class: 'note', text: 'No run has a fault event.' }));
+  for (const r of withEvents) eventChart(s, r, data.runs.indexOf(r));
+  eventsTable(s);
+}
+
 // ---- The page -----------------------------------------------------------------------------
 
 function page() {
@@ -525,6 +600,8 @@ function page() {
     hooks, height: 180, yScale: { range: [-0.3, 4.5] },
     yAxis: { size: 70, splits: () => [0, 1, 2, 3, 4], values: (u, v) => v.map((x) => modeNames[x] ?? '') },
     seriesOpts: () => ({ paths: uPlot.paths.stepped({ align: 1 }), width: 2 }) });
+
+  eventsSection();
 
   const jt = section('Joint angles and rates against their bounds', 'Dashed: the arm file\'s bounds.');
   const jrow = el('div', { class: 'row' });

@@ -69,6 +69,31 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.field("fallbacks", s.fallbacks);
   w.field("rms_jerk", s.rms_jerk);
   w.field("vertical_reversals", s.vertical_reversals);
+  w.field("unavoidable_contacts", s.unavoidable_contacts);
+  w.field("stops", s.stops);
+  w.field("faults_injected", s.faults_injected);
+  w.field("measurements_rejected", s.measurements_rejected);
+  w.field("predictions", s.predictions);
+  w.end_object();
+}
+
+// The fault events, column by column: the sample's time, the object (-1: all or none), the
+// kind's name and its cause (empty for none).
+void write_events(JsonWriter& w, const std::vector<sim::RunEvent>& events) {
+  w.key("events");
+  w.begin_object();
+  w.key("t");
+  w.array_of(events, [](const sim::RunEvent& e) { return e.t; });
+  w.key("object");
+  w.array_of(events, [](const sim::RunEvent& e) { return e.object; });
+  w.key("kind");
+  w.begin_array();
+  for (const sim::RunEvent& e : events) w.string(sim::run_event_name(e.kind));
+  w.end_array();
+  w.key("cause");
+  w.begin_array();
+  for (const sim::RunEvent& e : events) w.string(e.cause);
+  w.end_array();
   w.end_object();
 }
 
@@ -85,6 +110,8 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
   w.field("controller", r.controller);
   w.field("file", rr.file.string());
   w.field("plan_file", rr.plan_file.string());
+  w.field("events_file", rr.events_file.string());
+  write_events(w, r.events);
   w.key("t");
   w.array_of(r.samples, [](const sim::Sample& s) { return s.t; });
   w.key("mode");

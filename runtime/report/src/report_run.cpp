@@ -9,6 +9,7 @@
 #include "rmpc/sim/csv_columns.h"
 #include "rmpc/sim/run_cell_ranges.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_events_csv.h"
 #include "rmpc/sim/summary_statistics.h"
 
 namespace rmpc::report {
@@ -53,6 +54,11 @@ ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario&
   if (std::filesystem::exists(plans)) {
     out.plan_file = plans;
     sim::read_plan_csv(plans, r);
+  }
+  const std::filesystem::path events = sim::events_csv_path(csv);
+  if (std::filesystem::exists(events)) {
+    out.events_file = events;
+    sim::read_events_csv(events, r);
   }
   // The outcome is in the file (read_run_csv); what the samples give is computed here.
   sim::fill_sample_statistics(r, model::end_effector(sc.arm.links, r.x_final), r.dt);

@@ -1,7 +1,8 @@
 // report_json: the data a report embeds, as one JSON document that report.js draws: the
 // scenario's arm, objects and bounds, and per run its time series (joints, rates, the arm's
 // points P2..P4 from the model, modes, solve times, clearance, the objects' truth), its plans,
-// the tightened floor under the arm, each object's closest approach and the summary figures.
+// the tightened floor under the arm, each object's closest approach, its fault events and the
+// summary figures.
 #pragma once
 
 #include <span>

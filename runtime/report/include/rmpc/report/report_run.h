@@ -1,6 +1,7 @@
 // ReportRun: one run as `rmpc report` reads it back: the time series written by rmpc simulate or
-// compare (sim::read_run_csv), the RMPC's plans from <run>.plan.csv where that file exists, and
-// the summary figures that the samples give, checked against the scenario the report is for.
+// compare (sim::read_run_csv), the RMPC's plans from <run>.plan.csv and its fault events from
+// <run>.events.csv where those files exist, and the summary figures that the samples give,
+// checked against the scenario the report is for.
 #pragma once
 
 #include <filesystem>
@@ -14,6 +15,8 @@ namespace rmpc::report {
 struct ReportRun {
   std::filesystem::path file;
   std::filesystem::path plan_file;  // empty when the run has no plan file
+  // Empty when the run has no events file (a run made here keeps its events in run.events).
+  std::filesystem::path events_file;
   // With run.plans from the plan file, and run.summary as the simulator made it: the outcome
   // from the file's first line, the rest from the samples (sim::fill_sample_statistics); the
   // bound violations, wall_time and real_time_factor stay 0 (not in the CSV).
@@ -25,8 +28,9 @@ struct ReportRun {
 };
 
 // Throws std::runtime_error naming the file (and line, for a bad row) when a file is missing,
-// truncated or malformed, or when the run does not match the scenario (sim::check_run_matches,
-// with the objects drawn again from the run's seed: sim::scenario_of_run).
+// truncated or malformed (the events file as sim::read_events_csv checks it), or when the run does
+// not match the scenario (sim::check_run_matches, with the objects drawn again from the run's seed:
+// sim::scenario_of_run).
 ReportRun load_report_run(const std::filesystem::path& csv, const sim::Scenario& scenario);
 
 // Adds the dense trajectory in `csv` (columns t, p4z and clearance, found by name) to the run.
