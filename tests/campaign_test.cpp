@@ -303,6 +303,36 @@ TEST_CASE("a family's faults table: the scenario's keys, applied to each of its 
   fs::remove_all(dir);
 }
 
+TEST_CASE("examples/campaigns/faults.toml: one family per fault, each injecting it") {
+  const CampaignSpec spec =
+      load_campaign_spec(fs::path(RMPC_SOURCE_DIR) / "examples" / "campaigns" / "faults.toml");
+  CHECK(spec.seeds == 50);
+  REQUIRE(spec.families.size() == 15);
+  CHECK(spec.base.guard);
+  CHECK_FALSE(spec.base.faults.any);
+  CHECK(spec.families[0].name == "none");
+  CHECK_FALSE(spec.families[0].faults);
+  const CampaignRunner runner(spec);
+  for (std::size_t i = 1; i < spec.families.size(); ++i) {
+    const Family& f = spec.families[i];
+    INFO(f.name);
+    REQUIRE(f.faults);
+    const bool solver = f.faults->solver.fail_every > 0 || f.faults->solver.slow_every > 0;
+    const bool plant = f.faults->plant.actuator != rmpc::model::ActuatorModel::kZeroOrderHold;
+    // One run each (the solver's faults are the RMPC's): the fault is seen in its record.
+    const RunRecord r = runner.run(f, 1, solver ? "rmpc" : "ssm");
+    if (solver)
+      CHECK(r.fallbacks_injected > 0);
+    else if (f.faults->speed_factor > 1.0)
+      CHECK(r.beyond_assumed_speed == 1);
+    else if (plant)
+      CHECK(r.done == 1);
+    else if (f.faults->error_factor == 1.0 && f.faults->position_noise == 0.0)
+      CHECK(r.faults_injected > 0);
+    CHECK(r.collisions == 0);
+  }
+}
+
 TEST_CASE("a bad family faults table is an error at its spec line and key") {
   const std::string text = tiny_spec(2) + kFamilyFaults;
   const auto line_of = [&](const std::string& t, const std::string& key) {
