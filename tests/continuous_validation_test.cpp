@@ -3,14 +3,19 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
+#include "rmpc/sim/simulator.h"
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"
 #include "scratch_dir.h"
@@ -147,6 +152,30 @@ TEST_CASE("The inter-sample check finds a violation between two samples that the
   for (int i = 0; i < 10; ++i)
     CHECK(report.constraints[static_cast<std::size_t>(i)].continuous_depth == 0.0);
   CHECK(report.p4_error < 1e-9);  // Euler is exact under the hold
+}
+
+TEST_CASE("The replay's clearance is to the objects as they moved, at [faults] speed_factor") {
+  rmpc::sim::Scenario sc = paper();
+  sc.faults.any = true;
+  sc.faults.speed_factor = 3.0;
+  rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                   sc.ssm);
+  const rmpc::sim::RunResult run = rmpc::sim::Simulator(sc).run(ssm);
+  // The least clearance at the samples, from the truth the run recorded.
+  const rmpc::sim::ArmClearance arm(sc.arm.links, sc.link_radius);
+  double least = INFINITY;
+  for (std::size_t k = 0; k < run.samples.size(); ++k)
+    for (std::size_t i = 0; i < run.object_count; ++i)
+      if (run.object(k, i).present)
+        least =
+            std::min(least, arm.clearance(rmpc::model::arm_points(sc.arm.links, run.samples[k].x),
+                                          run.object(k, i).position, sc.objects[i].radius,
+                                          sc.objects[i].height, INFINITY));
+  REQUIRE(std::isfinite(least));
+  rmpc::validate::ValidationOptions o;
+  o.dense_points = 2;
+  o.jacobian_points = 1;
+  CHECK(rmpc::validate::validate_run(sc, run, o).sampled_clearance == Approx(least));
 }
 
 TEST_CASE("CVODES sensitivities check the discrete Jacobians") {

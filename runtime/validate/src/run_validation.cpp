@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
@@ -45,10 +46,11 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   const double dt = run.dt;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // The links' points once per state; each object is searched only below the least so far (the
-  // minimum stays exact: ArmClearance's cutoff).
+  // minimum stays exact: ArmClearance's cutoff). The objects as the simulator moved them.
+  const std::vector<sim::Cylinder> objects = sim::moving_objects(sc);
   auto clearance_at = [&](double t, const model::ArmPoints<double>& pts) {
     double c = kInf;
-    for (const sim::Cylinder& obj : sc.objects)
+    for (const sim::Cylinder& obj : objects)
       if (obj.present(t))
         c = std::min(c, arm.clearance(pts, obj.position(t), obj.radius, obj.height, c));
     return c;
