@@ -93,6 +93,12 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   else
     fmt::print(out, "the nominal trajectory leaves it at s = {:.1f} s ({})\n", *exit,
                control::phase_name(trajectory.phase(*exit)));
+  // Z is made for the speeds the scenario gives; the faults may make the objects faster.
+  if (sc.faults.speed_factor != 1.0)
+    fmt::print(out,
+               "the objects move {:g} times as fast as the scenario gives ([faults] "
+               "speed_factor): beyond what Z and the controllers assume\n",
+               sc.faults.speed_factor);
 }
 
 }  // namespace rmpc::cli
