@@ -355,6 +355,13 @@ TEST_CASE("a bad family faults table is an error at its spec line and key") {
   check("[families.faults.dropout]", "[families.faults.dropot]", "families[1].faults.dropot",
         "unknown key");
   check("[families.faults]", "[families.fault]", "families[1].fault", "unknown key");
+  // Its objects beyond any plausible speed at speed_factor.
+  const std::string fast = replaced(replaced(text, "speed = [0.3, 0.6]", "speed = [0.3, 3.0]"),
+                                    "speed_factor = 4.0", "speed_factor = 8.0");
+  CHECK_THAT(error_of(fast), Contains(fmt::format("spec.toml:{}: families[1].faults.speed_factor: "
+                                                  "8 makes the family's fastest object (3 m/s) "
+                                                  "move at 24 m/s, above the limit of 20 m/s",
+                                                  line_of(fast, "speed_factor = 8.0"))));
 }
 
 TEST_CASE("the statistics count contacts, stops and fallbacks by cause, and interventions") {

@@ -756,6 +756,16 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
                     outside + "[1, 10]");
   check_fault_error("speed_factor = 2.0", "speed_factor = 11", "faults.speed_factor",
                     outside + "[1, 10]");
+  {  // an object 3 m/s fast, 8 times as fast: beyond any plausible speed
+    int line = 0;
+    const std::string text = with_fault_line("speed_factor = 2.0", "speed_factor = 8.0", line);
+    const std::size_t at = text.find("velocity = [0.0, -1.0]");
+    REQUIRE(at != std::string::npos);
+    check_error(std::string(text).replace(at, 22, "velocity = [0.0, -3.0]"), line,
+                "faults.speed_factor",
+                "8 makes the scenario's fastest object (3 m/s) move at 24 m/s, above the limit "
+                "of 20 m/s");
+  }
   check_fault_error("rate = 0.01", "rate = 1.5", "faults.dropout.rate", outside + "[0, 1]");
   check_fault_error("samples = 20", "samples = 0", "faults.dropout.samples",
                     "0 is outside the allowed range [1, 1000000]");

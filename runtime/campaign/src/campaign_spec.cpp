@@ -186,7 +186,8 @@ void read_kind_keys(const Reader& r, const Table& tb, const sim::Scenario& base,
   }
 }
 
-// The scenario's [faults] reader; a dropout's object must be one that every run draws.
+// The scenario's [faults] reader; a dropout's object must be one that every run draws, and the
+// family's fastest object no faster than allowed at speed_factor.
 sim::FaultSettings read_family_faults(const Reader& r, const Table& family,
                                       const sim::ObjectFamily& objects) {
   const Table tb = r.table(family, "faults");
@@ -194,6 +195,8 @@ sim::FaultSettings read_family_faults(const Reader& r, const Table& family,
   const bool fixed = objects.count_min == objects.count_max;
   sim::check_fault_object(r, tb, f, static_cast<std::size_t>(objects.count_min),
                           fixed ? "the family's" : "the family's (at fewest)");
+  const bool walks = objects.kind != sim::FamilyKind::kStanding;
+  sim::check_fault_speed(r, tb, f, walks ? objects.speed.upper : 0.0, "the family's");
   return f;
 }
 

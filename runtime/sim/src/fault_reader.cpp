@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 
@@ -180,9 +181,23 @@ void check_fault_object(const Reader& r, const Table& tb, const FaultSettings& f
          fmt::format("object {} is not one of {} {} objects ({})", object, whose, objects, ids));
 }
 
+void check_fault_speed(const Reader& r, const Table& tb, const FaultSettings& f, double fastest,
+                       std::string_view whose) {
+  const double v = fastest * f.speed_factor;
+  if (!f.any || v <= limits::kSpeed.upper) return;
+  r.fail(
+      Reader::line(tb, "speed_factor"), join(tb.path, "speed_factor"),
+      fmt::format("{} makes {} fastest object ({} m/s) move at {} m/s, above the limit of {} m/s",
+                  f.speed_factor, whose, fastest, v, limits::kSpeed.upper));
+}
+
 void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
   if (!s.faults.any) return;
-  check_fault_object(r, r.table(top, "faults"), s.faults, s.objects.size(), "the scenario's");
+  const Table tb = r.table(top, "faults");
+  check_fault_object(r, tb, s.faults, s.objects.size(), "the scenario's");
+  double fastest = s.random.count > 0 ? s.random.speed_max : 0.0;
+  for (const Cylinder& c : s.objects) fastest = std::max(fastest, c.v.norm());
+  check_fault_speed(r, tb, s.faults, fastest, "the scenario's");
 }
 
 }  // namespace rmpc::sim

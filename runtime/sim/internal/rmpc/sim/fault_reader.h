@@ -24,7 +24,13 @@ FaultSettings read_fault_table(const config::toml_reader::Reader& r,
 void check_fault_object(const config::toml_reader::Reader& r, const config::toml_reader::Table& tb,
                         const FaultSettings& f, std::size_t objects, std::string_view whose);
 
-// The object a dropout names must be one of the scenario's (once its objects are known).
+// speed_factor must not make `fastest` (m/s, the fastest object listed or drawn) faster than
+// config::limits::kSpeed allows.
+void check_fault_speed(const config::toml_reader::Reader& r, const config::toml_reader::Table& tb,
+                       const FaultSettings& f, double fastest, std::string_view whose);
+
+// The object a dropout names must be one of the scenario's, and its objects no faster than
+// allowed at speed_factor (once its objects are known).
 void check_fault_objects(const config::toml_reader::Reader& r,
                          const config::toml_reader::Table& top, const Scenario& s);
 
