@@ -201,6 +201,20 @@ TEST_CASE("simulate --csv writes the run, its plans and its events all or none")
   CHECK(names(dir) == std::set<std::string>{"run.csv", "run.events.csv", "run.plan.csv"});
 }
 
+TEST_CASE("simulate says when speed_factor makes the objects faster than Z assumes") {
+  const fs::path spec = kSource / "examples" / "campaigns" / "faults.toml";
+  const std::string simulate = "simulate --spec " + spec.string() + " --seed 1 --controller ssm";
+  const Result fast = rmpc(simulate + " --family fast");
+  REQUIRE(fast.code == 0);
+  CHECK_THAT(fast.out, Contains("the objects move 2.5 times as fast as the scenario gives "
+                                "([faults] speed_factor): beyond what Z and the controllers "
+                                "assume"));
+  const Result none = rmpc(simulate + " --family none");
+  REQUIRE(none.code == 0);
+  CHECK_THAT(none.out, Contains("robust invariant set Z"));
+  CHECK_THAT(none.out, !Contains("speed_factor"));
+}
+
 TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
   const fs::path dir = work_dir("compare_csv");
   for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"}) write(dir / f, "older");
@@ -215,9 +229,9 @@ TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
         std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
   // Into directories it makes.
   REQUIRE(rmpc(compare + "/fresh/deeper").code == 0);
-  CHECK(names(dir / "fresh" / "deeper") ==
-        std::set<std::string>{"rmpc.csv", "rmpc.events.csv", "rmpc.plan.csv", "ssm.csv",
-                              "ssm.events.csv", "ssm.plan.csv"});
+  CHECK(names(dir / "fresh" / "deeper") == std::set<std::string>{"rmpc.csv", "rmpc.events.csv",
+                                                                 "rmpc.plan.csv", "ssm.csv",
+                                                                 "ssm.events.csv", "ssm.plan.csv"});
 }
 
 TEST_CASE("rmpc-codegen: --horizon in [1, kMaxHorizon], --config a regular file") {
