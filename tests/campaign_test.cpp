@@ -262,6 +262,175 @@ TEST_CASE("a bad campaign spec is a located error") {
              Contains("spec.toml:7: families[0]: no path in the miss_distance range keeps 50 m"));
 }
 
+namespace {
+
+// tiny_spec with a faults table on its last family ("late", one object per run).
+constexpr const char* kFamilyFaults =
+    "\n[families.faults]\nerror_factor = 2.0\nspeed_factor = 4.0\n"
+    "\n[families.faults.dropout]\nrate = 0.0\nsamples = 5\nobject = 0\ntimes = [3.0]\n";
+
+}  // namespace
+
+TEST_CASE("a family's faults table: the scenario's keys, applied to each of its runs") {
+  const std::string text = tiny_spec(2) + kFamilyFaults;
+  const CampaignSpec spec = parse(text);
+  REQUIRE(spec.families.size() == 2);
+  CHECK_FALSE(spec.families[0].faults);
+  REQUIRE(spec.families[1].faults);
+  CHECK(spec.families[1].faults->any);
+  CHECK(spec.families[1].faults->speed_factor == 4.0);
+  CHECK(spec.families[1].faults->dropout.times == std::vector<double>{3.0});
+  // On top of the family's objects; the other family keeps the base's (none).
+  const rmpc::sim::Scenario faulty = run_scenario(spec, spec.families[1], 3);
+  CHECK(faulty.faults.any);
+  CHECK(faulty.faults.error_factor == 2.0);
+  CHECK(faulty.objects.size() == 1);
+  CHECK_FALSE(run_scenario(spec, spec.families[0], 3).faults.any);
+  // Each run: the truth 4 times as fast as drawn, flagged beyond the speed the base assumes
+  // (short.toml: 1 m/s); the dropout injected.
+  const CampaignRunner runner(spec);
+  const RunRecord r = runner.run(spec.families[1], 3, "ssm");
+  CHECK(r.fastest == Approx(4.0 * faulty.objects[0].v.norm()));
+  CHECK(r.beyond_assumed_speed == 1);
+  CHECK(r.faults_injected >= 1);
+  CHECK(runner.run(spec.families[0], 3, "ssm").faults_injected == 0);
+  // Stored with the results: a store made with another faults table is refused.
+  const fs::path dir = temp_dir("family-faults");
+  { ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml"); }
+  const CampaignSpec other = parse(replaced(text, "error_factor = 2.0", "error_factor = 3.0"));
+  CHECK_THROWS_WITH(ResultStore(dir / "r.sqlite", identity_of(other), "spec.toml"),
+                    Contains("another campaign spec") && Contains("refusing to resume"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("examples/campaigns/faults.toml: one family per fault, each injecting it") {
+  const CampaignSpec spec =
+      load_campaign_spec(fs::path(RMPC_SOURCE_DIR) / "examples" / "campaigns" / "faults.toml");
+  CHECK(spec.seeds == 50);
+  REQUIRE(spec.families.size() == 15);
+  CHECK(spec.base.guard);
+  CHECK_FALSE(spec.base.faults.any);
+  CHECK(spec.families[0].name == "none");
+  CHECK_FALSE(spec.families[0].faults);
+  const CampaignRunner runner(spec);
+  for (std::size_t i = 1; i < spec.families.size(); ++i) {
+    const Family& f = spec.families[i];
+    INFO(f.name);
+    REQUIRE(f.faults);
+    const bool solver = f.faults->solver.fail_every > 0 || f.faults->solver.slow_every > 0;
+    const bool plant = f.faults->plant.actuator != rmpc::model::ActuatorModel::kZeroOrderHold;
+    // One run each (the solver's faults are the RMPC's): the fault is seen in its record.
+    const RunRecord r = runner.run(f, 1, solver ? "rmpc" : "ssm");
+    if (solver)
+      CHECK(r.fallbacks_injected > 0);
+    else if (f.faults->speed_factor > 1.0)
+      CHECK(r.beyond_assumed_speed == 1);
+    else if (plant)
+      CHECK(r.done == 1);
+    else if (f.faults->error_factor == 1.0 && f.faults->position_noise == 0.0)
+      CHECK(r.faults_injected > 0);
+    CHECK(r.collisions == 0);
+  }
+}
+
+TEST_CASE("a bad family faults table is an error at its spec line and key") {
+  const std::string text = tiny_spec(2) + kFamilyFaults;
+  const auto line_of = [&](const std::string& t, const std::string& key) {
+    return std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.find(key)), '\n') + 1;
+  };
+  const auto check = [&](const std::string& from, const std::string& to, const std::string& key,
+                         const std::string& message) {
+    const std::string bad = replaced(text, from, to);
+    CHECK_THAT(error_of(bad),
+               Contains(fmt::format("spec.toml:{}: {}: {}", line_of(bad, to), key, message)));
+  };
+  check("speed_factor = 4.0", "speed_factor = 0.5", "families[1].faults.speed_factor",
+        "0.5 is outside the plausible range [1, 10]");
+  check("error_factor = 2.0", "error_factor = -1", "families[1].faults.error_factor",
+        "-1 is outside the plausible range [0, 100]");
+  check("samples = 5", "samples = 0", "families[1].faults.dropout.samples",
+        "0 is outside the allowed range [1, 1000000]");
+  check("object = 0", "object = 1", "families[1].faults.dropout.object",
+        "object 1 is not one of the family's 1 objects (ids 0 to 0; -1: all)");
+  check("[families.faults.dropout]", "[families.faults.dropot]", "families[1].faults.dropot",
+        "unknown key");
+  check("[families.faults]", "[families.fault]", "families[1].fault", "unknown key");
+  // Its objects beyond any plausible speed at speed_factor.
+  const std::string fast = replaced(replaced(text, "speed = [0.3, 0.6]", "speed = [0.3, 3.0]"),
+                                    "speed_factor = 4.0", "speed_factor = 8.0");
+  CHECK_THAT(error_of(fast), Contains(fmt::format("spec.toml:{}: families[1].faults.speed_factor: "
+                                                  "8 makes the family's fastest object (3 m/s) "
+                                                  "move at 24 m/s, above the limit of 20 m/s",
+                                                  line_of(fast, "speed_factor = 8.0"))));
+}
+
+TEST_CASE("the statistics count contacts, stops and fallbacks by cause, and interventions") {
+  const CampaignSpec spec = parse(tiny_spec(2));
+  RunRecord a;
+  a.family = "crossings", a.seed = 3, a.controller = "rmpc";
+  a.done = 1, a.completion_time = 30.0, a.min_clearance = 0.2;
+  a.collisions = 2, a.unavoidable_contacts = 1, a.struck_while_stopped = 1;
+  a.stops_at_base = 1, a.stops_critical = 2, a.stops_object_lost = 3, a.stops_never_valid = 4;
+  a.fallbacks_failed = 1, a.fallbacks_over_time = 2, a.fallbacks_over_iterations = 3;
+  a.fallbacks_injected = 4, a.monitor_interventions = 5;
+  a.faults_injected = 6, a.measurements_rejected = 7;
+  RunRecord b = a;
+  b.seed = 4, b.collisions = 0, b.unavoidable_contacts = 2, b.struck_while_stopped = 0;
+  b.monitor_interventions = 1, b.done = 0;
+  const auto stats = campaign_statistics(spec, {a, b});
+  const auto row = std::find_if(stats.begin(), stats.end(), [](const FamilyStatistics& s) {
+    return s.family == "crossings" && s.controller == "rmpc";
+  });
+  REQUIRE(row != stats.end());
+  CHECK(row->runs == 2);
+  CHECK(row->collided == 1);
+  CHECK(row->collisions == 2);
+  CHECK(row->unavoidable == 3);
+  CHECK(row->struck == 1);
+  CHECK(row->stops_by.at_base == 2);
+  CHECK(row->stops_by.critical == 4);
+  CHECK(row->stops_by.object_lost == 6);
+  CHECK(row->stops_by.never_valid == 8);
+  CHECK(row->fallbacks_by.failed == 2);
+  CHECK(row->fallbacks_by.over_time == 4);
+  CHECK(row->fallbacks_by.over_iterations == 6);
+  CHECK(row->fallbacks_by.injected == 8);
+  CHECK(row->monitor_interventions == 6);
+  CHECK(row->faults_injected == 12);
+  CHECK(row->measurements_rejected == 14);
+  CHECK(row->unfinished == 1);
+  // Printed in a table of their own, per family and controller.
+  std::FILE* f = std::tmpfile();
+  REQUIRE(f != nullptr);
+  print_causes_table(f, stats);
+  std::rewind(f);
+  std::string printed;
+  for (int c; (c = std::fgetc(f)) != EOF;) printed += static_cast<char>(c);
+  std::fclose(f);
+  CHECK_THAT(printed, Contains("unavoid") && Contains("monitor") && Contains("object lost"));
+  CHECK_THAT(printed, Contains("crossings"));
+  // Stored per run: the record's bytes, the store's column, and the run's summary.
+  CHECK(decode_record(encode_record(a)).monitor_interventions == 5);
+  const fs::path dir = temp_dir("causes");
+  {
+    ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml");
+    store.insert(a);
+    REQUIRE(store.records().size() == 1);
+    CHECK(store.records()[0].monitor_interventions == 5);
+    CHECK(store.records()[0].unavoidable_contacts == 1);
+  }
+  sql(dir / "r.sqlite", "ALTER TABLE runs DROP COLUMN monitor_interventions");
+  CHECK_THROWS_WITH(ResultStore::read_only(dir / "r.sqlite"),
+                    Contains("not the results of rmpc campaign (no such column: "
+                             "monitor_interventions)"));
+  rmpc::sim::RunResult run;
+  run.controller = "rmpc";
+  run.summary.monitor_interventions = 3;
+  CHECK(make_record("crossings", 3, run, spec.base, spec.assumed_max_speed).monitor_interventions ==
+        3);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("each family kind draws by its rule, the same for the same seed") {
   const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/default.toml");
   REQUIRE(spec.families.size() == 9);

@@ -611,6 +611,7 @@ constexpr std::string_view kFaultTables = R"(
 [faults]
 error_factor = 1.5
 position_noise = 0.05
+speed_factor = 2.0
 
 [faults.dropout]
 rate = 0.01
@@ -699,6 +700,7 @@ TEST_CASE("without [faults], [guard], [solver] and [monitor] the scenario has no
   CHECK(s.solve.budget == rmpc::control::SolveBudget::kIterations);
   CHECK(s.solve.iterations == rmpc::control::kDefaultSolveBudgetIterations);
   CHECK(s.faults.error_factor == 1.0);
+  CHECK(s.faults.speed_factor == 1.0);
   CHECK(s.faults.plant.actuator == rmpc::model::ActuatorModel::kZeroOrderHold);
 }
 
@@ -708,6 +710,7 @@ TEST_CASE("every fault, the guard, the solve budget and the monitor are read") {
   CHECK(f.any);
   CHECK(f.error_factor == 1.5);
   CHECK(f.position_noise == 0.05);
+  CHECK(f.speed_factor == 2.0);
   CHECK(f.dropout.rate == 0.01);
   CHECK(f.dropout.samples == 20);
   CHECK(f.dropout.object == -1);
@@ -761,6 +764,20 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
                     outside + "[0, 100]");
   check_fault_error("position_noise = 0.05", "position_noise = -1", "faults.position_noise",
                     outside + "[0, 100] m");
+  check_fault_error("speed_factor = 2.0", "speed_factor = 0.5", "faults.speed_factor",
+                    outside + "[1, 10]");
+  check_fault_error("speed_factor = 2.0", "speed_factor = 11", "faults.speed_factor",
+                    outside + "[1, 10]");
+  {  // an object 3 m/s fast, 8 times as fast: beyond any plausible speed
+    int line = 0;
+    const std::string text = with_fault_line("speed_factor = 2.0", "speed_factor = 8.0", line);
+    const std::size_t at = text.find("velocity = [0.0, -1.0]");
+    REQUIRE(at != std::string::npos);
+    check_error(std::string(text).replace(at, 22, "velocity = [0.0, -3.0]"), line,
+                "faults.speed_factor",
+                "8 makes the scenario's fastest object (3 m/s) move at 24 m/s, above the limit "
+                "of 20 m/s");
+  }
   check_fault_error("rate = 0.01", "rate = 1.5", "faults.dropout.rate", outside + "[0, 1]");
   check_fault_error("samples = 20", "samples = 0", "faults.dropout.samples",
                     "0 is outside the allowed range [1, 1000000]");

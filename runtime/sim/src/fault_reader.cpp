@@ -1,8 +1,9 @@
-#include "fault_reader.h"
+#include "rmpc/sim/fault_reader.h"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 
@@ -83,13 +84,14 @@ void read_plant(const Reader& r, const Table& tb, PlantFault& p) {
   p.joint_noise = r.number_in(tb, "joint_noise", limits::kJointNoise);
 }
 
-void read_faults(const Reader& r, const Table& top, FaultSettings& f) {
-  const Table tb = r.table(top, "faults");
-  r.expect_keys(tb, {"error_factor", "position_noise", "missed", "invalid", "dropout", "frozen",
-                     "outlier", "late", "solver", "plant"});
+void read_faults(const Reader& r, const Table& tb, FaultSettings& f) {
+  r.expect_keys(tb, {"error_factor", "position_noise", "speed_factor", "missed", "invalid",
+                     "dropout", "frozen", "outlier", "late", "solver", "plant"});
   f.any = true;
   if (has(tb, "error_factor"))
     f.error_factor = r.number_in(tb, "error_factor", limits::kErrorFactor);
+  if (has(tb, "speed_factor"))
+    f.speed_factor = r.number_in(tb, "speed_factor", limits::kSpeedFactor);
   if (has(tb, "position_noise"))
     f.position_noise = r.number_in(tb, "position_noise", limits::kNonNegativeLength);
   const auto rate_table = [&](std::string_view key, double& rate) {
@@ -168,19 +170,46 @@ void read_monitor(const Reader& r, const Table& top, Scenario& s) {
 }  // namespace
 
 void read_optional_tables(const Reader& r, const Table& top, Scenario& s) {
-  if (has(top, "faults")) read_faults(r, top, s.faults);
+  if (has(top, "faults")) s.faults = read_fault_table(r, r.table(top, "faults"));
   if (has(top, "guard")) read_guard(r, top, s);
   if (has(top, "solver")) read_solver(r, top, s.solve);
   if (has(top, "monitor")) read_monitor(r, top, s);
 }
 
-void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
-  const int object = s.faults.dropout.object;
-  if (!s.faults.any || object < 0 || static_cast<std::size_t>(object) < s.objects.size()) return;
-  const Table dropout = r.table(r.table(top, "faults"), "dropout");
+FaultSettings read_fault_table(const Reader& r, const Table& tb) {
+  FaultSettings f;
+  read_faults(r, tb, f);
+  return f;
+}
+
+void check_fault_object(const Reader& r, const Table& tb, const FaultSettings& f,
+                        std::size_t objects, std::string_view whose) {
+  const int object = f.dropout.object;
+  if (!f.any || object < 0 || static_cast<std::size_t>(object) < objects) return;
+  const Table dropout = r.table(tb, "dropout");
+  const std::string ids = objects == 0 ? std::string("none; -1: all")
+                                       : fmt::format("ids 0 to {}; -1: all", objects - 1);
   r.fail(Reader::line(dropout, "object"), join(dropout.path, "object"),
-         fmt::format("object {} is not one of the scenario's {} objects (ids 0 to {}; -1: all)",
-                     object, s.objects.size(), s.objects.size() - 1));
+         fmt::format("object {} is not one of {} {} objects ({})", object, whose, objects, ids));
+}
+
+void check_fault_speed(const Reader& r, const Table& tb, const FaultSettings& f, double fastest,
+                       std::string_view whose) {
+  const double v = fastest * f.speed_factor;
+  if (!f.any || v <= limits::kSpeed.upper) return;
+  r.fail(
+      Reader::line(tb, "speed_factor"), join(tb.path, "speed_factor"),
+      fmt::format("{} makes {} fastest object ({} m/s) move at {} m/s, above the limit of {} m/s",
+                  f.speed_factor, whose, fastest, v, limits::kSpeed.upper));
+}
+
+void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
+  if (!s.faults.any) return;
+  const Table tb = r.table(top, "faults");
+  check_fault_object(r, tb, s.faults, s.objects.size(), "the scenario's");
+  double fastest = s.random.count > 0 ? s.random.speed_max : 0.0;
+  for (const Cylinder& c : s.objects) fastest = std::max(fastest, c.v.norm());
+  check_fault_speed(r, tb, s.faults, fastest, "the scenario's");
 }
 
 }  // namespace rmpc::sim
