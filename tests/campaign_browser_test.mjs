@@ -50,7 +50,7 @@ try {
   const causeRows = await page.locator('#causes tr').count();
   check(causeRows === statRows, `causes: a row per family and controller (${causeRows - 1})`);
   const causeHeads = (await page.locator('#causes th').allTextContents()).join(' | ');
-  for (const want of ['unavoidable', 'monitor stops', 'object lost', 'over iterations', 'injected'])
+  for (const want of ['unavoidable', 'monitor interventions', 'object lost', 'over iterations', 'injected'])
     check(causeHeads.includes(want), `causes show "${want}"`);
 
   const rows = page.locator('#runs tbody tr');

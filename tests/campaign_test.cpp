@@ -333,6 +333,62 @@ TEST_CASE("examples/campaigns/faults.toml: one family per fault, each injecting 
   }
 }
 
+TEST_CASE("a '+monitor' controller: the spec's safety monitor on the same runs") {
+  const std::string kMonitor =
+      "\n[monitor]\nobject_speed = 1.6\nlag = 0.0\nmargin = 0.1\nposition_tolerance = 0.1\n";
+  // [monitor] is a top-level table: it goes before the first [[families]].
+  const auto with_monitor = [&](const std::string& controllers, const std::string& table) {
+    std::string text = replaced(tiny_spec(2), "controllers = [\"rmpc\", \"ssm\"]\n",
+                                "controllers = " + controllers + "\n" + table);
+    return text;
+  };
+  const CampaignSpec spec = parse(with_monitor("[\"ssm\", \"ssm+monitor\"]", kMonitor));
+  REQUIRE(spec.monitor);
+  CHECK(spec.controllers == std::vector<std::string>{"ssm", "ssm+monitor"});
+  CHECK(base_controller("ssm+monitor") == "ssm");
+  CHECK(base_controller("rmpc") == "rmpc");
+  CHECK_FALSE(run_scenario(spec, spec.families[0], 3, "ssm").monitor);
+  const rmpc::sim::Scenario watched = run_scenario(spec, spec.families[0], 3, "ssm+monitor");
+  REQUIRE(watched.monitor);
+  CHECK(watched.monitor->object_speed == 1.6);
+  // The run is keyed by the campaign's name for it, and is the baseline's run with the monitor.
+  const CampaignRunner runner(spec);
+  const RunRecord plain = runner.run(spec.families[0], 3, "ssm");
+  const RunRecord monitored = runner.run(spec.families[0], 3, "ssm+monitor");
+  CHECK(plain.controller == "ssm");
+  CHECK(monitored.controller == "ssm+monitor");
+  CHECK(plain.monitor_interventions == 0);
+  CHECK(monitored.objects == plain.objects);
+
+  // A family's own monitor table replaces the spec's in its "+monitor" runs.
+  const CampaignSpec lagged =
+      parse(with_monitor("[\"ssm+monitor\"]", kMonitor) +
+            "\n[families.monitor]\nobject_speed = 1.0\nlag = 0.1\nmargin = 0.2\n"
+            "position_tolerance = 0.1\n");
+  REQUIRE(lagged.families[1].monitor);
+  CHECK(run_scenario(lagged, lagged.families[1], 3, "ssm+monitor").monitor->lag == 0.1);
+  CHECK(run_scenario(lagged, lagged.families[0], 3, "ssm+monitor").monitor->lag == 0.0);
+
+  // Refused, at the key: a "+monitor" controller without [monitor], a bad monitor key, a base
+  // scenario with its own [monitor].
+  CHECK_THAT(error_of(with_monitor("[\"rmpc+monitor\"]", "")),
+             Contains("spec.toml:5: controllers[0]: 'rmpc+monitor' needs the spec's [monitor]"));
+  CHECK_THAT(error_of(with_monitor("[\"rmpc+watch\"]", kMonitor)),
+             Contains("controllers[0]: expected \"rmpc\", \"ssm\", \"rmpc+monitor\""));
+  CHECK_THAT(error_of(with_monitor("[\"ssm\"]", replaced(kMonitor, "lag = 0.0", "lag = -1"))),
+             Contains("monitor.lag") && Contains("outside the plausible range [0, 10] s"));
+  const fs::path dir = temp_dir("monitored-base");
+  {
+    const std::string arm = "\"" RMPC_SOURCE_DIR "/examples/arms/default-arm.toml\"";
+    std::ofstream(dir / "base.toml")
+        << replaced(read_text(kShort), "\"../arms/default-arm.toml\"", arm) << kMonitor;
+  }
+  const std::string own = replaced(tiny_spec(1), kShort, (dir / "base.toml").string());
+  CHECK_THAT(error_of(own),
+             Contains("base: ") && Contains("has a [monitor] table: move it into the spec"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a bad family faults table is an error at its spec line and key") {
   const std::string text = tiny_spec(2) + kFamilyFaults;
   const auto line_of = [&](const std::string& t, const std::string& key) {

@@ -101,8 +101,8 @@
       'As rmpc campaign prints them, summed over each family\'s runs. Collisions: runs with a ' +
       'collision of the moving arm, and its contact episodes; unavoidable: contacts no stop could ' +
       'avoid (the object inside the column about the base, or touching sooner after it could be ' +
-      'seen than the sensor\'s delay and a sample); monitor stops: commands the safety monitor ' +
-      'replaced by a stop; faults injected and measurements the guard refused; ratio: the median ' +
+      'seen than the sensor\'s delay and a sample); monitor interventions: commands the safety ' +
+      'monitor slowed or replaced by a stop; faults injected and measurements the guard refused; ratio: the median ' +
       'completion time over the baseline\'s.');
     const columns = [
       { label: 'family', value: (r) => r.family },
@@ -112,7 +112,7 @@
       { label: 'collisions', value: (r) => r.collisions },
       { label: 'unavoidable', value: (r) => r.unavoidable },
       { label: 'struck stopped', value: (r) => r.struck },
-      { label: 'monitor stops', value: (r) => r.monitor_interventions },
+      { label: 'monitor interventions', value: (r) => r.monitor_interventions },
       { label: 'stops: at base', value: (r) => r.stops_by.at_base },
       { label: 'critical', value: (r) => r.stops_by.critical },
       { label: 'object lost', value: (r) => r.stops_by.object_lost },
@@ -194,7 +194,7 @@
     { key: 'collisions', label: 'collisions' },
     { key: 'struck_while_stopped', label: 'struck stopped' },
     { key: 'unavoidable_contacts', label: 'unavoidable' },
-    { key: 'monitor_interventions', label: 'monitor stops' },
+    { key: 'monitor_interventions', label: 'monitor interventions' },
     { key: 'faults_injected', label: 'faults' },
     { key: 'stops', label: 'stops' },
     { key: 'time_stopped', label: 'stopped (s)', digits: 1 },

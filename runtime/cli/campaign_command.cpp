@@ -90,8 +90,9 @@ void finish(const CampaignOptions& o, const campaign::CampaignSpec& spec,
   campaign::print_causes_table(stdout, stats);
   fmt::print(
       "collisions: runs with a collision of the moving arm / its contact episodes; unavoidable: "
-      "contacts no stop could avoid; struck stopped: runs; monitor stops: commands the safety "
-      "monitor replaced by a stop; stops and fallbacks summed by cause; faults injected and "
+      "contacts no stop could avoid; struck stopped: runs; monitor interv: commands the "
+      "safety monitor slowed or replaced by a stop; stops and fallbacks summed by cause; faults "
+      "injected and "
       "measurements the guard refused; ratio: median completion over the baseline's\n");
   fmt::print("ran {} runs in {:.1f} s ({:.2f} runs/s on {}); {:.1f} s in all\n", ran, run_s,
              run_s > 0 ? static_cast<double>(ran) / run_s : 0.0, workers, all_s);

@@ -41,14 +41,20 @@ void ScenarioSource::check() const {
   if (!seed_) throw UsageError("--spec needs --seed S (the campaign run's seed)");
 }
 
-sim::Scenario ScenarioSource::load() const {
+sim::Scenario ScenarioSource::load(std::string_view controller) const {
+  const bool monitored = campaign::base_controller(controller) != controller;
+  if (spec_.empty() && monitored)
+    throw UsageError(fmt::format(
+        "--controller {} replays a campaign's run (--spec); with --scenario the file's own "
+        "[monitor] table turns the safety monitor on",
+        controller));
   if (spec_.empty()) {
     sim::Scenario sc = sim::load_scenario(scenario_);
     return seed_ ? sim::reseeded(sc, *seed_) : sc;
   }
   const campaign::CampaignSpec spec = campaign::load_campaign_spec(spec_);
   if (*family_ == campaign::kReferenceFamily)
-    return campaign::run_scenario(spec, campaign::reference_family(), *seed_);
+    return campaign::run_scenario(spec, campaign::reference_family(), *seed_, controller);
   const auto f = std::find_if(spec.families.begin(), spec.families.end(),
                               [&](const campaign::Family& x) { return x.name == *family_; });
   if (f == spec.families.end()) {
@@ -59,7 +65,7 @@ sim::Scenario ScenarioSource::load() const {
                     "reference runs, with no objects)",
                     *family_, spec_.string(), known, campaign::kReferenceFamily));
   }
-  return campaign::run_scenario(spec, *f, *seed_);
+  return campaign::run_scenario(spec, *f, *seed_, controller);
 }
 
 std::string ScenarioSource::describe() const {

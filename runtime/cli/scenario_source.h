@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "cli_command.h"
 #include "rmpc/sim/scenario.h"
@@ -30,8 +31,10 @@ class ScenarioSource {
   void check() const;
   // The scenario (check() first). Throws the loaders' errors (naming the file), and UsageError
   // for a family the spec does not define (naming those it does). The reference runs' family
-  // (campaign::kReferenceFamily) is one of every spec's.
-  sim::Scenario load() const;
+  // (campaign::kReferenceFamily) is one of every spec's. `controller`: the campaign's controller
+  // whose run it is, "rmpc+monitor" or "ssm+monitor" adding the spec's monitor (UsageError with
+  // --scenario, whose own [monitor] table decides).
+  sim::Scenario load(std::string_view controller = {}) const;
   // "the scenario FILE" or "run family/seed of the campaign FILE", for messages.
   std::string describe() const;
 

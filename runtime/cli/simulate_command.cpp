@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "cli_command.h"
 #include "output_check.h"
+#include "rmpc/campaign/campaign_spec.h"
 #include "rmpc/io/output_files.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_events_csv.h"
@@ -44,8 +46,9 @@ int simulate(const Arguments& args) {
       r.unknown();
   }
   source.check();
-  if (controller != "rmpc" && controller != "ssm")
-    throw UsageError("--controller must be rmpc or ssm");
+  const std::string_view runs = campaign::base_controller(controller);
+  if (runs != "rmpc" && runs != "ssm")
+    throw UsageError("--controller must be rmpc or ssm (rmpc+monitor, ssm+monitor with --spec)");
   if (!csv.empty()) {
     check_output("--csv", csv);
     check_output("--csv", sim::plan_csv_path(csv));
@@ -53,9 +56,9 @@ int simulate(const Arguments& args) {
   }
 
   set_activity(fmt::format("loading {}", source.describe()));
-  const sim::Scenario sc = source.load();
+  const sim::Scenario sc = source.load(controller);
   set_activity(fmt::format("running {} with {}", sc.name, controller));
-  const sim::RunResult run = run_scenario(controller, sc);
+  const sim::RunResult run = run_scenario(runs, sc);
   sim::print_summary(stdout, run.summary, run.controller);
   print_invariant_set_check(stdout, sc);
   if (!csv.empty()) {
@@ -71,12 +74,12 @@ int simulate(const Arguments& args) {
 extern const CliCommand kSimulateCommand{
     "simulate",
     "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
-    "  rmpc simulate --spec FILE --family NAME --seed S --controller rmpc|ssm [--csv FILE]\n"
+    "  rmpc simulate --spec FILE --family NAME --seed S --controller C [--csv FILE]\n"
     "      runs one scenario with one controller, prints its summary and writes the time series\n"
     "      (and the plans and fault events beside it, all or none); --seed S in [0, 2^64 - 1]\n"
     "      draws its random objects and sensor errors anew; --spec, --family and --seed replay\n"
     "      one run of a campaign (rmpc campaign), the same scenario as the campaign ran, bit for\n"
-    "      bit\n",
+    "      bit; C is rmpc or ssm, or one of the campaign's rmpc+monitor, ssm+monitor\n",
     simulate};
 
 }  // namespace rmpc::cli

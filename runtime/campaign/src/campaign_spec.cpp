@@ -116,32 +116,33 @@ FamilyKind read_kind(const Reader& r, const Table& tb) {
                      kind));
 }
 
-// Each kind's keys, the optional sensor settings and faults included.
+// Each kind's keys, the optional sensor settings, faults and monitor included.
 void expect_family_keys(const Reader& r, const Table& tb, FamilyKind kind) {
   switch (kind) {
     case FamilyKind::kCrossing:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "station_clearance", "sensor_delay", "sensor_error_scale", "faults"});
+               "station_clearance", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kCrowd:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "spread", "sensor_delay", "sensor_error_scale", "faults"});
+               "spread", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kTall:
-      return r.expect_keys(tb, {"name", "kind", "count", "start", "radius", "height_above", "speed",
-                                "miss_distance", "sensor_delay", "sensor_error_scale", "faults"});
+      return r.expect_keys(
+          tb, {"name", "kind", "count", "start", "radius", "height_above", "speed", "miss_distance",
+               "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kStanding:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "near", "distance", "duration",
-               "sensor_delay", "sensor_error_scale", "faults"});
+               "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kLate:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "appear_radius", "sensor_delay", "sensor_error_scale", "faults"});
+               "appear_radius", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kPhased:
       return r.expect_keys(
           tb, {"name", "kind", "count", "radius", "height", "speed", "miss_distance", "phase",
-               "offset", "sensor_delay", "sensor_error_scale", "faults"});
+               "offset", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
   }
 }
 
@@ -227,6 +228,8 @@ Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
   if (tb.t.get("sensor_error_scale") != nullptr)
     f.sensor_error_scale = r.number_in(tb, "sensor_error_scale", limits::kFraction);
   if (tb.t.get("faults") != nullptr) f.faults = read_family_faults(r, tb, f.objects);
+  if (tb.t.get("monitor") != nullptr)
+    f.monitor = sim::read_monitor_table(r, r.table(tb, "monitor"));
   // A drawing the ranges do not allow (a station clearance no path keeps), or a run beyond the
   // limits with the most objects the family may draw, is found here, at the family, rather than
   // in a run of some later seed.
@@ -240,18 +243,26 @@ Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
   return f;
 }
 
-std::vector<std::string> read_controllers(const Reader& r, const Table& top) {
+// Each once; a "+monitor" one only with the spec's [monitor] table.
+std::vector<std::string> read_controllers(const Reader& r, const Table& top, bool monitor) {
+  constexpr const char* kNames = "\"rmpc\", \"ssm\", \"rmpc+monitor\" or \"ssm+monitor\"";
   const toml::node& n = r.require(top, "controllers", "key");
   const auto* a = n.as_array();
   if (a == nullptr || a->empty())
-    r.fail(line_of(n), "controllers", "expected a non-empty array of \"rmpc\", \"ssm\"");
+    r.fail(line_of(n), "controllers", fmt::format("expected a non-empty array of {}", kNames));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = (*a)[i];
     const auto* s = e.as_string();
     const std::string v = s ? s->get() : std::string();
     const std::string key = fmt::format("controllers[{}]", i);
-    if (v != "rmpc" && v != "ssm") r.fail(line_of(e), key, "expected \"rmpc\" or \"ssm\"");
+    const std::string_view base = base_controller(v);
+    if (base != "rmpc" && base != "ssm")
+      r.fail(line_of(e), key, fmt::format("expected {}", kNames));
+    if (base != v && !monitor)
+      r.fail(
+          line_of(e), key,
+          fmt::format("'{}' needs the spec's [monitor] table (the safety monitor's settings)", v));
     if (std::find(out.begin(), out.end(), v) != out.end())
       r.fail(line_of(e), key, fmt::format("'{}' is listed twice", v));
     out.push_back(v);
@@ -280,9 +291,17 @@ void read_base(const Reader& r, const Table& top, const std::filesystem::path& b
 CampaignSpec read(const Reader& r, const toml::table& root, const std::filesystem::path& base_dir) {
   CampaignSpec spec;
   const Table top{root, ""};
-  r.expect_keys(top, {"name", "base", "first_seed", "seeds", "controllers", "families"});
+  r.expect_keys(top, {"name", "base", "first_seed", "seeds", "controllers", "families", "monitor"});
   spec.name = r.string(top, "name");
   read_base(r, top, base_dir, spec);
+  // The monitor is a controller's, so that a campaign compares a controller with and without it
+  // on the same runs: a base scenario's own would be under every controller.
+  if (spec.base.monitor)
+    r.fail(Reader::line(top, "base"), "base",
+           fmt::format("{} has a [monitor] table: move it into the spec and name the controllers "
+                       "'rmpc+monitor' or 'ssm+monitor'",
+                       spec.base_file.string()));
+  if (top.t.contains("monitor")) spec.monitor = sim::read_monitor_table(r, r.table(top, "monitor"));
   spec.first_seed = r.unsigned_integer(top, "first_seed");
   spec.seeds = r.integer_in(top, "seeds", 1, static_cast<int>(limits::kMaxBatch));
   // Seeds are stored as SQLite's signed 64-bit integers.
@@ -290,7 +309,7 @@ CampaignSpec read(const Reader& r, const toml::table& root, const std::filesyste
                             static_cast<std::uint64_t>(spec.seeds))
     r.fail(Reader::line(top, "first_seed"), "first_seed",
            fmt::format("{} leaves no room for {} seeds below 2^63", spec.first_seed, spec.seeds));
-  spec.controllers = read_controllers(r, top);
+  spec.controllers = read_controllers(r, top, spec.monitor.has_value());
   const auto families = r.tables(top, "families");
   if (families.empty()) r.fail(Reader::line(top, "families"), "families", "no family is defined");
   for (const Table& f : families) spec.families.push_back(read_family(r, f, spec));
@@ -327,6 +346,23 @@ sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::
   if (family.sensor_error_scale) sc.sensor.error_scale = *family.sensor_error_scale;
   if (family.faults) sc.faults = *family.faults;
   return sc;
+}
+
+sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed,
+                           std::string_view controller) {
+  sim::Scenario sc = run_scenario(spec, family, seed);
+  if (base_controller(controller) != controller) {
+    if (!spec.monitor)
+      throw std::invalid_argument(fmt::format(
+          "campaign '{}': '{}' needs the spec's [monitor] table", spec.name, controller));
+    sc.monitor = family.monitor ? family.monitor : spec.monitor;
+  }
+  return sc;
+}
+
+std::string_view base_controller(std::string_view controller) {
+  if (controller.ends_with(kMonitorSuffix)) controller.remove_suffix(kMonitorSuffix.size());
+  return controller;
 }
 
 CampaignSpec parse_campaign_spec(std::string_view toml_text, std::string_view source_name,

@@ -98,27 +98,40 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
   return out;
 }
 
+namespace {
+
+// The family and controller columns' widths, for the longest names.
+std::pair<std::size_t, std::size_t> column_widths(const std::vector<FamilyStatistics>& rows) {
+  std::size_t family = 6, controller = 5;
+  for (const FamilyStatistics& s : rows) {
+    family = std::max(family, s.family.size());
+    controller = std::max(controller, s.controller.size());
+  }
+  return {family, controller};
+}
+
+}  // namespace
+
 void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows) {
-  std::size_t w = 6;
-  for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
+  const auto [w, cw] = column_widths(rows);
   fmt::print(out,
-             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>20} {:>6} {:>6} {:>6} "
+             "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>20} {:>6} {:>6} {:>6} "
              "{:>5} {:>7}\n",
-             "", w, "", "", "runs with", "p(coll)", "struck", "completion (s)", "ratio to ssm",
+             "", w, "", cw, "", "runs with", "p(coll)", "struck", "completion (s)", "ratio to ssm",
              "time lost (s)", "fall-", "", "not", "fast", "least");
   fmt::print(out,
-             "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
+             "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
              "{:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
-             "family", w, "ctrl", "runs", "collision", "<= 95%", "stopped", "median", "p90",
+             "family", w, "ctrl", cw, "runs", "collision", "<= 95%", "stopped", "median", "p90",
              "worst", "median", "p90", "worst", "median", "p90", "worst", "backs", "stops", "done",
              "objs", "clear");
   for (const FamilyStatistics& s : rows) {
     const std::string clear =
         std::isinf(s.least_clearance) ? std::string("-") : number(s.least_clearance, 3);
     fmt::print(out,
-               "{:<{}} {:<5} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} "
+               "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} "
                "{:>6} {:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
-               s.family, w, s.controller, s.runs, s.collided, number(s.collision_upper, 4),
+               s.family, w, s.controller, cw, s.runs, s.collided, number(s.collision_upper, 4),
                s.struck, number(s.completion.median, 2), number(s.completion.p90, 2),
                number(s.completion.worst, 2), number(s.ratio.median, 3), number(s.ratio.p90, 3),
                number(s.ratio.worst, 3), number(s.lost.median, 2), number(s.lost.p90, 2),
@@ -132,24 +145,24 @@ void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& r
 namespace rmpc::campaign {
 
 void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& rows) {
-  std::size_t w = 6;
-  for (const FamilyStatistics& s : rows) w = std::max(w, s.family.size());
+  const auto [w, cw] = column_widths(rows);
   const auto slashed = [](std::initializer_list<long> v) {
     std::string text;
     for (const long x : v) text += fmt::format("{}{}", text.empty() ? "" : "/", x);
     return text;
   };
-  fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-             "", w, "", "", "collisions", "unavoid", "struck", "monitor", "stops at base/critical/",
-             "fallbacks failed/time/", "faults", "measures", "ratio");
-  fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-             "family", w, "ctrl", "runs", "runs/total", "-able", "stopped", "stops",
+  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+             "", w, "", cw, "", "collisions", "unavoid", "struck", "monitor",
+             "stops at base/critical/", "fallbacks failed/time/", "faults", "measures", "ratio");
+  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+             "family", w, "ctrl", cw, "runs", "runs/total", "-able", "stopped", "interv",
              "object lost/never valid", "iterations/injected", "injectd", "refused", "median");
   for (const FamilyStatistics& s : rows) {
     const StopCounts& st = s.stops_by;
     const FallbackCounts& fb = s.fallbacks_by;
-    fmt::print(out, "{:<{}} {:<5} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-               s.family, w, s.controller, s.runs, slashed({s.collided, s.collisions}),
+    fmt::print(out,
+               "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+               s.family, w, s.controller, cw, s.runs, slashed({s.collided, s.collisions}),
                s.unavoidable, s.struck, s.monitor_interventions,
                slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
                slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}),

@@ -156,24 +156,23 @@ void read_solver(const Reader& r, const Table& top, SolveSettings& v) {
   v.milliseconds = positive_in(r, tb, "milliseconds", limits::kSolveBudgetMs);
 }
 
-void read_monitor(const Reader& r, const Table& top, Scenario& s) {
-  const Table tb = r.table(top, "monitor");
-  r.expect_keys(tb, {"object_speed", "lag", "margin", "position_tolerance"});
-  safety::MonitorSettings m;
-  m.object_speed = positive_in(r, tb, "object_speed", limits::kSpeed);
-  m.lag = r.number_in(tb, "lag", limits::kActuatorLag);
-  m.margin = r.number_in(tb, "margin", limits::kNonNegativeLength);
-  m.position_tolerance = r.number_in(tb, "position_tolerance", limits::kNonNegativeLength);
-  s.monitor = m;
-}
-
 }  // namespace
 
 void read_optional_tables(const Reader& r, const Table& top, Scenario& s) {
   if (has(top, "faults")) s.faults = read_fault_table(r, r.table(top, "faults"));
   if (has(top, "guard")) read_guard(r, top, s);
   if (has(top, "solver")) read_solver(r, top, s.solve);
-  if (has(top, "monitor")) read_monitor(r, top, s);
+  if (has(top, "monitor")) s.monitor = read_monitor_table(r, r.table(top, "monitor"));
+}
+
+safety::MonitorSettings read_monitor_table(const Reader& r, const Table& tb) {
+  r.expect_keys(tb, {"object_speed", "lag", "margin", "position_tolerance"});
+  safety::MonitorSettings m;
+  m.object_speed = positive_in(r, tb, "object_speed", limits::kSpeed);
+  m.lag = r.number_in(tb, "lag", limits::kActuatorLag);
+  m.margin = r.number_in(tb, "margin", limits::kNonNegativeLength);
+  m.position_tolerance = r.number_in(tb, "position_tolerance", limits::kNonNegativeLength);
+  return m;
 }
 
 FaultSettings read_fault_table(const Reader& r, const Table& tb) {

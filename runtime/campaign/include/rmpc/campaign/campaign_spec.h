@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rmpc/model/interval.h"
+#include "rmpc/safety/monitor_settings.h"
 #include "rmpc/sim/object_family.h"
 #include "rmpc/sim/scenario.h"
 
@@ -27,6 +28,9 @@ struct Family {
   // The family's `faults` table, the keys of a scenario's [faults]: replaces the base's [faults]
   // in each of its runs (the base's [guard] and [solver] stay).
   std::optional<sim::FaultSettings> faults;
+  // The family's `monitor` table: replaces the spec's [monitor] in its "+monitor" runs (e.g. the
+  // lag of the family's plant).
+  std::optional<safety::MonitorSettings> monitor;
 };
 
 struct CampaignSpec {
@@ -36,8 +40,10 @@ struct CampaignSpec {
   std::string base_text;            // the base scenario file, as read
   sim::Scenario base;               // its listed and [random] objects are not used
   std::uint64_t first_seed = 1;
-  int seeds = 1;                         // seeds first_seed, first_seed + 1, ...
-  std::vector<std::string> controllers;  // "rmpc", "ssm"
+  int seeds = 1;  // seeds first_seed, first_seed + 1, ...
+  // "rmpc", "ssm", and "rmpc+monitor", "ssm+monitor": the same with the spec's safety monitor.
+  std::vector<std::string> controllers;
+  std::optional<safety::MonitorSettings> monitor;  // the spec's [monitor] table
   std::vector<Family> families;
   // The fastest object speed the base scenario is written for (its [random] speed range and
   // its listed objects): runs with a faster object are flagged.
@@ -57,5 +63,12 @@ const Family& reference_family();
 // The scenario of one run: the base with the family's objects drawn from the seed and the
 // sensor's errors (and faults) from it too, and the family's sensor settings and faults.
 sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed);
+// The same for one of the spec's controllers: with the spec's [monitor] for a "+monitor" one.
+sim::Scenario run_scenario(const CampaignSpec& spec, const Family& family, std::uint64_t seed,
+                           std::string_view controller);
+
+// A campaign controller's name less "+monitor": the controller that runs ("rmpc" or "ssm").
+inline constexpr std::string_view kMonitorSuffix = "+monitor";
+std::string_view base_controller(std::string_view controller);
 
 }  // namespace rmpc::campaign

@@ -19,6 +19,10 @@ void read_optional_tables(const config::toml_reader::Reader& r,
 FaultSettings read_fault_table(const config::toml_reader::Reader& r,
                                const config::toml_reader::Table& tb);
 
+// The keys of one [monitor] table `tb`.
+safety::MonitorSettings read_monitor_table(const config::toml_reader::Reader& r,
+                                           const config::toml_reader::Table& tb);
+
 // The object a dropout of the [faults] table `tb` names must be below `objects`, the number of
 // objects every run has; `whose` says where they come from, for the message.
 void check_fault_object(const config::toml_reader::Reader& r, const config::toml_reader::Table& tb,
