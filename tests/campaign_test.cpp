@@ -238,7 +238,7 @@ TEST_CASE("a bad campaign spec is a located error") {
   CHECK_THAT(error_of(replaced(good, "kind = \"crossing\"", "kind = \"walk\"")),
              Contains("spec.toml:9: families[0].kind: unknown kind 'walk'"));
   CHECK_THAT(error_of(replaced(good, "[\"rmpc\", \"ssm\"]", "[\"rmpc\", \"mpc\"]")),
-             Contains("spec.toml:5: controllers[1]: expected \"rmpc\" or \"ssm\""));
+             Contains("spec.toml:5: controllers[1]: expected \"rmpc\", \"ssm\", \"rmpc+monitor\""));
   CHECK_THAT(error_of(replaced(good, "count = [1, 2]", "count = [1, 2.5]")),
              Contains("spec.toml:10: families[0].count: 2.5 is not a whole number"));
   CHECK_THAT(error_of(replaced(good, "speed = [0.3, 1.0]", "speed = [0.3, 1e9]")),
