@@ -271,7 +271,7 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
   refused(with_line(1, good().lines[0] + "; oops"), "'oops' is not key=value");
   // Separators are counted before the line is split: a line of them costs no memory.
   refused(with_line(1, good().lines[0] + std::string(100000, ';')),
-          "100014 fields separated by ';', more than the 56 this line can have");
+          "100016 fields separated by ';', more than the 64 this line can have");
   CHECK_THAT(run_error(with_line(2, std::string(100000, ','))),
              Contains(at(2) + "100001 fields separated by ','"));
   CHECK_THAT(run_error(with_line(late_row(), std::string(100000, ','))),

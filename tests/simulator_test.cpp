@@ -287,10 +287,12 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
         "arm_fingerprint=" +
             rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1" +
             fmt::format("; samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
-                        "struck_while_stopped={}; unavoidable={}",
+                        "struck_while_stopped={}; unavoidable={}; prediction_misses={}; "
+                        "predictions_checked={}",
                         r.samples.size(), r.summary.task_done ? 1 : 0, r.summary.cycles_done,
                         r.summary.min_clearance, r.summary.collisions,
-                        r.summary.struck_while_stopped, r.summary.unavoidable_contacts));
+                        r.summary.struck_while_stopped, r.summary.unavoidable_contacts,
+                        r.summary.prediction_misses, r.summary.predictions_checked));
   CHECK(lines[1] ==
         "t,alpha,beta,gamma,theta,u_alpha,u_beta,u_gamma,u_theta,mode,fallback,solve_ms,"
         "iterations,p4x,p4y,p4z,clearance,obj0_x,obj0_y,obj0_h,obj0_present,obj1_x,obj1_y,obj1_h,"

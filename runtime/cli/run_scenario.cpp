@@ -56,6 +56,36 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
   return campaign::closed_loop_run(controller, sc, &package.library.package());
 }
 
+namespace {
+
+// The closest an object's axis comes to the base while it is there: along its line, or its
+// path's segments (at each one's ends and where its velocity is across the base); 0 for a
+// reactive object, which may walk up to anywhere.
+double closest_to_base(const sim::Cylinder& c) {
+  const auto along = [](const Eigen::Vector2d& p, const Eigen::Vector2d& v, double span) {
+    const double speed2 = v.squaredNorm();
+    double t = std::max(0.0, speed2 > 0.0 ? -p.dot(v) / speed2 : 0.0);
+    if (std::isfinite(span)) t = std::min(t, span);
+    return (p + v * t).norm();
+  };
+  if (c.reactive()) return 0.0;
+  if (c.path.empty()) return along(c.p0, c.v, c.t_end - c.t_start);
+  double miss = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < c.path.size(); ++i) {
+    const sim::MotionSegment& g = c.path[i];
+    const double end = std::min(i + 1 < c.path.size() ? c.path[i + 1].t0 : c.t_end, c.t_end);
+    if (!(end > g.t0) && i + 1 < c.path.size()) continue;
+    // A constant acceleration bends the line away from p + v t by at most a t^2 / 2.
+    const double span = end - g.t0;
+    const double sag = std::isfinite(span) ? 0.5 * g.a.norm() * span * span : 0.0;
+    miss = std::min(miss, std::max(0.0, along(g.p, g.v, span) - sag));
+    if (std::isfinite(span)) miss = std::min(miss, g.position(end).norm());
+  }
+  return miss;
+}
+
+}  // namespace
+
 void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   control::RobustInvariantSetParameters z;
   z.detection_radius = sc.detection_radius;
@@ -69,15 +99,11 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   // And those it retracts from: inside what the paths' least miss distance leaves free.
   double miss = sc.random.count > 0 ? sc.random.miss_min : std::numeric_limits<double>::infinity();
   for (const sim::Cylinder& c : sc.objects) {
-    z.object_speed = std::max(z.object_speed, c.v.norm());
+    z.object_speed = std::max(z.object_speed, c.speed_bound());
     z.object_radius = std::max(z.object_radius, c.radius);
     if (c.height + sc.arm.delta_z + settings.height_margin <= lift - settings.lift_reserve)
       z.object_height = std::max(z.object_height, c.height);
-    // The closest its axis comes to the base while it is there.
-    const double speed2 = c.v.squaredNorm();
-    double t = std::max(0.0, speed2 > 0.0 ? -c.p0.dot(c.v) / speed2 : 0.0);
-    if (std::isfinite(c.t_end)) t = std::min(t, c.t_end - c.t_start);
-    miss = std::min(miss, (c.p0 + c.v * t).norm());
+    miss = std::min(miss, closest_to_base(c));
   }
   if (std::isfinite(miss))
     z.retract_radius = std::max(0.0, miss - z.object_radius - sc.link_radius - settings.margin);

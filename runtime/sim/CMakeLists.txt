@@ -8,6 +8,8 @@ add_library(rmpc_sim
   src/csv_line_reader.cpp
   src/fault_reader.cpp
   src/fault_injector.cpp
+  src/motion_paths.cpp
+  src/motion_reader.cpp
   src/object_generator.cpp
   src/plan_csv.cpp
   src/run_csv.cpp

@@ -129,7 +129,7 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.seed = seed;
   r.controller = run.controller;
   r.objects = static_cast<long>(sc.objects.size());
-  for (const sim::Cylinder& c : sc.objects) r.fastest = std::max(r.fastest, c.v.norm());
+  for (const sim::Cylinder& c : sc.objects) r.fastest = std::max(r.fastest, c.speed_bound());
   r.beyond_assumed_speed = r.fastest > assumed_max_speed ? 1 : 0;
   const sim::RunSummary& s = run.summary;
   r.done = s.task_done ? 1 : 0;

@@ -70,6 +70,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   if (settings_.inject_failure_every < 0 || settings_.inject_slow_every < 0)
     throw std::invalid_argument("RmpcController: injected solver faults every k: k is negative");
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
+  predictions_.reserve(kGuardCapacity * static_cast<std::size_t>(horizon_));
   // The budget also bounds Ipopt itself, so an overrun ends at it.
   if (settings_.budget == SolveBudget::kWallClock)
     solver_.set_time_limit(settings_.solve_budget_ms);
@@ -142,6 +143,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   const double low_now = std::min(now.p3.z(), now.p4.z());
   const double theta_now = m.x[3];
   d_min_ = std::numeric_limits<double>::infinity();
+  predictions_.clear();
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
     // Fly over it or retract from it, whichever asks less of the arm from where it is now (the
@@ -159,6 +161,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
+      predictions_.push_back(PredictedDisc{o.id, i, p, arm_.delta_v * ahead});
       d_min_ = std::min(d_min_, (p - p4_now).norm());
       // Its inner edge seen from the base.
       const double grow = grown(o, ahead);
@@ -312,10 +315,15 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
-  if (!guard_) return decide(m);
+  if (!guard_) {
+    Command cmd = decide(m);
+    cmd.predictions = predictions_;
+    return cmd;
+  }
   const Measurement& checked = guard_->filter(m);
   Command cmd;
   if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
+    predictions_.clear();
     if (since_solve_ >= 0) ++since_solve_;
     state_ = State::kStopped;
     stop_cause_ = cause;
@@ -326,6 +334,7 @@ Command RmpcController::step(const Measurement& m) {
     cmd = decide(checked);
   }
   cmd.guard_events = guard_->events();
+  cmd.predictions = predictions_;
   return cmd;
 }
 

@@ -37,6 +37,7 @@ SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory tra
         "ssm controller: repulsive gain {} and tracking gain {} must be >= 0, tolerance {} > 0",
         params.repulsive_gain, tracking.gain, tracking.tolerance));
   if (guard) guard_.emplace(*guard, kGuardCapacity);
+  predictions_.reserve(kGuardCapacity);
 }
 
 Command SsmController::step(const Measurement& m) {
@@ -48,7 +49,12 @@ Command SsmController::step(const Measurement& m) {
     cmd.mode = Mode::kNominal;
     return cmd;
   }
-  if (!guard_) return decide(m);
+  predictions_.clear();
+  if (!guard_) {
+    Command cmd = decide(m);
+    cmd.predictions = predictions_;
+    return cmd;
+  }
   const Measurement& checked = guard_->filter(m);
   Command cmd;
   if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
@@ -58,6 +64,7 @@ Command SsmController::step(const Measurement& m) {
     cmd = decide(checked);
   }
   cmd.guard_events = guard_->events();
+  cmd.predictions = predictions_;
   return cmd;
 }
 
@@ -72,6 +79,8 @@ Command SsmController::decide(const Measurement& m) {
   Eigen::Vector2d push = Eigen::Vector2d::Zero();  // (m/s)
   for (const ObjectMeasurement& o : m.objects) {
     const Eigen::Vector2d ph = o.position + o.velocity * o.age;
+    // Where the measurement allows it to be now; r3 is the margin for the rest.
+    predictions_.push_back(PredictedDisc{o.id, 0, ph, arm_.delta_v * o.age});
     const FootprintDistance nearest = footprint_distance(arm, ph);
     const Eigen::Vector2d away = nearest.nearest - ph;
     const double centre = nearest.distance;

@@ -12,6 +12,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/model/arm_kinematics.h"
+#include "rmpc/sim/motion_paths.h"
 #include "rmpc/sim/object_family.h"
 #include "rmpc/sim/random_stream.h"
 
@@ -48,6 +49,44 @@ double exit_time(const Eigen::Vector2d& p0, const Eigen::Vector2d& v, double r) 
   const double disc = b * b - a * c;
   if (a <= 0.0 || disc < 0.0) return 0.0;
   return std::max(0.0, (-b + std::sqrt(disc)) / a);
+}
+
+// Streams of the drawn objects' motions, one per object: apart from the lines' stream.
+constexpr std::uint64_t kMotionStream = 1u << 21;
+
+// The drawn straight object c, of index i, moving as `motion` says (DrawnMotion).
+void apply_motion(const DrawnMotion& motion, const RandomObjects& spec, int i, double chord,
+                  Cylinder& c) {
+  const std::uint64_t seed = derived_seed(spec.seed, kMotionStream + static_cast<std::uint64_t>(i));
+  c.top_speed = spec.speed_max;
+  c.top_acceleration = motion.top_acceleration;
+  const double speed = c.v.norm();
+  switch (motion.kind) {
+    case DrawnMotionKind::kWalker: {
+      c.walker = WalkerMotion{c.v, motion.reversion, motion.wander, motion.step};
+      c.path =
+          walker_path(c.p0, c.t_start, c.t_end, *c.walker, c.top_speed, c.top_acceleration, seed);
+      break;
+    }
+    case DrawnMotionKind::kStopAndGo: {
+      const Eigen::Vector2d dir = c.v / speed;
+      RandomStream rng(seed);
+      const double pause = rng.uniform(motion.pause_min, motion.pause_max);
+      const Waypoint stops[] = {{c.p0 + 0.5 * chord * dir, speed, pause},
+                                {c.p0 + chord * dir, speed, 0.0}};
+      c.path = waypoint_path(c.p0, c.t_start, stops, c.top_acceleration);
+      c.t_end = std::max(c.path.back().t0, c.t_start + 1e-3);
+      break;
+    }
+    case DrawnMotionKind::kApproach:
+    case DrawnMotionKind::kKeepAway:
+      c.reaction.kind = motion.kind == DrawnMotionKind::kApproach ? ReactionKind::kApproach
+                                                                   : ReactionKind::kKeepAway;
+      c.reaction.distance = motion.distance;
+      c.reaction.walk = c.v;
+      c.path = {MotionSegment{c.t_start, c.p0, c.v, Eigen::Vector2d::Zero()}};
+      break;
+  }
 }
 
 }  // namespace
@@ -92,7 +131,8 @@ void draw_objects(const RandomObjects& spec, double detection_radius, int first_
       c.height = height;
       c.t_start = start;
       c.t_end = start + chord / speed;
-      out.push_back(c);
+      if (spec.motion) apply_motion(*spec.motion, spec, i, chord, c);
+      out.push_back(std::move(c));
       break;
     }
   }

@@ -17,6 +17,7 @@
 #include <toml++/toml.h>
 
 #include "fault_reader.h"
+#include "motion_reader.h"
 #include "object_generator.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/config/plausible_range.h"
@@ -174,7 +175,7 @@ void check_crossing(const Reader& r, const Table& tb, const Scenario& s) {
 void read_random(const Reader& r, const Table& top, Scenario& s) {
   const Table tb = r.table(top, "random");
   r.expect_keys(tb, {"seed", "count", "start", "height", "speed", "radius", "miss_distance",
-                     "station_clearance"});
+                     "station_clearance", "motion"});
   auto& g = s.random;
   g.seed = r.unsigned_integer(tb, "seed");
   g.count = r.integer_in(tb, "count", 0, limits::kMaxObjects);
@@ -195,6 +196,7 @@ void read_random(const Reader& r, const Table& top, Scenario& s) {
   g.station_clearance = non_negative_in(r, tb, "station_clearance", limits::kNonNegativeLength);
   g.stations = {s.task.pick.head<2>(), s.task.place.head<2>()};
   if (g.count > 0) check_crossing(r, tb, s);
+  if (tb.t.get("motion") != nullptr) g.motion = read_drawn_motion(r, tb, s);
 }
 
 void read_sensor(const Reader& r, const Table& top, Scenario& s) {
@@ -236,16 +238,25 @@ void read_ssm(const Reader& r, const Table& top, Scenario& s) {
   m.repulsive_gain = non_negative_in(r, tb, "repulsive_gain", limits::kWeight);
 }
 
-Cylinder read_object(const Reader& r, const Table& tb, int id) {
-  r.expect_keys(tb, {"position", "velocity", "radius", "height", "start", "end"});
+// A listed object: straight at its velocity, or moving as its motion table says (a group
+// listing all its members).
+std::vector<Cylinder> read_object(const Reader& r, const Table& tb, const Scenario& s,
+                                  std::int64_t& segments) {
+  const bool moving = tb.t.get("motion") != nullptr;
+  if (moving)
+    r.expect_keys(tb, {"position", "motion", "radius", "height", "start", "end"});
+  else
+    r.expect_keys(tb, {"position", "velocity", "radius", "height", "start", "end"});
   Cylinder c;
-  c.id = id;
+  c.id = static_cast<int>(s.objects.size());
   c.p0 = planar(r, tb, "position", {"x", "y"}, limits::kCoordinate);
-  c.v = planar(r, tb, "velocity", {"vx", "vy"}, limits::kVelocity);
-  if (!(c.v.norm() <= limits::kSpeed.upper))
-    r.fail(Reader::line(tb, "velocity"), join(tb.path, "velocity"),
-           fmt::format("speed {:g} m/s is above the limit of {} m/s", c.v.norm(),
-                       limits::kSpeed.upper));
+  if (!moving) {
+    c.v = planar(r, tb, "velocity", {"vx", "vy"}, limits::kVelocity);
+    if (!(c.v.norm() <= limits::kSpeed.upper))
+      r.fail(Reader::line(tb, "velocity"), join(tb.path, "velocity"),
+             fmt::format("speed {:g} m/s is above the limit of {} m/s", c.v.norm(),
+                         limits::kSpeed.upper));
+  }
   c.radius = positive_in(r, tb, "radius", limits::kLength);
   c.height = positive_in(r, tb, "height", limits::kLength);
   c.t_start = non_negative_in(r, tb, "start", limits::kDuration);
@@ -254,7 +265,8 @@ Cylinder read_object(const Reader& r, const Table& tb, int id) {
     r.fail(Reader::line(tb, "end"), join(tb.path, "end"),
            fmt::format("{} is not after start = {}", c.t_end, c.t_start));
   if (std::isfinite(c.t_end)) r.check_range(tb, "end", c.t_end, limits::kDuration);
-  return c;
+  if (!moving) return {c};
+  return read_motion(r, tb, c, s, segments);
 }
 
 void read_simulation(const Reader& r, const Table& top, Scenario& s) {
@@ -285,12 +297,21 @@ void read_objects(const Reader& r, const Table& top, Scenario& s) {
            fmt::format("no drawn object starts before max_time = {} s (min {} s)", s.max_time,
                        s.random.start_min));
   s.objects.reserve(static_cast<std::size_t>(total));
+  std::int64_t segments = 0;
   for (const Table& o : listed) {
-    s.objects.push_back(read_object(r, o, static_cast<int>(s.objects.size())));
-    if (s.objects.back().t_start >= s.max_time)
+    std::vector<Cylinder> read = read_object(r, o, s, segments);
+    const double start = read.front().t_start;
+    for (Cylinder& c : read) s.objects.push_back(std::move(c));
+    const auto so_far = static_cast<std::int64_t>(s.objects.size()) + s.random.count;
+    if (so_far > limits::kMaxObjects)
+      r.fail(Reader::line(o, "motion"), join(o.path, "motion"),
+             fmt::format("the group makes {} objects with the others listed and drawn, more than "
+                         "the limit of {}",
+                         so_far, limits::kMaxObjects));
+    if (start >= s.max_time)
       warn(r, s, o, "start",
            fmt::format("{} s is at or after max_time = {} s: the object never appears in the run",
-                       s.objects.back().t_start, s.max_time));
+                       start, s.max_time));
   }
   s.listed_objects = s.objects.size();
 
@@ -358,6 +379,8 @@ Scenario reseeded(const Scenario& scenario, std::uint64_t seed) {
   s.random.seed = seed;
   s.sensor.seed = seed;
   s.objects.resize(s.listed_objects);
+  for (Cylinder& c : s.objects)
+    if (c.walker) draw_walker(c, s);
   try {
     draw_objects(s.random, s.detection_radius, static_cast<int>(s.listed_objects), s.objects);
   } catch (const std::invalid_argument& e) {

@@ -52,7 +52,7 @@ void SensorModel::measure(double t, const model::Joints<double>& x, std::span<co
     control::ObjectMeasurement& m = out.objects.emplace_back();
     m.id = c.id;
     m.position = p;
-    m.velocity = c.v + Eigen::Vector2d(r * std::cos(angle), r * std::sin(angle));
+    m.velocity = c.velocity(seen) + Eigen::Vector2d(r * std::cos(angle), r * std::sin(angle));
     m.height = c.height + w_z;
     m.radius = c.radius;
     m.age = t - seen;

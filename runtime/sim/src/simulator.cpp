@@ -3,8 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <queue>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -15,6 +18,7 @@
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/fault_injector.h"
+#include "rmpc/sim/motion_paths.h"
 #include "rmpc/sim/plant.h"
 #include "rmpc/sim/sensor_model.h"
 #include "rmpc/sim/summary_statistics.h"
@@ -82,6 +86,40 @@ void record_reactions(double t, const control::Command& cmd, const Sample* previ
         RunEvent{t, -1, RunEventKind::kFallback, control::fallback_cause_name(cmd.cause)});
 }
 
+// The controllers' predicted discs waiting for their stage's sample, checked against the truth
+// there (a reactive object's future is known only then).
+class PredictionCheck {
+ public:
+  // Checks the discs due at sample k (time t) against the objects' positions then.
+  void at(std::size_t k, double t, std::span<const Cylinder> objects, RunSummary& sum) {
+    while (!due_.empty() && due_.top().sample <= k) {
+      const Pending p = due_.top();
+      due_.pop();
+      if (p.sample < k || p.disc.id < 0 || static_cast<std::size_t>(p.disc.id) >= objects.size())
+        continue;
+      const Cylinder& c = objects[static_cast<std::size_t>(p.disc.id)];
+      if (!c.present(t)) continue;
+      ++sum.predictions_checked;
+      const double off = (c.position(t) - p.disc.centre).norm();
+      if (off > p.disc.radius + kMissTolerance * (1.0 + p.disc.radius)) ++sum.prediction_misses;
+    }
+  }
+  void add(std::size_t k, std::span<const control::PredictedDisc> discs) {
+    for (const control::PredictedDisc& d : discs)
+      if (d.stage >= 0) due_.push(Pending{k + static_cast<std::size_t>(d.stage), d});
+  }
+
+ private:
+  // Rounding in the prediction is not a miss.
+  static constexpr double kMissTolerance = 1e-9;
+  struct Pending {
+    std::size_t sample;
+    control::PredictedDisc disc;
+    bool operator>(const Pending& o) const { return sample > o.sample; }
+  };
+  std::priority_queue<Pending, std::vector<Pending>, std::greater<>> due_;
+};
+
 }  // namespace
 
 Simulator::Simulator(Scenario scenario) : scenario_(std::move(scenario)) {}
@@ -94,6 +132,10 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   const Scenario& s = scenario_;
   const double dt = s.arm.dt;
   const std::size_t n = s.objects.size();
+  // The truth of this run: a reactive object's path grows as it reacts to the arm.
+  std::vector<Cylinder> objects = s.objects;
+  bool any_reactive = false;
+  for (const Cylinder& c : objects) any_reactive = any_reactive || c.reactive();
   // The loader refuses such scenarios; one built in code is refused here, before any work.
   if (const auto excess = run_limit_excess(s))
     throw std::invalid_argument(fmt::format("Simulator: scenario '{}': {}", s.name, *excess));
@@ -129,11 +171,12 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   const double column = control::arm_envelope(s.arm).retract_radius + s.link_radius;
   std::vector<double> first_seen(n, kInf);
   const auto unavoidable = [&](std::size_t i, double ts) {
-    const Cylinder& c = s.objects[i];
+    const Cylinder& c = objects[i];
     return c.position(ts).norm() - c.radius <= column ||
            !(ts - first_seen[i] > s.sensor.delay_max + dt);
   };
 
+  PredictionCheck predictions;
   model::Joints<double> x = x0;
   double t = 0.0;
   bool done = false;
@@ -147,10 +190,18 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     }
     if (k >= max_samples) break;
 
+    if (any_reactive) {
+      const model::ArmPoints<double> pose = model::arm_points(s.arm.links, x);
+      for (Cylinder& c : objects)
+        if (c.reactive() && c.present(t)) step_reaction(c, t, dt, pose);
+    }
     const double extra_delay = faults ? faults->extra_delay(t, r.events) : 0.0;
-    sensor.measure(t, x, s.objects, m, extra_delay);
+    sensor.measure(t, x, objects, m, extra_delay);
+    predictions.at(k, t, objects, r.summary);
     if (faults) faults->apply(m, r.events);
     const control::Command cmd = controller.step(m);
+    predictions.add(k, cmd.predictions);
+    predictions.at(k, t, objects, r.summary);  // stage 0
     record_reactions(t, cmd, r.samples.empty() ? nullptr : &r.samples.back(), r.events);
     // The one place where the controller's command reaches the arm.
     const model::Joints<double> u = cmd.u;
@@ -170,7 +221,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     sample.p4 = model::end_effector(s.arm.links, x);
     if (!cmd.plan.empty()) r.plans.push_back(PlanRecord{k, {cmd.plan.begin(), cmd.plan.end()}});
     for (std::size_t i = 0; i < n; ++i) {
-      const Cylinder& c = s.objects[i];
+      const Cylinder& c = objects[i];
       r.objects.push_back(ObjectState{c.position(t), c.height, c.present(t)});
       if (std::isinf(first_seen[i]) && c.present(t) && c.position(t).norm() <= s.detection_radius)
         first_seen[i] = t;
@@ -189,7 +240,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
       const bool standing = u.isZero() && (!plant || plant->rates_below(kStandingRate));
       const model::ArmPoints<double> p = model::arm_points(s.arm.links, q);
       for (std::size_t i = 0; i < n; ++i) {
-        const Cylinder& c = s.objects[i];
+        const Cylinder& c = objects[i];
         if (!c.present(ts)) {
           contacts.in_contact[i] = 0;
           continue;

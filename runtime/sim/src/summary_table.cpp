@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 29;
+constexpr std::size_t kRows = 30;
 
 struct Row {
   const char* figure;
@@ -72,6 +72,8 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"collisions (arm moving)", fmt::format("{}", s.collisions)},
       {"struck while stopped", fmt::format("{}", s.struck_while_stopped)},
       {"unavoidable contacts", fmt::format("{}", s.unavoidable_contacts)},
+      {"prediction misses",
+       fmt::format("{} of {} predicted discs", s.prediction_misses, s.predictions_checked)},
       {"time stopped", seconds(s.time_stopped)},
       {"stops", stops(s)},
       {"faults injected", fmt::format("{}", s.faults_injected)},

@@ -46,11 +46,26 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // The links' points once per state; each object is searched only below the least so far (the
   // minimum stays exact: ArmClearance's cutoff).
+  // A reactive object's path is the run's (it reacted to the arm): its recorded positions, held
+  // at constant velocity over each sample as the simulator moves it; over the last sample, which
+  // has no later record, it stands.
+  const auto position = [&](std::size_t i, const sim::Cylinder& obj, double t) {
+    if (!obj.reactive() || run.samples.empty()) return Eigen::Vector2d(obj.position(t));
+    const double last = static_cast<double>(run.samples.size() - 1);
+    const double k = std::clamp(std::floor(t / dt), 0.0, last);
+    const auto j = static_cast<std::size_t>(k);
+    const Eigen::Vector2d p = run.object(j, i).position;
+    if (j + 1 >= run.samples.size()) return p;
+    const double frac = t / dt - k;
+    return Eigen::Vector2d(p + frac * (run.object(j + 1, i).position - p));
+  };
   auto clearance_at = [&](double t, const model::ArmPoints<double>& pts) {
     double c = kInf;
-    for (const sim::Cylinder& obj : sc.objects)
+    for (std::size_t i = 0; i < sc.objects.size(); ++i) {
+      const sim::Cylinder& obj = sc.objects[i];
       if (obj.present(t))
-        c = std::min(c, arm.clearance(pts, obj.position(t), obj.radius, obj.height, c));
+        c = std::min(c, arm.clearance(pts, position(i, obj, t), obj.radius, obj.height, c));
+    }
     return c;
   };
 

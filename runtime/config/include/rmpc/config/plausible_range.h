@@ -43,6 +43,10 @@ inline constexpr PlausibleRange kRate{-100.0, 100.0, false, "rad/s"};
 // Object speeds and velocity components, velocity error bounds.
 inline constexpr PlausibleRange kSpeed{0.0, 20.0, false, "m/s"};
 inline constexpr PlausibleRange kVelocity{-20.0, 20.0, false, "m/s"};
+// An object's acceleration bound on the floor (a walker's is a few m/s^2).
+inline constexpr PlausibleRange kObjectAcceleration{0.0, 50.0, true, "m/s^2"};
+// A rate of return, e.g. a stochastic walker's pull toward its mean velocity.
+inline constexpr PlausibleRange kReversionRate{0.0, 100.0, false, "1/s"};
 // The controller's sample time.
 inline constexpr PlausibleRange kSampleTime{1e-3, 1.0, false, "s"};
 // Times within a run (object start and end, delays, dwell, the run's length): up to one day.
@@ -76,8 +80,12 @@ inline constexpr PlausibleRange kAbsoluteTolerance{1e-15, 1.0, false, ""};
 inline constexpr int kMaxDensePoints = 10000;
 inline constexpr std::int64_t kMaxDensePointsPerRun = 5'000'000;
 
-inline constexpr int kMaxHorizon = 1000;           // prediction horizon N
-inline constexpr int kMaxObjects = 10000;          // objects in one scenario
+inline constexpr int kMaxHorizon = 1000;      // prediction horizon N
+inline constexpr int kMaxObjects = 10000;     // objects in one scenario
+inline constexpr int kMaxWaypoints = 1000;    // waypoints of one object's path
+inline constexpr int kMaxGroupMembers = 100;  // objects of one group
+// Segments of all the objects' paths of one scenario (a walker has one per step).
+inline constexpr std::int64_t kMaxPathSegments = 4'000'000;
 inline constexpr int kMaxCycles = 10000;           // pick-and-place cycles in one task
 inline constexpr int kMaxSubsteps = 1000;          // clearance checks per control sample
 inline constexpr std::int64_t kMaxBatch = 100000;  // scenarios in one batch

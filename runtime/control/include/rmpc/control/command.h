@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rmpc/control/guard_event.h"
+#include "rmpc/control/predicted_disc.h"
 #include "rmpc/model/arm_kinematics.h"
 
 namespace rmpc::control {
@@ -58,6 +59,9 @@ struct Command {
   // What the controller's measurement guard found this sample (empty without a guard); valid
   // until the controller's next step.
   std::span<const GuardEvent> guard_events;
+  // Where the controller assumed each object it planned on to be, stage by stage (empty when it
+  // predicted none); valid until the controller's next step.
+  std::span<const PredictedDisc> predictions;
 };
 
 }  // namespace rmpc::control

@@ -41,6 +41,7 @@
 #include "rmpc/control/guard_settings.h"
 #include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/solve_budget.h"
 #include "rmpc/solver/nlp_solver.h"
 
@@ -134,6 +135,7 @@ class RmpcController final : public Controller {
   bool done_ = false, have_plan_ = false;
   double lift_limit_ = 0.0, retract_radius_ = 0.0;
   std::vector<double> z_req_, r_in_, r_out_, theta_lo_, theta_hi_, params_;
+  std::vector<PredictedDisc> predictions_;     // assess()'s, stages 1..N of every object
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   int plan_age_ = 0;                           // samples since the plan was made

@@ -29,6 +29,7 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "rmpc/config/arm_config.h"
 #include "rmpc/control/command.h"
@@ -37,6 +38,7 @@
 #include "rmpc/control/measurement.h"
 #include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/ssm_parameters.h"
 
 namespace rmpc::control {
@@ -76,6 +78,7 @@ class SsmController final : public Controller {
   double distance_;
   bool done_ = false;
   std::optional<MeasurementGuard> guard_;
+  std::vector<PredictedDisc> predictions_;  // this sample's, stage 0 of every object
 };
 
 }  // namespace rmpc::control

@@ -23,6 +23,10 @@ struct RunSummary {
   int collisions = 0;
   int struck_while_stopped = 0;
   int unavoidable_contacts = 0;
+  // The controller's predicted discs (Command::predictions) checked against the truth at their
+  // stage's sample, and those the object's axis was outside of (while it was present).
+  long predictions_checked = 0;
+  long prediction_misses = 0;
 
   double time_stopped = 0.0;  // (s) in Mode::kStopped
   int stops = 0;              // episodes in Mode::kStopped (protective stops, the baseline's r3)

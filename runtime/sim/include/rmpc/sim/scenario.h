@@ -5,6 +5,10 @@
 // Every number lies in its plausible range (config::limits, given in the message), and the
 // loader checks what the physics needs across keys (the task reachable, the detection circle
 // enclosing the reach, drawn traffic that can be seen, a run's work within the limits).
+// A listed object walks its straight line (velocity), or, with an [objects.motion] table, moves
+// as a motion model: waypoints, cart, walker, group, keep_away or approach (motion_paths.h),
+// each declaring its top_speed and top_acceleration, which the loader checks the model's
+// parameters against; [random.motion] (DrawnMotion) moves the drawn objects likewise.
 // Three tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
 // controllers' measurement guard, control::GuardSettings; without it they take every
 // measurement as it comes) and [solver] (the RMPC's solve budget; without it the defaults of
@@ -24,6 +28,7 @@
 #include "rmpc/control/solve_budget.h"
 #include "rmpc/control/ssm_parameters.h"
 #include "rmpc/sim/cylinder.h"
+#include "rmpc/sim/drawn_motion.h"
 #include "rmpc/sim/fault_settings.h"
 
 namespace rmpc::sim {
@@ -52,6 +57,7 @@ struct RandomObjects {
   // horizontally) from both; a drawing that does not is drawn again. 0 lets objects walk through.
   double station_clearance = 0.0;
   std::vector<Eigen::Vector2d> stations;  // the pick and the place (task.pick, task.place)
+  std::optional<DrawnMotion> motion;      // [random.motion]; none: straight lines
 };
 
 // The RMPC's solve budget ([solver]).
