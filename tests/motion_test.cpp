@@ -14,9 +14,11 @@
 #include <vector>
 
 #include "default_arm_whole_n20.h"
+#include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/robust_invariant_set.h"
 #include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/motion_paths.h"
@@ -163,12 +165,15 @@ TEST_CASE("an approaching object speeds up at a_max, walks at its top speed, sto
   const rmpc::model::ArmPoints<double> upright{{0.0, 0.0, 1.0}, {0.0, 0.0, 2.0}, {0.0, 0.0, 3.0}};
   const double dt = 0.1;
   for (int k = 0; k < 100; ++k) rmpc::sim::step_reaction(c, k * dt, dt, upright);
-  // Sample j holds -0.1 (j + 1) m/s up to the top speed: x = 5 - 0.01 k (k + 1) / 2.
+  // At a_max from rest up to the top speed at 1 s: x = 5 - t^2 / 2.
   for (int k = 1; k <= 10; ++k) {
-    const double x = 5.0 - 0.01 * k * (k + 1) / 2.0;
-    require_at(c, k * dt, {x, 0.0});
+    const double x = 5.0 - 0.5 * (k * dt) * (k * dt);
+    INFO(k);
+    REQUIRE(c.position(k * dt).x() == Approx(x).epsilon(1e-12));
+    REQUIRE(c.position(k * dt).y() == 0.0);
   }
   REQUIRE(c.velocity(1.05).x() == Approx(-1.0));
+  REQUIRE(rmpc::sim::path_top_acceleration(c.path) <= 1.0 + 1e-12);
   // It stops with its edge about 1 m from the base, never closer.
   const double x_end = c.position(10.0).x();
   REQUIRE(x_end >= 1.5 - 1e-9);
@@ -320,8 +325,8 @@ TEST_CASE("straight walkers within the bounds: no prediction misses, for both co
   }
 }
 
-TEST_CASE("a walker that turns beyond the velocity error makes prediction misses") {
-  // A 1 m/s stop-turn toward the arm: delta_v = 0.3 m/s does not cover it.
+TEST_CASE("a stop-turn: missed by constant velocity, held by the acceleration bound") {
+  // A 1 m/s stop-turn toward the arm: delta_v = 0.3 m/s alone does not cover it.
   const Scenario sc = short_with(R"(
 [[objects]]
 position = [6.0, 2.0]
@@ -335,7 +340,74 @@ top_speed = 1.0
 top_acceleration = 2.0
 waypoints = [{ point = [4.0, 2.0], speed = 1.0, pause = 1.0 }, { point = [4.0, -4.0], speed = 1.0, pause = 0.0 }]
 )");
-  const RunResult r = run("rmpc", sc);
-  REQUIRE(r.summary.predictions_checked > 0);
+  REQUIRE(rmpc::sim::acceleration_bound(sc) == 2.0);
+  REQUIRE(sc.ssm.object_acceleration == 2.0);
+  for (const std::string controller : {"rmpc", "ssm"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    REQUIRE(r.summary.predictions_checked > 100);
+    CHECK(r.summary.prediction_misses == 0);
+    CHECK(r.summary.collisions == 0);
+  }
+  // The paper's constant-velocity prediction (a_max = 0) misses it.
+  rmpc::control::RmpcSettings paper = rmpc::sim::rmpc_settings(sc);
+  paper.object_acceleration = 0.0;
+  rmpc::control::RmpcController rmpc(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), paper);
+  const RunResult r = rmpc::sim::Simulator(sc).run(rmpc);
   REQUIRE(r.summary.prediction_misses > 0);
+}
+
+TEST_CASE("reactive objects within their bounds: no prediction misses, replayed exactly") {
+  const Scenario sc = short_with(R"(
+[[objects]]
+position = [6.0, 1.0]
+radius = 0.3
+height = 1.8
+start = 0.0
+end = inf
+[objects.motion]
+model = "approach"
+top_speed = 0.8
+top_acceleration = 1.0
+velocity = [-0.5, 0.0]
+distance = 1.2
+
+[[objects]]
+position = [-6.0, 1.0]
+radius = 0.3
+height = 1.8
+start = 2.0
+end = inf
+[objects.motion]
+model = "keep_away"
+top_speed = 1.0
+top_acceleration = 1.0
+velocity = [0.6, 0.0]
+distance = 1.5
+)");
+  for (const std::string controller : {"rmpc", "ssm"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    REQUIRE(r.summary.predictions_checked > 100);
+    CHECK(r.summary.prediction_misses == 0);
+    // The recorded states are those of the object's path (what the validator rebuilds).
+    const Cylinder& c = sc.objects[0];
+    REQUIRE(r.object(0, 0).position == c.p0);
+  }
+}
+
+TEST_CASE("Z's warning time: the acceleration bound shortens it; a_max = 0 is the paper's") {
+  const auto arm = rmpc::config::load_arm_config(std::filesystem::path(RMPC_SOURCE_DIR) /
+                                                 "examples" / "arms" / "default-arm.toml");
+  rmpc::control::RobustInvariantSetParameters z;
+  z.object_speed = 1.2;
+  z.object_radius = 0.3;
+  const double path = z.detection_radius - arm.r_arm - z.object_radius;
+  const double speed = z.object_speed + arm.delta_v;
+  REQUIRE(rmpc::control::RobustInvariantSet(arm, z).warning_time() == path / speed);
+  z.object_acceleration = 1.0;
+  const double t = rmpc::control::RobustInvariantSet(arm, z).warning_time();
+  REQUIRE(speed * t + 0.5 * t * t == Approx(path));
+  REQUIRE(t < path / speed);
 }

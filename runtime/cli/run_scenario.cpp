@@ -90,6 +90,7 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   control::RobustInvariantSetParameters z;
   z.detection_radius = sc.detection_radius;
   z.clearance = sc.link_radius;
+  z.object_acceleration = sim::acceleration_bound(sc);
   // Ask for the objects the RMPC flies over; those it cannot clear it retracts from.
   const control::RmpcSettings settings;
   const double lift = control::arm_envelope(sc.arm).lift_limit;

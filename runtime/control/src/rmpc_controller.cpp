@@ -105,8 +105,13 @@ Joints RmpcController::clamp(Joints u, const Joints& x) const {
   return u;
 }
 
+double RmpcController::reach(double ahead) const {
+  const double a = settings_.object_acceleration;
+  return a > 0.0 ? arm_.delta_v * ahead + 0.5 * a * ahead * ahead : arm_.delta_v * ahead;
+}
+
 double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
-  return o.radius + settings_.link_radius + settings_.margin + arm_.delta_v * ahead;
+  return o.radius + settings_.link_radius + settings_.margin + reach(ahead);
 }
 
 bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
@@ -161,7 +166,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
-      predictions_.push_back(PredictedDisc{o.id, i, p, arm_.delta_v * ahead});
+      predictions_.push_back(PredictedDisc{o.id, i, p, reach(ahead)});
       d_min_ = std::min(d_min_, (p - p4_now).norm());
       // Its inner edge seen from the base.
       const double grow = grown(o, ahead);

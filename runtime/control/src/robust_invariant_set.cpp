@@ -38,7 +38,8 @@ RobustInvariantSet::RobustInvariantSet(const config::ArmConfig& arm,
                                        const RobustInvariantSetParameters& params)
     : arm_(arm), params_(params) {
   if (!(params.detection_radius >= 0.0) || !(params.object_height >= 0.0) ||
-      !(params.object_speed >= 0.0) || !(params.object_radius >= 0.0) || !(params.clearance >= 0.0))
+      !(params.object_speed >= 0.0) || !(params.object_radius >= 0.0) ||
+      !(params.clearance >= 0.0) || !(params.object_acceleration >= 0.0))
     throw std::invalid_argument(
         "robust invariant set: detection radius, object height, speed, radius and clearance "
         "must be >= 0");
@@ -50,7 +51,11 @@ RobustInvariantSet::RobustInvariantSet(const config::ArmConfig& arm,
 
   const double speed = params.object_speed + arm.delta_v;
   const double path = std::max(0.0, params.detection_radius - arm.r_arm - params.object_radius);
-  warning_time_ = speed > 0.0 ? path / speed : std::numeric_limits<double>::infinity();
+  const double a = params.object_acceleration;
+  if (a > 0.0)  // the root of speed T + a T^2 / 2 = path, in the form that does not cancel
+    warning_time_ = 2.0 * path / (speed + std::sqrt(speed * speed + 2.0 * a * path));
+  else
+    warning_time_ = speed > 0.0 ? path / speed : std::numeric_limits<double>::infinity();
   const double steps = std::floor(warning_time_ / arm.dt + kEps);
   available_steps_ = steps >= arm.horizon ? arm.horizon : static_cast<int>(steps);
   required_height_ = std::max(arm.z_min, params.object_height + arm.delta_z + params.clearance);

@@ -5,6 +5,7 @@ namespace rmpc::sim {
 control::RmpcSettings rmpc_settings(const Scenario& s) {
   control::RmpcSettings settings;
   settings.link_radius = s.link_radius;
+  settings.object_acceleration = acceleration_bound(s);
   settings.budget = s.solve.budget;
   settings.solve_budget_iterations = s.solve.iterations;
   settings.solve_budget_ms = s.solve.milliseconds;

@@ -132,16 +132,21 @@ void step_reaction(Cylinder& c, double t, double dt, const model::ArmPoints<doub
   if (c.reaction.kind == ReactionKind::kKeepAway) {
     if (gap < c.reaction.distance) wanted = c.top_speed * away;
   } else {
-    // The fastest speed held over this sample from which braking at a_max, a dt per sample,
-    // still stops it at the distance: s dt + s^2 / (2 a_max) <= what is left.
+    // The fastest speed s at this sample's end from which braking at a_max still stops it at
+    // the distance: (u + s) dt / 2 over the sample (u its speed toward the arm now) plus
+    // s^2 / (2 a_max) after it must fit in what is left.
     const double left = std::max(0.0, gap - c.reaction.distance), a = c.top_acceleration;
-    const double s = a * (std::sqrt(dt * dt + 2.0 * left / a) - dt);
+    const double u = std::max(0.0, -v.dot(away));
+    const double disc = 0.25 * dt * dt - 2.0 * (0.5 * u * dt - left) / a;
+    const double s = disc > 0.0 ? std::max(0.0, a * (std::sqrt(disc) - 0.5 * dt)) : 0.0;
     wanted = -std::min(c.top_speed, s) * away;
   }
   const Eigen::Vector2d v_next =
       clipped(v + clipped(wanted - v, c.top_acceleration * dt), c.top_speed);
+  // The change is spread over the sample as a constant acceleration (within a_max), so the
+  // object's reach from any moment is that of a bounded acceleration, as predicted.
   while (c.path.size() > 1 && c.path.back().t0 >= t) c.path.pop_back();
-  c.path.push_back(MotionSegment{t, p, v_next, Eigen::Vector2d::Zero()});
+  c.path.push_back(MotionSegment{t, p, v, (v_next - v) / dt});
 }
 
 double path_top_speed(std::span<const MotionSegment> path, double t_end) {

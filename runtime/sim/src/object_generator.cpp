@@ -81,7 +81,7 @@ void apply_motion(const DrawnMotion& motion, const RandomObjects& spec, int i, d
     case DrawnMotionKind::kApproach:
     case DrawnMotionKind::kKeepAway:
       c.reaction.kind = motion.kind == DrawnMotionKind::kApproach ? ReactionKind::kApproach
-                                                                   : ReactionKind::kKeepAway;
+                                                                  : ReactionKind::kKeepAway;
       c.reaction.distance = motion.distance;
       c.reaction.walk = c.v;
       c.path = {MotionSegment{c.t_start, c.p0, c.v, Eigen::Vector2d::Zero()}};

@@ -363,6 +363,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   }
   read_optional_tables(r, top, s);
   read_objects(r, top, s);
+  s.ssm.object_acceleration = acceleration_bound(s);
   check_fault_objects(r, top, s);
   if (s.faults.any && !s.guard)
     s.warnings.push_back(fmt::format(
@@ -399,6 +400,12 @@ Scenario parse_scenario(std::string_view toml_text, std::string_view source_name
 
 Scenario load_scenario(const std::filesystem::path& path) {
   return parse_scenario(config::toml_reader::read_file(path), path.string(), path.parent_path());
+}
+
+double acceleration_bound(const Scenario& s) {
+  double a = s.random.motion && s.random.count > 0 ? s.random.motion->top_acceleration : 0.0;
+  for (const Cylinder& c : s.objects) a = std::max(a, c.acceleration_bound());
+  return a;
 }
 
 std::int64_t max_samples(const Scenario& s) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
@@ -33,6 +34,33 @@ void check_finite(const sim::RunResult& run) {
                       where(run), s.t, !s.u.allFinite() ? "command" : "state or time"));
 }
 
+// A reactive object's path is the run's (it reacted to the arm), rebuilt from its recorded
+// positions: from its first sample on, each sample is a constant acceleration (as the simulator
+// moves it), so v(k+1) = 2 (p(k+1) - p(k)) / dt - v(k), starting from its walk; over the last
+// sample, which has no later record, it keeps its velocity. The others are left as they are.
+std::vector<sim::Cylinder> reacted_paths(const sim::Scenario& sc, const sim::RunResult& run) {
+  std::vector<sim::Cylinder> out = sc.objects;
+  const double dt = run.dt;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    sim::Cylinder& c = out[i];
+    if (!c.reactive()) continue;
+    Eigen::Vector2d v = c.reaction.walk;
+    for (std::size_t k = 0; k < run.samples.size(); ++k) {
+      if (!run.object(k, i).present) continue;
+      const Eigen::Vector2d p = run.object(k, i).position;
+      const double t = run.samples[k].t;
+      Eigen::Vector2d a = Eigen::Vector2d::Zero();
+      if (k + 1 < run.samples.size() && run.object(k + 1, i).present) {
+        const Eigen::Vector2d v_next = 2.0 * (run.object(k + 1, i).position - p) / dt - v;
+        a = (v_next - v) / dt;
+      }
+      c.path.push_back(sim::MotionSegment{t, p, v, a});
+      v += dt * a;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
@@ -46,18 +74,9 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // The links' points once per state; each object is searched only below the least so far (the
   // minimum stays exact: ArmClearance's cutoff).
-  // A reactive object's path is the run's (it reacted to the arm): its recorded positions, held
-  // at constant velocity over each sample as the simulator moves it; over the last sample, which
-  // has no later record, it stands.
+  const std::vector<sim::Cylinder> reacted = reacted_paths(sc, run);
   const auto position = [&](std::size_t i, const sim::Cylinder& obj, double t) {
-    if (!obj.reactive() || run.samples.empty()) return Eigen::Vector2d(obj.position(t));
-    const double last = static_cast<double>(run.samples.size() - 1);
-    const double k = std::clamp(std::floor(t / dt), 0.0, last);
-    const auto j = static_cast<std::size_t>(k);
-    const Eigen::Vector2d p = run.object(j, i).position;
-    if (j + 1 >= run.samples.size()) return p;
-    const double frac = t / dt - k;
-    return Eigen::Vector2d(p + frac * (run.object(j + 1, i).position - p));
+    return obj.reactive() ? reacted[i].position(t) : obj.position(t);
   };
   auto clearance_at = [&](double t, const model::ArmPoints<double>& pts) {
     double c = kInf;

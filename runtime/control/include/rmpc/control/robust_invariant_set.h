@@ -8,9 +8,12 @@
 //    the objects only: the measured speed may be low by delta_v and the height by delta_z.
 //  - Worst case: an object of the maximum height h_max (a parameter: the tallest object of the
 //    scenario) appears at the detection circle's edge and heads straight for the arm at the
-//    maximum speed v_max + delta_v. Its surface reaches the arm's footprint, the reach disc of
-//    radius R_arm, after T = (R_detect - R_arm - r_object) / (v_max + delta_v) seconds, i.e.
-//    n = min(floor(T / dt), N_p) samples (N_p, the arm's horizon, bounds what the RMPC plans).
+//    maximum speed v_max + delta_v, speeding up at the objects' acceleration bound a_max. Its
+//    surface reaches the arm's footprint, the reach disc of radius R_arm, after the T that
+//    solves (v_max + delta_v) T + a_max T^2 / 2 = R_detect - R_arm - r_object (the reach of
+//    the RMPC's predictions; T = (R_detect - R_arm - r_object) / (v_max + delta_v) for
+//    a_max = 0, the paper's case), i.e. n = min(floor(T / dt), N_p) samples (N_p, the arm's
+//    horizon, bounds what the RMPC plans).
 //  - By then the arm must be safe, at the same base rotation theta (the object may come from
 //    any side, so turning away is not counted on), in X (P4 within R_arm, above z_min and below
 //    z_max, the joints within their bounds), one of two ways:
@@ -45,14 +48,15 @@
 namespace rmpc::control {
 
 struct RobustInvariantSetParameters {
-  double detection_radius = 8.0;  // objects are measured from this distance on (m)
-  double object_height = 2.0;     // h_max, the tallest object's measured height (m)
-  double object_speed = 1.5;      // v_max, the fastest measured speed (m/s); delta_v is added
-  double object_radius = 0.4;     // the largest object's radius (m)
-  double clearance = 0.0;         // extra height over h_max + delta_z, e.g. the links' radius (m)
-  bool lift_elbow = true;         // P3 must clear the height too, not only P4
-  double retract_radius = 0.0;    // R_r: the arm inside it is safe too (m); 0: lifting only
-  int grid = 25;                  // points per joint of the search, in [2, 65]
+  double detection_radius = 8.0;     // objects are measured from this distance on (m)
+  double object_height = 2.0;        // h_max, the tallest object's measured height (m)
+  double object_speed = 1.5;         // v_max, the fastest measured speed (m/s); delta_v is added
+  double object_acceleration = 0.0;  // a_max, the objects' acceleration bound (m/s^2)
+  double object_radius = 0.4;        // the largest object's radius (m)
+  double clearance = 0.0;       // extra height over h_max + delta_z, e.g. the links' radius (m)
+  bool lift_elbow = true;       // P3 must clear the height too, not only P4
+  double retract_radius = 0.0;  // R_r: the arm inside it is safe too (m); 0: lifting only
+  int grid = 25;                // points per joint of the search, in [2, 65]
 };
 
 class RobustInvariantSet {

@@ -32,7 +32,8 @@ std::vector<MotionSegment> walker_path(const Eigen::Vector2d& start, double t_st
 std::vector<Cylinder> group_members(const Cylinder& leader, std::span<const Waypoint> waypoints,
                                     const GroupFormation& formation);
 
-// Extends a reactive object's path by the sample [t, t + dt) from the arm's pose there.
+// Extends a reactive object's path by the sample [t, t + dt) from the arm's pose at t: a
+// segment of constant acceleration from its position and velocity at t.
 void step_reaction(Cylinder& c, double t, double dt, const model::ArmPoints<double>& arm);
 
 // The largest speed and acceleration along a path (m/s, m/s^2): at the segments' ends, where a

@@ -5,8 +5,8 @@
 //    speed while it is closer (so one walking at the arm hovers about the distance);
 //  - kApproach: walks toward the footprint's nearest point, braking so as to stop with its edge
 //    `distance` from it, and stays there (it walks on when the arm moves away, never backs off).
-// Its velocity is held over each sample and changes between samples by at most
-// top_acceleration * dt, never exceeding top_speed.
+// Each sample it picks the velocity it wants at the sample's end, within top_speed and at most
+// top_acceleration * dt from its velocity now, and reaches it at a constant acceleration.
 #pragma once
 
 #include <Eigen/Core>

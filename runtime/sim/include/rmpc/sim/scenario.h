@@ -93,6 +93,10 @@ struct Scenario {
   std::vector<std::string> warnings;
 };
 
+// a_max, the largest acceleration any object of the scenario may have (m/s^2): the motions'
+// declared top_acceleration, 0 when every object walks a straight line.
+double acceleration_bound(const Scenario& scenario);
+
 // The samples a run of the scenario simulates at most: max_time / dt, rounded up.
 std::int64_t max_samples(const Scenario& scenario);
 
