@@ -91,6 +91,11 @@ void PlausibilityCheck::scenario(const sim::Scenario& s) {
     c.in("objects.radius", o.radius, limits::kLength);
     c.in("objects.height", o.height, limits::kLength);
     c.in("objects.start", o.t_start, limits::kDuration);
+    if (o.path.empty()) continue;
+    c.in("objects.motion.top_speed", o.top_speed, limits::kSpeed);
+    c.in("objects.motion.top_acceleration", o.top_acceleration, limits::kObjectAcceleration);
+    c.at_most("objects.motion segments", static_cast<double>(o.path.size()),
+              static_cast<double>(limits::kMaxPathSegments));
   }
   c.in("sensor.delay_min", s.sensor.delay_min, limits::kDuration);
   c.in("sensor.delay_max", s.sensor.delay_max, limits::kDuration);

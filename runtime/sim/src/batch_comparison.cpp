@@ -22,6 +22,8 @@ double mean(const std::vector<double>& v) {
 struct Column {
   int done = 0, collisions = 0, with_collision = 0, struck = 0, with_struck = 0, fallbacks = 0;
   int unavoidable = 0, stops = 0, faults = 0, rejected = 0, predictions = 0;
+  long misses = 0;
+  int with_miss = 0;
   int stops_at_base = 0, stops_critical = 0, stops_lost = 0, stops_never_valid = 0;
   int fallbacks_failed = 0, fallbacks_over = 0, fallbacks_injected = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
@@ -37,6 +39,8 @@ Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
     c.collisions += s.collisions;
     c.with_collision += s.collisions > 0 ? 1 : 0;
     c.struck += s.struck_while_stopped;
+    c.misses += s.prediction_misses;
+    c.with_miss += s.prediction_misses > 0 ? 1 : 0;
     c.with_struck += s.struck_while_stopped > 0 ? 1 : 0;
     c.fallbacks += s.fallbacks;
     c.unavoidable += s.unavoidable_contacts;
@@ -95,6 +99,8 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
       fmt::format("{} in {}", s.collisions, s.with_collision));
   row("struck while stopped", fmt::format("{} in {}", r.struck, r.with_struck),
       fmt::format("{} in {}", s.struck, s.with_struck));
+  row("prediction misses", fmt::format("{} in {}", r.misses, r.with_miss),
+      fmt::format("{} in {}", s.misses, s.with_miss));
   row("worst min whole-arm clearance", fmt::format("{:.3f} m", r.worst_clearance),
       fmt::format("{:.3f} m", s.worst_clearance));
   row("time stopped mean", fmt::format("{:.2f} s", mean(r.stopped)),

@@ -29,10 +29,11 @@ struct BatchComparison {
 };
 
 // The paired figures: tasks done, completion time (median, mean) and the ratio rmpc/ssm per
-// scenario (median, mean, worst), collisions and contacts with a standing arm (totals, and the
-// scenarios with any), the worst clearance, time stopped and in RMPC mode, solve times pooled
-// (median, p99, max), fallbacks (and by cause), unavoidable contacts, stops (and by cause), the
-// faults injected, measurements rejected and objects predicted, and the batch's real-time factor.
+// scenario (median, mean, worst), collisions and contacts with a standing arm and prediction
+// misses (totals, and the scenarios with any), the worst clearance, time stopped and in RMPC mode,
+// solve times pooled (median, p99, max), fallbacks (and by cause), unavoidable contacts, stops (and
+// by cause), the faults injected, measurements rejected and objects predicted, and the batch's
+// real-time factor.
 void print_batch_table(std::FILE* out, const BatchComparison& batch);
 
 // One row per scenario: seed, then for rmpc and ssm: done, completion time, min clearance,
