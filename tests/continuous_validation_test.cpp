@@ -5,12 +5,17 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
+#include "rmpc/sim/simulator.h"
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"
 #include "scratch_dir.h"
@@ -147,6 +152,40 @@ TEST_CASE("The inter-sample check finds a violation between two samples that the
   for (int i = 0; i < 10; ++i)
     CHECK(report.constraints[static_cast<std::size_t>(i)].continuous_depth == 0.0);
   CHECK(report.p4_error < 1e-9);  // Euler is exact under the hold
+}
+
+TEST_CASE("A reactive object's path is rebuilt from the run: the clearances agree") {
+  // A visitor walking up to the arm and staying 0.4 m from its links, reacting sample by
+  // sample: the validator knows its path only from the run's records.
+  std::ifstream in(kSource / "examples" / "scenarios" / "short.toml");
+  std::stringstream whole;
+  whole << in.rdbuf();
+  std::string text = whole.str();
+  text = text.substr(0, text.find("[[objects]]")) + R"(
+[[objects]]
+position = [3.0, -5.0]
+radius = 0.3
+height = 1.8
+start = 0.0
+end = inf
+[objects.motion]
+model = "approach"
+top_speed = 0.8
+top_acceleration = 1.0
+velocity = [0.0, 0.5]
+distance = 0.4
+)";
+  const auto sc =
+      rmpc::sim::parse_scenario(text, "reactive.toml", kSource / "examples" / "scenarios");
+  rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                   sc.ssm);
+  const auto run = rmpc::sim::Simulator(sc).run(ssm);
+  const auto report = rmpc::validate::validate_run(sc, run);
+  REQUIRE(std::isfinite(run.summary.min_clearance));
+  REQUIRE(run.summary.min_clearance < 1.0);
+  // The dense check (20 points per sample) and the simulator's sub-steps (10) see the same
+  // path, so they agree to within what either grid can miss.
+  CHECK(report.continuous_clearance == Approx(report.substep_clearance).margin(5e-3));
 }
 
 TEST_CASE("CVODES sensitivities check the discrete Jacobians") {
