@@ -13,6 +13,7 @@
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/scenario.h"
 #include "rmpc/sim/simulator.h"
@@ -178,7 +179,7 @@ distance = 0.4
   const auto sc =
       rmpc::sim::parse_scenario(text, "reactive.toml", kSource / "examples" / "scenarios");
   rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
-                                   sc.ssm);
+                                   rmpc::sim::ssm_parameters(sc));
   const auto run = rmpc::sim::Simulator(sc).run(ssm);
   const auto report = rmpc::validate::validate_run(sc, run);
   REQUIRE(std::isfinite(run.summary.min_clearance));

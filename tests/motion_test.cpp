@@ -67,7 +67,8 @@ Scenario short_with(std::string_view objects) {
 RunResult run(const std::string& controller, const Scenario& sc) {
   rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
-    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
+    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), rmpc::sim::ssm_parameters(sc),
+                                     {}, sc.guard);
     return rmpc::sim::Simulator(sc).run(ssm);
   }
   rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
@@ -341,7 +342,7 @@ top_acceleration = 2.0
 waypoints = [{ point = [4.0, 2.0], speed = 1.0, pause = 1.0 }, { point = [4.0, -4.0], speed = 1.0, pause = 0.0 }]
 )");
   REQUIRE(rmpc::sim::acceleration_bound(sc) == 2.0);
-  REQUIRE(sc.ssm.object_acceleration == 2.0);
+  REQUIRE(rmpc::sim::ssm_parameters(sc).object_acceleration == 2.0);
   for (const std::string controller : {"rmpc", "ssm"}) {
     INFO(controller);
     const RunResult r = run(controller, sc);

@@ -17,7 +17,8 @@ sim::RunResult closed_loop_run(std::string_view controller, const sim::Scenario&
                                const solver::SolverPackage* rmpc_package) {
   control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
-    control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
+    control::SsmController ssm(sc.arm, std::move(trajectory), sim::ssm_parameters(sc), {},
+                               sc.guard);
     return sim::Simulator(sc).run(ssm);
   }
   if (controller != "rmpc")

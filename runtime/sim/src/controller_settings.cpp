@@ -15,4 +15,10 @@ control::RmpcSettings rmpc_settings(const Scenario& s) {
   return settings;
 }
 
+control::SsmParameters ssm_parameters(const Scenario& s) {
+  control::SsmParameters p = s.ssm;
+  p.object_acceleration = acceleration_bound(s);
+  return p;
+}
+
 }  // namespace rmpc::sim

@@ -363,7 +363,6 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   }
   read_optional_tables(r, top, s);
   read_objects(r, top, s);
-  s.ssm.object_acceleration = acceleration_bound(s);
   check_fault_objects(r, top, s);
   if (s.faults.any && !s.guard)
     s.warnings.push_back(fmt::format(

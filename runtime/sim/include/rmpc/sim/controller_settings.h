@@ -2,12 +2,18 @@
 #pragma once
 
 #include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/ssm_parameters.h"
 #include "rmpc/sim/scenario.h"
 
 namespace rmpc::sim {
 
 // The defaults of control::RmpcSettings with the scenario's links' radius, its [solver] budget,
 // its [guard] and its injected solver faults ([faults.solver]).
+// Both with the objects' acceleration bound of the scenario as it is run (acceleration_bound), so
+// a scenario whose objects are replaced (a campaign's family) gets its own.
 control::RmpcSettings rmpc_settings(const Scenario& scenario);
+
+// The scenario's [ssm] radii and gains.
+control::SsmParameters ssm_parameters(const Scenario& scenario);
 
 }  // namespace rmpc::sim
