@@ -5,6 +5,7 @@ namespace rmpc::sim {
 control::RmpcSettings rmpc_settings(const Scenario& s) {
   control::RmpcSettings settings;
   settings.link_radius = s.link_radius;
+  settings.object_acceleration = acceleration_bound(s);
   settings.budget = s.solve.budget;
   settings.solve_budget_iterations = s.solve.iterations;
   settings.solve_budget_ms = s.solve.milliseconds;
@@ -12,6 +13,12 @@ control::RmpcSettings rmpc_settings(const Scenario& s) {
   settings.inject_failure_every = s.faults.solver.fail_every;
   settings.inject_slow_every = s.faults.solver.slow_every;
   return settings;
+}
+
+control::SsmParameters ssm_parameters(const Scenario& s) {
+  control::SsmParameters p = s.ssm;
+  p.object_acceleration = acceleration_bound(s);
+  return p;
 }
 
 }  // namespace rmpc::sim

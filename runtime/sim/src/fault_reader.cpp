@@ -207,8 +207,21 @@ void check_fault_objects(const Reader& r, const Table& top, const Scenario& s) {
   const Table tb = r.table(top, "faults");
   check_fault_object(r, tb, s.faults, s.objects.size(), "the scenario's");
   double fastest = s.random.count > 0 ? s.random.speed_max : 0.0;
-  for (const Cylinder& c : s.objects) fastest = std::max(fastest, c.v.norm());
+  for (const Cylinder& c : s.objects) fastest = std::max(fastest, c.speed_bound());
   check_fault_speed(r, tb, s.faults, fastest, "the scenario's");
+  // A motion model's path is timed by its own bounds; only straight lines are sped up.
+  if (s.faults.speed_factor == 1.0) return;
+  const auto moves = std::find_if(s.objects.begin(), s.objects.end(), [](const Cylinder& c) {
+    return !c.path.empty() || c.reactive();
+  });
+  if (moves != s.objects.end() || (s.random.motion && s.random.count > 0))
+    r.fail(Reader::line(tb, "speed_factor"), join(tb.path, "speed_factor"),
+           moves != s.objects.end()
+               ? fmt::format("speeds up straight-line objects only; object {} follows a motion "
+                             "model",
+                             moves->id)
+               : std::string("speeds up straight-line objects only; [random.motion] moves the "
+                             "drawn ones"));
 }
 
 }  // namespace rmpc::sim

@@ -34,6 +34,33 @@ void check_finite(const sim::RunResult& run) {
                       where(run), s.t, !s.u.allFinite() ? "command" : "state or time"));
 }
 
+// A reactive object's path is the run's (it reacted to the arm), rebuilt from its recorded
+// positions: from its first sample on, each sample is a constant acceleration (as the simulator
+// moves it), so v(k+1) = 2 (p(k+1) - p(k)) / dt - v(k), starting from its walk; over the last
+// sample, which has no later record, it keeps its velocity. The others are left as they are.
+std::vector<sim::Cylinder> moved_objects(const sim::Scenario& sc, const sim::RunResult& run) {
+  std::vector<sim::Cylinder> out = sim::moving_objects(sc);
+  const double dt = run.dt;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    sim::Cylinder& c = out[i];
+    if (!c.reactive()) continue;
+    Eigen::Vector2d v = c.reaction.walk;
+    for (std::size_t k = 0; k < run.samples.size(); ++k) {
+      if (!run.object(k, i).present) continue;
+      const Eigen::Vector2d p = run.object(k, i).position;
+      const double t = run.samples[k].t;
+      Eigen::Vector2d a = Eigen::Vector2d::Zero();
+      if (k + 1 < run.samples.size() && run.object(k + 1, i).present) {
+        const Eigen::Vector2d v_next = 2.0 * (run.object(k + 1, i).position - p) / dt - v;
+        a = (v_next - v) / dt;
+      }
+      c.path.push_back(sim::MotionSegment{t, p, v, a});
+      v += dt * a;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
@@ -46,13 +73,15 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   const double dt = run.dt;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // The links' points once per state; each object is searched only below the least so far (the
-  // minimum stays exact: ArmClearance's cutoff). The objects as the simulator moved them.
-  const std::vector<sim::Cylinder> objects = sim::moving_objects(sc);
+  // minimum stays exact: ArmClearance's cutoff). The objects as the simulator moved them: at
+  // [faults] speed_factor, and a reactive one along the path the run recorded.
+  const std::vector<sim::Cylinder> objects = moved_objects(sc, run);
   auto clearance_at = [&](double t, const model::ArmPoints<double>& pts) {
     double c = kInf;
-    for (const sim::Cylinder& obj : objects)
+    for (const sim::Cylinder& obj : objects) {
       if (obj.present(t))
         c = std::min(c, arm.clearance(pts, obj.position(t), obj.radius, obj.height, c));
+    }
     return c;
   };
 
