@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 30;
+constexpr std::size_t kRows = 31;
 
 struct Row {
   const char* figure;
