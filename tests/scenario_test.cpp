@@ -830,8 +830,7 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
   check_fault_error("margin = 0.2", "margin = inf", "monitor.margin", "not a finite number");
   check_fault_error("position_tolerance = 0.12", "position_tolerance = -1",
                     "monitor.position_tolerance", outside + "[0, 100] m");
-  check_fault_error("lag = 0.05", "lag = 0.05\nlatency = 0.1", "monitor.latency", "unknown key",
-                    1);
+  check_fault_error("lag = 0.05", "lag = 0.05\nlatency = 0.1", "monitor.latency", "unknown key", 1);
   check_fault_error("[faults.missed]", "[faults.mised]", "faults.mised", "unknown key");
   check_fault_error("rate = 0.02", "rate = 0.02\nsamples = 3", "faults.missed.samples",
                     "unknown key", 1);
