@@ -83,13 +83,16 @@ try {
 }
 
 // A run with faults: all objects dropped out for 1.5 s at 5 s (beyond the guard's 1 s: a
-// protective stop, object lost) and NaN positions at random, refused by the guard.
+// protective stop, object lost) and NaN positions at random, refused by the guard; and the
+// safety monitor's interventions.
 const text = readFileSync(scenario, 'utf8').replace(/^arm = "([^"]+)"/m,
   (m, arm) => `arm = "${resolve(dirname(scenario), arm)}"`);
 const faulty = join(work, 'faulty.toml');
 writeFileSync(faulty, text + '\n[faults.dropout]\nrate = 0.0\nsamples = 15\nobject = -1\ntimes = [5.0]\n' +
   '\n[faults.invalid]\nrate = 0.05\n' +
-  '\n[guard]\nmax_speed = 2.0\nmax_age = 0.5\npredict_limit = 1.0\nposition_tolerance = 0.1\n');
+  '\n[guard]\nmax_speed = 2.0\nmax_age = 0.5\npredict_limit = 1.0\nposition_tolerance = 0.1\n' +
+  // A cautious safety monitor (a lag of 0.3 s assumed), so that it slows and stops the arm.
+  '\n[monitor]\nobject_speed = 2.0\nlag = 0.3\nmargin = 0.2\nposition_tolerance = 0.1\n');
 const faultyCsv = join(work, 'faulty-ssm.csv');
 run('simulate', '--scenario', faulty, '--controller', 'ssm', '--csv', faultyCsv);
 const faultyHtml = join(work, 'faulty.html');
@@ -100,14 +103,15 @@ try {
   const data = await page.evaluate(() => JSON.parse(document.getElementById('rmpc-data').textContent));
   const ev = data.runs[0].events;
   check(data.runs[0].events_file.endsWith('faulty-ssm.events.csv'), `the events read from ${data.runs[0].events_file}`);
-  for (const kind of ['dropout', 'invalid', 'rejected', 'predicted', 'stop'])
+  for (const kind of ['dropout', 'invalid', 'rejected', 'predicted', 'stop', 'intervention'])
     check(ev.kind.includes(kind), `the run has ${kind} events`);
   const events = (await colouredPixels(page, ['.uplot canvas']))['.uplot canvas'].filter((c) => c.title.includes('fault events'));
   check(events.length === 1 && events[0].n >= 100, `the events chart drew its markers (${events[0]?.n} coloured pixels)`);
   const rows = await page.locator('#events tbody tr').count();
   check(rows === Math.min(ev.t.length, 5000), `the events table lists the run's events (${rows} of ${ev.t.length})`);
   const tableText = await page.locator('#events').textContent();
-  check(tableText.includes('object lost') && tableText.includes('non-finite'), 'the table shows the causes');
+  check(tableText.includes('object lost') && tableText.includes('non-finite') &&
+    (tableText.includes('slowed') || tableText.includes('stopped')), 'the table shows the causes');
   // Hovering at the stop's time shows it with its cause.
   const stop = ev.t[ev.kind.findIndex((k, i) => k === 'stop' && ev.cause[i] === 'object lost')];
   const tMax = Math.max(...data.runs.map((r) => r.t[r.t.length - 1] + data.arm.dt));

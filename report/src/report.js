@@ -485,8 +485,10 @@ function replayCursor(u) {
 
 // ---- Fault events -------------------------------------------------------------------------
 
-const eventKinds = ['dropout', 'missed', 'invalid', 'outlier', 'frozen', 'late', 'rejected', 'predicted', 'stop', 'fallback'];
-const eventColors = ['#7f3c8d', '#11a579', '#f2b701', '#a0522d', '#3969ac', '#80ba5a', '#e68310', '#008695', '#d62728', '#4b4b8f'];
+// The kinds of rmpc::sim::RunEventKind, in its order; a kind not listed gets a lane of its own.
+const eventKinds = ['dropout', 'missed', 'invalid', 'outlier', 'frozen', 'late', 'rejected', 'predicted', 'stop', 'fallback', 'intervention'];
+const eventColors = ['#7f3c8d', '#11a579', '#f2b701', '#a0522d', '#3969ac', '#80ba5a', '#e68310', '#008695', '#d62728', '#4b4b8f', '#e73f74'];
+const eventColor = (k) => eventColors[eventKinds.indexOf(k)] ?? '#555555';
 const kMaxEventRows = 5000;  // per run, in the table; the chart shows them all
 
 const eventObject = (o) => (o < 0 ? 'all or none' : `object ${o}`);
@@ -497,13 +499,14 @@ function eventChart(parent, run, ri) {
   const ev = run.events;
   const times = [...new Set(ev.t)].sort((a, b) => a - b);
   const at = new Map(times.map((t, i) => [t, i]));
-  const kinds = eventKinds.filter((k) => ev.kind.includes(k));
+  const kinds = [...eventKinds.filter((k) => ev.kind.includes(k)),
+    ...new Set(ev.kind.filter((k) => !eventKinds.includes(k)))];
   const columns = kinds.map(() => times.map(() => null));
   ev.t.forEach((t, i) => { columns[kinds.indexOf(ev.kind[i])][at.get(t)] = kinds.indexOf(ev.kind[i]); });
   const hover = el('p', { class: 'event-hover', id: `events-hover-${ri}`, text: 'Hover over the markers for the events and their causes.' });
   const series = kinds.map((k, j) => ({
-    label: k, stroke: eventColors[eventKinds.indexOf(k)], paths: () => null,
-    points: { show: true, size: 9, fill: eventColors[eventKinds.indexOf(k)] },
+    label: k, stroke: eventColor(k), paths: () => null,
+    points: { show: true, size: 9, fill: eventColor(k) },
     value: (u, v) => (v === null ? '' : k),
   }));
   const showEvents = (u) => {
