@@ -120,6 +120,7 @@ target_compile_definitions(fault_injection_test PRIVATE RMPC_SOURCE_DIR="${PROJE
 # The motion models, and the prediction misses of both controllers in the closed loop.
 rmpc_add_test(motion_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim rmpc::config)
 target_compile_definitions(motion_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(motion_test PRIVATE support)  # file_text.h
 
 # The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
 foreach(n 1 3 20)

@@ -24,6 +24,7 @@
 #include <variant>
 #include <vector>
 
+#include "file_text.h"
 #include "rmpc/campaign/campaign_pool.h"
 #include "rmpc/campaign/campaign_runner.h"
 #include "rmpc/campaign/campaign_spec.h"
@@ -174,11 +175,6 @@ int wait_for(pid_t pid) {
   return status;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 struct Exit {
   int code = -1;
   std::string err;
@@ -189,7 +185,7 @@ Exit rmpc_cli(const std::string& args, const fs::path& dir) {
   const fs::path log = dir / "stderr.txt";
   const int status = std::system(
       ("timeout 120 " RMPC_BINARY " " + args + " >/dev/null 2>" + log.string()).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, rmpc_test::file_text(log)};
 }
 
 void sql(const fs::path& db, const std::string& statement) {
@@ -381,7 +377,7 @@ TEST_CASE("a '+monitor' controller: the spec's safety monitor on the same runs")
   {
     const std::string arm = "\"" RMPC_SOURCE_DIR "/examples/arms/default-arm.toml\"";
     std::ofstream(dir / "base.toml")
-        << replaced(read_text(kShort), "\"../arms/default-arm.toml\"", arm) << kMonitor;
+        << replaced(rmpc_test::file_text(kShort), "\"../arms/default-arm.toml\"", arm) << kMonitor;
   }
   const std::string own = replaced(tiny_spec(1), kShort, (dir / "base.toml").string());
   CHECK_THAT(error_of(own),
@@ -699,7 +695,7 @@ TEST_CASE("a store is read without writing to it, and only if it is a campaign's
   const CampaignSpec spec = parse(tiny_spec(1));
   const fs::path dir = temp_dir("read_only");
   { ResultStore store(dir / "r.sqlite", identity_of(spec), "spec.toml"); }
-  const std::string bytes = read_text(dir / "r.sqlite");
+  const std::string bytes = rmpc_test::file_text(dir / "r.sqlite");
   const auto before = names_in(dir);
   {
     ResultStore store = ResultStore::read_only(dir / "r.sqlite");
@@ -707,7 +703,7 @@ TEST_CASE("a store is read without writing to it, and only if it is a campaign's
     CHECK(store.identity().spec_name == "tiny");
     CHECK_THROWS_WITH(store.insert(RunRecord{}), Contains("readonly"));
   }
-  CHECK(read_text(dir / "r.sqlite") == bytes);
+  CHECK(rmpc_test::file_text(dir / "r.sqlite") == bytes);
   CHECK(names_in(dir) == before);
   // A write left unfinished by a killed process (a hot journal): read only, it cannot be rolled
   // back, so it is refused with what to do; a writer (rmpc campaign) rolls it back.
@@ -796,7 +792,7 @@ TEST_CASE("a stored campaign's spec is parsed again and checked against the file
             Contains("families crossings, late, seeds 3 to 3, controllers rmpc, ssm"));
   }
   // The base scenario changed: refused, naming it.
-  const std::string base_text = read_text(base);
+  const std::string base_text = rmpc_test::file_text(base);
   std::ofstream(base, std::ios::app) << "# changed\n";
   CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite")),
                     Contains("the base scenario " + base.string() + " has changed"));
@@ -804,7 +800,7 @@ TEST_CASE("a stored campaign's spec is parsed again and checked against the file
   // Its arm changed.
   const fs::path arm = dir / "arms" / "default-arm.toml";
   const std::string other_arm =
-      replaced(read_text(arm), "name = \"default-arm\"", "name = \"other\"");
+      replaced(rmpc_test::file_text(arm), "name = \"default-arm\"", "name = \"other\"");
   std::ofstream(arm) << other_arm;
   CHECK_THROWS_WITH(stored_campaign_spec(ResultStore::read_only(dir / "r.sqlite")),
                     Contains("the arm ") && Contains("default-arm.toml of the base scenario"));

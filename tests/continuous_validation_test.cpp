@@ -6,11 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "file_text.h"
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/ssm_controller.h"
@@ -184,10 +183,7 @@ TEST_CASE("The replay's clearance is to the objects as they moved, at [faults] s
 TEST_CASE("A reactive object's path is rebuilt from the run: the clearances agree") {
   // A visitor walking up to the arm and staying 0.4 m from its links, reacting sample by
   // sample: the validator knows its path only from the run's records.
-  std::ifstream in(kSource / "examples" / "scenarios" / "short.toml");
-  std::stringstream whole;
-  whole << in.rdbuf();
-  std::string text = whole.str();
+  std::string text = rmpc_test::file_text(kSource / "examples" / "scenarios" / "short.toml");
   text = text.substr(0, text.find("[[objects]]")) + R"(
 [[objects]]
 position = [3.0, -5.0]

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 
 #include "default_arm_whole_n20.h"
+#include "file_text.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/ssm_controller.h"
@@ -53,10 +53,7 @@ position_tolerance = 0.1
 )";
 
 std::string scenario_text(const char* file = "short.toml") {
-  std::ifstream in(kScenarios / file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return rmpc_test::file_text(kScenarios / file);
 }
 
 // short.toml (or `file`) with `tables` appended.

@@ -6,14 +6,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "default_arm_whole_n20.h"
+#include "file_text.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/nominal_trajectory.h"
@@ -50,16 +49,9 @@ void require_at(const Cylinder& c, double t, Vector2d p) {
   REQUIRE((c.position(t) - p).norm() < 1e-12);
 }
 
-std::string file_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // short.toml with its two straight objects replaced by `objects`.
 Scenario short_with(std::string_view objects) {
-  std::string text = file_text(kScenarios / "short.toml");
+  std::string text = rmpc_test::file_text(kScenarios / "short.toml");
   text = text.substr(0, text.find("[[objects]]")) + std::string(objects);
   return rmpc::sim::parse_scenario(text, "short-motion.toml", kScenarios);
 }
