@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/config/config_error.h"
 #include "scratch_dir.h"
 
@@ -34,7 +35,8 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// A valid file, the default arm, with line numbers known to the tests below:
+// A valid file, the default arm, with line numbers known to the tests below (TOML lets
+// [arm.acceleration_bounds] come last, after [controller]):
 constexpr std::string_view kValid = R"([arm]
 name = "test-arm"
 link_lengths = [2.5, 2.0, 1.0]
@@ -66,6 +68,12 @@ horizon = 20
 weights = [1.0, 3.0, 5.0, 100.0]
 slack_max = 3.0
 progress_weight = 10.0
+
+[arm.acceleration_bounds]
+alpha = 2.0
+beta = 2.0
+gamma = 2.0
+theta = 2.0
 )";
 
 // kValid with line `line` (1-based) replaced by `text` (which may hold several lines, or none).
@@ -130,6 +138,8 @@ void check_default_arm(const ArmConfig& c) {
   CHECK(c.rate_bounds.theta.lower == -1.0);
   CHECK(c.rate_bounds.theta.upper == 1.0);
 
+  for (double a : c.acceleration_bounds) CHECK(a == 2.0);
+
   CHECK(c.r_arm == 5.0);
   CHECK(c.z_min == 0.2);
   CHECK(c.z_max == 6.0);
@@ -175,6 +185,7 @@ TEST_CASE("integers are accepted where numbers are expected") {
   CHECK(c.rate_bounds.alpha.upper == 1.0);
   CHECK(parse_arm_config(with_line(20, "ceiling = 6"), "ints.toml").z_max == 6.0);
   CHECK(parse_arm_config(with_line(31, "progress_weight = 10"), "ints.toml").w_theta == 10.0);
+  CHECK(parse_arm_config(with_line(34, "alpha = 3"), "ints.toml").acceleration_bounds[0] == 3.0);
 }
 
 TEST_CASE("equal bounds and zero disturbances are valid") {
@@ -186,7 +197,7 @@ TEST_CASE("equal bounds and zero disturbances are valid") {
 
 TEST_CASE("other TOML spellings of the same file are accepted") {
   const std::string inline_tables =
-      R"(arm = { name = "a", link_lengths = [2.5, 2.0, 1.0], joint_bounds = { alpha = [-1.0, 0.5], beta = [-1.2, 1.4], gamma = [0.0, 3.1], theta = [-3.141592653589793, 3.141592653589793] }, rate_bounds = { alpha = [-0.8, 0.8], beta = [-0.8, 0.8], gamma = [-0.8, 0.8], theta = [-1.0, 1.0] } }
+      R"(arm = { name = "a", link_lengths = [2.5, 2.0, 1.0], joint_bounds = { alpha = [-1.0, 0.5], beta = [-1.2, 1.4], gamma = [0.0, 3.1], theta = [-3.141592653589793, 3.141592653589793] }, rate_bounds = { alpha = [-0.8, 0.8], beta = [-0.8, 0.8], gamma = [-0.8, 0.8], theta = [-1.0, 1.0] }, acceleration_bounds = { alpha = 2.0, beta = 2.0, gamma = 2.0, theta = 2.0 } }
 workspace.reach_radius = 5.0
 workspace.floor = 0.2
 workspace.ceiling = 6.0
@@ -453,7 +464,7 @@ TEST_CASE("removing any one line or truncating the file never crashes") {
       if (j != i) dropped += m + "\n";
     CHECK_THROWS_AS(parse_arm_config(dropped, "dropped.toml"), ConfigError);
   }
-  CHECK(n == 26);
+  CHECK(n == 31);
   for (std::size_t size = 0; size < text.size(); ++size) {
     INFO("truncated to " << size << " bytes");
     try {
@@ -475,4 +486,28 @@ TEST_CASE("any number replaced by an extreme value is read or refused with a Con
         }
       });
   CHECK(tried > 300);
+}
+
+TEST_CASE("the acceleration bounds are required, one positive number per joint, each named") {
+  CHECK(parse_arm_config(with_line(35, "beta = 0.5"), "t.toml").acceleration_bounds[1] == 0.5);
+  check_error(with_line(36, ""), {33, "arm.acceleration_bounds.gamma", "missing key"});
+  std::string without(kValid);
+  without.erase(without.find("\n[arm.acceleration_bounds]"));
+  check_error(without + "\n", {1, "arm.acceleration_bounds", "missing table"});
+  check_error(with_line(34, "alfa = 2.0"),
+              {34, "arm.acceleration_bounds.alfa", "unknown key (expected one of: alpha, beta"});
+  check_error(with_line(35, "beta = [2.0, 2.0]"),
+              {35, "arm.acceleration_bounds.beta", "expected a number, got an array"});
+  check_error(with_line(37, "theta = \"2\""),
+              {37, "arm.acceleration_bounds.theta", "expected a number, got a string"});
+  const std::string outside = "is outside the plausible range [0.01, 10000] rad/s^2";
+  check_error(with_line(34, "alpha = 0"), {34, "arm.acceleration_bounds.alpha", outside});
+  check_error(with_line(36, "gamma = -2.0"), {36, "arm.acceleration_bounds.gamma", outside});
+  check_error(with_line(37, "theta = 1e300"), {37, "arm.acceleration_bounds.theta", outside});
+  check_error(with_line(37, "theta = nan"),
+              {37, "arm.acceleration_bounds.theta", "nan is not a finite number"});
+  CHECK(parse_arm_config(with_line(37, "theta = 10000"), "t.toml").acceleration_bounds[3] == 1e4);
+  // Files made for one arm are checked against its fingerprint, which the bounds enter.
+  CHECK(rmpc::config::arm_fingerprint(parse_arm_config(with_line(35, "beta = 0.5"), "t.toml")) !=
+        rmpc::config::arm_fingerprint(parse_arm_config(kValid, "t.toml")));
 }

@@ -1,5 +1,5 @@
-// NominalTrajectory: bounds, dwells, continuity, durations and the phase sequence of the test
-// task on the default arm.
+// NominalTrajectory: bounds, dwells, continuity, synchronised moves, durations and the phase
+// sequence of the test task on the default arm.
 #include "rmpc/control/nominal_trajectory.h"
 
 #include <catch2/catch.hpp>
@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,38 +44,79 @@ std::string message_of(const PickAndPlaceTask& task) {
 
 }  // namespace
 
-TEST_CASE("every sample is within the joint bounds, the rate bounds with the margin, and X",
+TEST_CASE("every sample is within the joint bounds, the rate and acceleration bounds, and X",
           "[trajectory]") {
   const auto& arm = default_arm();
   const NominalTrajectory tr(arm, test_task());
   const auto joints = arm.joint_bounds.as_array();
   const auto rates = arm.rate_bounds.as_array();
-  double ratio = 0.0;
-  REQUIRE(tr.sample_count() == static_cast<int>(std::lround(tr.duration() / arm.dt)) + 1);
+  const double dt = arm.dt;
+  double ratio = 0.0, acceleration = 0.0, jerk = 0.0;
+  Joints before = Joints::Zero(), change_before = Joints::Zero();  // at rest before s = 0
+  REQUIRE(tr.sample_count() == static_cast<int>(std::lround(tr.duration() / dt)) + 1);
   for (int k = 0; k < tr.sample_count(); ++k) {
-    const double s = k * arm.dt;
+    const double s = k * dt;
     const Joints x = tr.x(s), u = tr.u(s);
+    const Joints change = u - before;
     CAPTURE(k, x.transpose(), u.transpose());
     for (int i = 0; i < 4; ++i) {
       const auto j = static_cast<std::size_t>(i);
       CHECK(joints[j].contains(x[i]));
-      CHECK(std::abs(u[i]) <= 0.9 * rate_limit(rates[j], u[i]) + 1e-12);
+      CHECK(std::abs(u[i]) <= rate_limit(rates[j], u[i]) + 1e-12);
+      CHECK(std::abs(change[i]) <= arm.acceleration_bounds[j] * dt + 1e-12);
       if (u[i] != 0.0) ratio = std::max(ratio, std::abs(u[i]) / rate_limit(rates[j], u[i]));
+      acceleration =
+          std::max(acceleration, std::abs(change[i]) / (arm.acceleration_bounds[j] * dt));
+      jerk = std::max(jerk, std::abs(change[i] - change_before[i]) / (dt * dt));
     }
+    before = u;
+    change_before = change;
     const Eigen::Vector3d p4 = rmpc::model::end_effector(arm.links, x);
     CHECK(p4.head<2>().norm() <= arm.r_arm);
     CHECK(p4.z() >= arm.z_min);
     CHECK(p4.z() <= arm.z_max);
   }
-  CHECK(tr.max_rate_ratio() == Approx(ratio));
-  CHECK(tr.max_rate_ratio() <= 0.9 + 1e-12);
-  CHECK(tr.max_rate_ratio() > 0.8);  // the shortest duration: close to the margin
   CHECK(tr.u(tr.duration()) == Joints::Zero());
+  CHECK(tr.max_rate_ratio() == Approx(ratio));
+  CHECK(tr.max_acceleration_ratio() == Approx(acceleration));
+  CHECK(tr.max_jerk() == Approx(jerk));
+  // Time-optimal: some joint reaches its rate bound and some its acceleration bound, nearly.
+  CHECK(tr.max_rate_ratio() <= 1.0 + 1e-12);
+  CHECK(tr.max_rate_ratio() > 0.95);
+  CHECK(tr.max_acceleration_ratio() <= 1.0 + 1e-12);
+  CHECK(tr.max_acceleration_ratio() > 0.95);
+  // The rate changes step at most from +a to -a within a sample.
+  double a_max = 0.0;
+  for (double a : arm.acceleration_bounds) a_max = std::max(a_max, a);
+  CHECK(tr.max_jerk() > 0.0);
+  CHECK(tr.max_jerk() <= 2.0 * a_max / dt + 1e-9);
 
   // A tighter margin, a slower trajectory.
   const NominalTrajectory slow(arm, test_task(), 0.5);
   CHECK(slow.max_rate_ratio() <= 0.5 + 1e-12);
   CHECK(slow.duration() > tr.duration());
+}
+
+TEST_CASE("lower acceleration bounds make a slower trajectory, within them", "[trajectory]") {
+  rmpc::config::ArmConfig arm = default_arm();
+  const NominalTrajectory fast(arm, test_task());
+  for (double& a : arm.acceleration_bounds) a *= 0.25;
+  const NominalTrajectory slow(arm, test_task());
+  CHECK(slow.duration() > fast.duration());
+  CHECK(slow.max_acceleration_ratio() <= 1.0 + 1e-12);
+  CHECK(slow.max_acceleration_ratio() > 0.9);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    rmpc::config::ArmConfig broken = default_arm();
+    broken.acceleration_bounds[2] = bad;
+    CAPTURE(bad);
+    try {
+      NominalTrajectory tr(broken, test_task());
+      FAIL("no error");
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find("acceleration bound of joint 2") != std::string::npos);
+    }
+  }
 }
 
 TEST_CASE("the end effector is at the pick and the place during the dwells", "[trajectory]") {
@@ -91,6 +133,8 @@ TEST_CASE("the end effector is at the pick and the place during the dwells", "[t
       CAPTURE(s);
       CHECK((rmpc::model::end_effector(arm.links, tr.x(s)) - target).norm() < 1e-9);
     }
+    for (int k = seg.first_step; k < seg.first_step + seg.steps; ++k)
+      CHECK(tr.u(k * arm.dt) == Joints::Zero());
   }
   CHECK(dwells == 2 * task.cycles);
   // Home at the start and the end of every cycle, above the pick after the approach.
@@ -103,20 +147,20 @@ TEST_CASE("the end effector is at the pick and the place during the dwells", "[t
   CHECK(tr.final_state() == tr.waypoints().home);
 }
 
-TEST_CASE("the motion is continuous, starts and ends each move at rest, and is Euler-exact",
-          "[trajectory]") {
+TEST_CASE(
+    "the motion is continuous, synchronised, starts and ends each move near rest, and is "
+    "Euler-exact",
+    "[trajectory]") {
   const auto& arm = default_arm();
   const NominalTrajectory tr(arm, test_task());
   const double dt = arm.dt;
   // Euler with the sampled rates reproduces the samples.
   for (int k = 0; k + 1 < tr.sample_count(); ++k)
     CHECK((tr.sample(k) + dt * tr.u(k * dt) - tr.sample(k + 1)).norm() < 1e-12);
-  // x(s) between samples: no jumps, at most the peak rate times the step.
+  // x(s) between samples: no jumps, at most the fastest rate bound (1 rad/s) times the step.
   const double h = dt / 7.0;
   for (double s = 0.0; s < tr.duration(); s += h)
     CHECK((tr.x(s + h) - tr.x(s)).lpNorm<Eigen::Infinity>() <= 1.0 * h + 1e-12);
-  // Each move leaves and reaches its waypoints at a small rate (the quintic's zero end rates),
-  // and consecutive segments meet.
   const auto& segs = tr.segments();
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const auto& seg = segs[i];
@@ -124,15 +168,36 @@ TEST_CASE("the motion is continuous, starts and ends each move at rest, and is E
     CHECK((tr.x(seg.start) - seg.from).norm() < 1e-12);
     CHECK((tr.x(seg.end) - seg.to).norm() < 1e-12);
     if (i + 1 < segs.size()) CHECK(segs[i + 1].from == seg.to);
-    if (seg.steps >= 4) {
-      const double first = tr.u(seg.start).lpNorm<Eigen::Infinity>();
-      const double peak = tr.u(0.5 * (seg.start + seg.end)).lpNorm<Eigen::Infinity>();
-      CHECK(first < 0.25 * peak + 1e-12);
+    if (seg.steps == 0 || seg.phase == Phase::kPick || seg.phase == Phase::kPlace) continue;
+    const Joints delta = seg.to - seg.from;
+    for (int k = seg.first_step; k < seg.first_step + seg.steps; ++k) {
+      const Joints u = tr.u(k * dt);
+      // All joints on the straight line, at the same fraction of their way, each moving from
+      // the first sample interval to the last one.
+      const double f = (tr.sample(k + 1) - seg.from).dot(delta) / delta.squaredNorm();
+      CHECK((tr.sample(k + 1) - (seg.from + f * delta)).norm() < 1e-12);
+      for (int j = 0; j < 4; ++j) {
+        if (std::abs(delta[j]) < 1e-9) continue;
+        CHECK(u[j] * delta[j] > 0.0);
+        CHECK((tr.sample(k + 1)[j] - seg.from[j]) / delta[j] == Approx(f).margin(1e-12));
+      }
+    }
+    // Each move leaves and reaches its waypoints within half a rate step of rest.
+    const Joints first = tr.u(seg.start), last = tr.u(seg.end - dt);
+    for (int j = 0; j < 4; ++j) {
+      const double half_step = 0.5 * arm.acceleration_bounds[static_cast<std::size_t>(j)] * dt;
+      CHECK(std::abs(first[j]) <= half_step + 1e-12);
+      CHECK(std::abs(last[j]) <= half_step + 1e-12);
     }
   }
 }
 
-TEST_CASE("each move lasts the shortest whole number of samples within the margin",
+// The time of the continuous trapezoid of s in [0, 1], with ds/dt <= v and |d2s/dt2| <= a.
+double trapezoid_time(double v, double a) {
+  return v * v / a >= 1.0 ? 2.0 / std::sqrt(a) : 1.0 / v + v / a;
+}
+
+TEST_CASE("each move lasts about the continuous trapezoid's time of its tightest joint",
           "[trajectory]") {
   const auto& arm = default_arm();
   const PickAndPlaceTask task = test_task();
@@ -142,19 +207,57 @@ TEST_CASE("each move lasts the shortest whole number of samples within the margi
     CAPTURE(rmpc::control::phase_name(seg.phase), seg.cycle);
     CHECK(seg.end - seg.start == Approx(seg.steps * arm.dt));
     if (seg.phase == Phase::kPick || seg.phase == Phase::kPlace) continue;
-    double t_min = 0.0;
+    double v = std::numeric_limits<double>::infinity(), a = v;
     for (int i = 0; i < 4; ++i) {
+      const auto j = static_cast<std::size_t>(i);
       const double d = seg.to[i] - seg.from[i];
-      t_min = std::max(t_min, 15.0 / 8.0 * std::abs(d) /
-                                  (0.9 * rate_limit(rates[static_cast<std::size_t>(i)], d)));
+      if (std::abs(d) < 1e-9) continue;
+      v = std::min(v, rate_limit(rates[j], d) / std::abs(d));
+      a = std::min(a, arm.acceleration_bounds[j] / std::abs(d));
     }
-    CHECK(seg.steps * arm.dt >= t_min - 1e-9);
-    CHECK((seg.steps - 1) * arm.dt < t_min);
+    const double t = trapezoid_time(v, a);
+    CAPTURE(t, seg.steps);
+    CHECK(seg.steps * arm.dt >= t - 0.5 * arm.dt);
+    CHECK(seg.steps * arm.dt <= t + 1.5 * arm.dt);
   }
   CHECK(tr.duration() == Approx(task.cycles * tr.cycle_duration()));
-  // The default arm's figures for this task (reported in the docs).
-  CHECK(tr.cycle_duration() > 15.0);
-  CHECK(tr.cycle_duration() < 25.0);
+}
+
+TEST_CASE("the paper's transfer, a turn of the base alone, takes the hand-computed trapezoid",
+          "[trajectory]") {
+  // paper.toml's task: the pick and the place at radius 3.5 m and height 0.5 m, at -80 and +80
+  // degrees, so the transfer turns theta alone by 2 atan2(3.447, 0.608) = 2.7924 rad. With
+  // theta's rate bound 1 rad/s and acceleration bound 2 rad/s^2 at dt = 0.1 s the rates ramp by
+  // 0.2 rad/s a sample: 0.1, 0.3, 0.5, 0.7, 0.9 rad/s (0.25 rad), then 1 rad/s, and back down
+  // (0.25 rad): 23 samples at 1 rad/s cover the 2.2924 rad between, 22 do not. 5 + 23 + 5 = 33
+  // samples, 3.3 s; the continuous trapezoid takes 2.7924 / 1 + 1 / 2 = 3.2924 s.
+  const auto& arm = default_arm();
+  REQUIRE(arm.rate_bounds.theta.upper == 1.0);
+  REQUIRE(arm.acceleration_bounds[3] == 2.0);
+  REQUIRE(arm.dt == 0.1);
+  PickAndPlaceTask task;
+  task.home = {1.5, 0.0, 3.0};
+  task.pick = {0.608, -3.447, 0.5};
+  task.place = {0.608, 3.447, 0.5};
+  task.approach_height = 1.0;
+  task.dwell = 0.5;
+  task.cycles = 3;
+  const NominalTrajectory tr(arm, task);
+  const auto& transfer = tr.segments()[4];
+  REQUIRE(transfer.phase == Phase::kTransfer);
+  const Joints delta = transfer.to - transfer.from;
+  CHECK(delta.head<3>().norm() < 1e-9);
+  CHECK(delta[3] == Approx(2.0 * std::atan2(3.447, 0.608)));
+  CHECK(transfer.steps == 33);
+  const double expected[] = {0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
+  // Scaled down so that the 33 samples end at the place: by 2.7924 / 2.8.
+  const double scale = delta[3] / 2.8;
+  for (int k = 0; k < 6; ++k) {
+    CAPTURE(k);
+    CHECK(tr.u((transfer.first_step + k) * arm.dt)[3] == Approx(scale * expected[k]));
+    CHECK(tr.u((transfer.first_step + 32 - k) * arm.dt)[3] == Approx(scale * expected[k]));
+  }
+  CHECK(tr.u((transfer.first_step + 16) * arm.dt)[3] == Approx(scale));
 }
 
 TEST_CASE("the phases run in order, twice, with their cycles", "[trajectory]") {

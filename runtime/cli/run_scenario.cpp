@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "rmpc/builder/package_builder.h"
 #include "rmpc/campaign/closed_loop_run.h"
@@ -21,6 +22,8 @@
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/robust_invariant_set.h"
+#include "rmpc/model/arm_kinematics.h"
+#include "rmpc/sim/run_summary.h"
 
 namespace rmpc::cli {
 namespace {
@@ -92,6 +95,22 @@ double closest_to_base(const sim::Cylinder& c) {
   return miss;
 }
 
+// The task's time with no objects, and how hard the nominal trajectory drives the joints.
+void print_nominal_figures(std::FILE* out, const config::ArmConfig& arm,
+                           const control::NominalTrajectory& trajectory) {
+  std::vector<Eigen::Vector3d> p4;
+  p4.reserve(static_cast<std::size_t>(trajectory.sample_count()));
+  for (int k = 0; k < trajectory.sample_count(); ++k)
+    p4.push_back(model::end_effector(arm.links, trajectory.sample(k)));
+  fmt::print(out,
+             "nominal trajectory (no objects): {:.1f} s, {} cycles of {:.1f} s; rates up to "
+             "{:.2f} and rate changes up to {:.2f} of the arm's bounds; jerk up to {:.0f} rad/s^3 "
+             "(joints), RMS {:.1f} m/s^3 (P4)\n",
+             trajectory.duration(), trajectory.cycles(), trajectory.cycle_duration(),
+             trajectory.max_rate_ratio(), trajectory.max_acceleration_ratio(),
+             trajectory.max_jerk(), sim::rms_jerk(p4, trajectory.dt()));
+}
+
 }  // namespace
 
 void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
@@ -118,6 +137,7 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
     z.retract_radius = std::max(0.0, miss - z.object_radius - sc.link_radius - settings.margin);
   const control::RobustInvariantSet set(sc.arm, z);
   const control::NominalTrajectory trajectory(sc.arm, sc.task);
+  print_nominal_figures(out, sc.arm, trajectory);
   const std::optional<double> exit = set.first_exit(trajectory);
   fmt::print(out,
              "robust invariant set Z (lift over {:.2f} m or retract inside {:.2f} m, within {} "

@@ -19,7 +19,8 @@ builder::PackageBuildOptions announced_build_options();
 // Throws std::invalid_argument for an unknown controller name.
 sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& scenario);
 
-// Prints whether the task's nominal trajectory stays inside the robust invariant set Z
+// Prints the task's nominal trajectory's duration, its largest rates and rate changes against
+// the arm's bounds and its jerk, then whether it stays inside the robust invariant set Z
 // (control::RobustInvariantSet) for the scenario's worst object that the arm can lift over
 // (taller ones it retracts from), and where it first leaves Z if it does.
 void print_invariant_set_check(std::FILE* out, const sim::Scenario& scenario);

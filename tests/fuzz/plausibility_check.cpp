@@ -54,6 +54,8 @@ void PlausibilityCheck::arm(const config::ArmConfig& a) {
       c.fail("arm.rate_bounds", "[" + number(b.lower) + ", " + number(b.upper) + "]",
              "bounds that contain 0 (the arm must be able to stand still)");
   }
+  for (double acc : a.acceleration_bounds)
+    c.in("arm.acceleration_bounds", acc, limits::kAcceleration);
   c.in("workspace.reach_radius", a.r_arm, limits::kLength);
   c.in("workspace.floor", a.z_min, limits::kCoordinate);
   c.in("workspace.ceiling", a.z_max, limits::kCoordinate);

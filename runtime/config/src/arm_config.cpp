@@ -67,7 +67,8 @@ JointBounds bounds_in(const Reader& r, const Table& tb, const PlausibleRange& ra
 
 void read_arm(const Reader& r, const Table& top, ArmConfig& c) {
   const Table arm = r.table(top, "arm");
-  r.expect_keys(arm, {"name", "link_lengths", "joint_bounds", "rate_bounds"});
+  r.expect_keys(arm,
+                {"name", "link_lengths", "joint_bounds", "rate_bounds", "acceleration_bounds"});
   c.name = r.string(arm, "name");
   check_name(r, arm, c.name);
   const auto links = r.numbers<3>(arm, "link_lengths", {"L1", "L2", "L3"});
@@ -84,6 +85,10 @@ void read_arm(const Reader& r, const Table& top, ArmConfig& c) {
       r.fail(Reader::line(rates, kJoints[i]), join(rates.path, kJoints[i]),
              fmt::format("[{}, {}] does not contain 0: the arm could not stand still",
                          rate[i].lower, rate[i].upper));
+  const Table accel = r.table(arm, "acceleration_bounds");
+  r.expect_keys(accel, {"alpha", "beta", "gamma", "theta"});
+  for (std::size_t i = 0; i < kJoints.size(); ++i)
+    c.acceleration_bounds[i] = r.number_in(accel, kJoints[i], limits::kAcceleration);
 }
 
 void read_workspace(const Reader& r, const Table& top, ArmConfig& c) {

@@ -14,6 +14,7 @@ std::string arm_fingerprint(const ArmConfig& a) {
   fmt::format_to(out, "{}|{}|{}|{}", a.name, a.links.l1, a.links.l2, a.links.l3);
   for (const JointBounds* b : {&a.joint_bounds, &a.rate_bounds})
     for (const Interval& i : b->as_array()) fmt::format_to(out, "|{}|{}", i.lower, i.upper);
+  for (double acc : a.acceleration_bounds) fmt::format_to(out, "|{}", acc);
   fmt::format_to(out, "|{}|{}|{}|{}|{}|{}|{}", a.r_arm, a.z_min, a.z_max, a.delta_v, a.delta_z,
                  a.dt, a.horizon);
   for (double w : a.weights) fmt::format_to(out, "|{}", w);

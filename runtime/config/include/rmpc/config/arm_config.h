@@ -28,6 +28,10 @@ struct ArmConfig {
   // alpha', beta', gamma', theta' (rad/s), lower <= 0 <= upper (the arm can stand still), in
   // kRate
   JointBounds rate_bounds;
+  // |d/dt alpha'|, ... |d/dt theta'| (rad/s^2), each in kAcceleration: the rate changes the
+  // nominal trajectory may ask of each joint. The NLP does not use them (its model changes rates
+  // at once), so they leave the solver package's code unchanged.
+  std::array<double, 4> acceleration_bounds{};
 
   double r_arm = 0.0;  // reach radius R_arm (m), in kLength
   double z_min = 0.0;  // floor (m), < z_max, in kCoordinate

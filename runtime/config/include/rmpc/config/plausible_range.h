@@ -65,6 +65,7 @@ inline constexpr PlausibleRange kActuatorTimeConstant{1e-3, 10.0, false, "s"};
 inline constexpr PlausibleRange kActuatorLag{0.0, 10.0, false, "s"};
 inline constexpr PlausibleRange kNaturalFrequency{0.1, 1e3, false, "rad/s"};
 inline constexpr PlausibleRange kDampingRatio{0.01, 10.0, false, ""};
+// The same range bounds a joint's acceleration in an arm file (its acceleration_bounds).
 inline constexpr PlausibleRange kAcceleration{0.01, 1e4, false, "rad/s^2"};
 // Injected faults: a factor on the sensor's error bounds (beyond 1: beyond what the controllers
 // assume), and the noise on measured joint angles.

@@ -3,17 +3,21 @@
 //
 // The task's points become joint-space waypoints by ArmInverseKinematics with the gripper
 // vertical (gamma = 0): home, above the pick (pick + approach_height in z), the pick, above the
-// place and the place. Each cycle moves through them in the phases of phase.h; every move is a
-// quintic time scaling q(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 of the straight joint-space line,
-// synchronised across the joints (zero rate at both ends), whose duration is the shortest whole
-// number of samples for which every joint's peak rate, 15/8 |delta_i| / T, stays within
-// rate_margin (0.9 by default) of its rate bound on the side it moves towards. The dwells last
-// `dwell` rounded up to whole samples. The motion is sampled at the arm's dt: x_k at s = k dt,
-// with the rates u_k = (x_{k+1} - x_k) / dt, so the Euler model of eqs. (4)-(10) driven by u_k
-// reproduces the samples exactly. Since the waypoints are within the joint bounds and each move
-// is a convex combination of two of them, the samples are within the joint bounds, and within
-// the rate bounds with the margin, by construction; the constructor checks the rest of X (reach
-// and height of P4) at every sample.
+// place and the place. Each cycle moves through them in the phases of phase.h; every move follows
+// the straight joint-space line between two waypoints, q = from + s (to - from), all joints
+// together (they start and end at once, the slowest joint sets the time), with a time-optimal
+// trapezoidal profile of s for the arm's rate bounds (times rate_margin, 1 by default) and its
+// acceleration bounds, both on every joint. The profile is built in samples of the arm's dt: the
+// rate of sample interval k is proportional to min(V, A dt (k + 1/2), A dt (N - k - 1/2)), V and
+// A being the path's rate and acceleration bounds from the tightest joint, with the fewest
+// samples N that cover the move, scaled down to end exactly at the waypoint. So every move starts
+// and ends at rest, the rate changes by at most a_i dt per sample on joint i (across moves too:
+// half a step at each end) and the rates stay within the bounds. The dwells last `dwell` rounded
+// up to whole samples, at rest. The samples x_k at s = k dt come with the rates
+// u_k = (x_{k+1} - x_k) / dt, so the Euler model of eqs. (4)-(10) driven by u_k reproduces them
+// exactly. Each move is a convex combination of two waypoints within the joint bounds, so the
+// samples are within the joint bounds; the constructor checks the rest of X (reach and height of
+// P4) at every sample.
 //
 // Phase time s runs from 0 to duration() (clamped): x(s) interpolates the samples linearly and
 // u(s) is the rate of the sample interval holding s (0 from the end on).
@@ -51,10 +55,10 @@ class NominalTrajectory {
 
   // Throws std::invalid_argument when a point of the task is out of reach or beyond the joint
   // bounds (naming the point), when the task's numbers are invalid (cycles < 1, dwell < 0), when
-  // a rate bound excludes 0, rate_margin is not in (0, 1], or a sample leaves X (naming s and the
-  // phase).
+  // a rate bound excludes 0, an acceleration bound is not positive, rate_margin is not in (0, 1],
+  // or a sample leaves X (naming s and the phase).
   NominalTrajectory(const config::ArmConfig& arm, const PickAndPlaceTask& task,
-                    double rate_margin = 0.9);
+                    double rate_margin = 1.0);
 
   double dt() const { return dt_; }
   double duration() const { return dt_ * last_step(); }
@@ -86,10 +90,18 @@ class NominalTrajectory {
 
   // max over the samples and joints of |u_i| / (the rate bound on u_i's side): <= rate_margin.
   double max_rate_ratio() const { return max_rate_ratio_; }
+  // max over the samples and joints of |u_{k+1,i} - u_{k,i}| / (dt a_i), the rate change against
+  // the acceleration bound (u_{-1} = 0): <= 1.
+  double max_acceleration_ratio() const { return max_acceleration_ratio_; }
+  // max over the samples and joints of the jerk |u_{k+2} - 2 u_{k+1} + u_k| / dt^2 (rad/s^3), of
+  // the sampled motion (a trapezoid's acceleration steps at once, so about max a_i / dt).
+  double max_jerk() const { return max_jerk_; }
 
  private:
   int last_step() const { return static_cast<int>(x_.size()) - 1; }
   int step_of(double s) const;  // the sample interval holding s, in [0, last_step()]
+  // Throws when a sample leaves the rest of X (reach, floor, ceiling), naming s and the phase.
+  void check_feasible(const config::ArmConfig& arm) const;
 
   double dt_;
   int cycles_;
@@ -100,6 +112,8 @@ class NominalTrajectory {
   std::vector<Joints> x_;  // samples
   std::vector<Joints> u_;  // rates, one per sample (the last is 0)
   double max_rate_ratio_ = 0.0;
+  double max_acceleration_ratio_ = 0.0;
+  double max_jerk_ = 0.0;
 };
 
 }  // namespace rmpc::control
