@@ -157,14 +157,14 @@ TEST_CASE(
     "validate bounds its dense points before it starts; out of memory says what it was doing") {
   const std::string validate =
       "validate --scenario " + kShort.string() + " --run " + short_run().string();
-  // 290 samples x 10000 points fit the limit of dense points, not 150 MB of address space.
+  // 245 samples x 10000 points fit the limit of dense points, not 150 MB of address space.
 #if defined(__SANITIZE_ADDRESS__) || RMPC_HAS_ASAN
   WARN("skipped: the address sanitizer needs more address space than the limit set here");
 #else
   const Result r = run(RMPC_BINARY, validate + " --dense-points 10000", "ulimit -v 150000; ");
   CHECK(r.code == 1);
   CHECK_THAT(r.err,
-             Contains("rmpc validate: out of memory while replaying 290 samples through CVODE"));
+             Contains("rmpc validate: out of memory while replaying 245 samples through CVODE"));
 #endif
 }
 

@@ -157,7 +157,9 @@ TEST_CASE(
 
 TEST_CASE("over a low cart the arm rises above it before it reaches the path, never under it") {
   auto sc = paper();
-  const double t_mid = crossing_at_transfer(sc, 1.5, 0.3);  // when it is on the nominal path
+  // Crossing at 3 m, where pulling L2 in behind its edge would ask more of the arm than lifting
+  // L3 over it (at 3.5 m the arm, still low from the pick, passes in front of it).
+  const double t_mid = crossing_at_transfer(sc, 1.5, 0.3, 3.0);  // when it is on the nominal path
   const double top = sc.objects[0].height + sc.arm.delta_z;
   const auto r = run_rmpc(sc);
   REQUIRE(r.summary.task_done);
