@@ -145,7 +145,8 @@ double profile_distance(const PathBounds& b, double dt, double n) {
 // the caller refuses); 0 for a move that does not move. Above `most`, `most` + 1.
 double move_steps(const PathBounds& b, double dt, double most) {
   if (!std::isfinite(b.rate)) return 0.0;
-  // The continuous trapezoid's time is a lower bound; the sampled one needs a few more.
+  // Start a sample below the continuous trapezoid's time: the sampled profile, taken at the
+  // intervals' midpoints, gains a little at the corners, and usually needs a sample or two more.
   const double cruise = b.rate * b.rate / b.acceleration;
   const double t =
       cruise >= 1.0 ? 2.0 / std::sqrt(b.acceleration) : 1.0 / b.rate + b.rate / b.acceleration;
