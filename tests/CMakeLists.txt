@@ -79,7 +79,7 @@ add_test(NAME codegen_independent_test
 
 # The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
-          ssm_controller_test measurement_guard_test)
+          ssm_controller_test measurement_guard_test object_tracker_test)
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
   target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -121,6 +121,11 @@ target_compile_definitions(fault_injection_test PRIVATE RMPC_SOURCE_DIR="${PROJE
 rmpc_add_test(motion_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim rmpc::config)
 target_compile_definitions(motion_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(motion_test PRIVATE support)  # file_text.h
+
+# Object tracking in the closed loop: standing objects beside the stations, and the prediction
+# misses over seeded batches of every motion model.
+rmpc_add_test(tracking_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim)
+target_compile_definitions(tracking_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
 foreach(n 1 3 20)

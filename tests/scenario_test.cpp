@@ -659,6 +659,9 @@ budget = "wall-clock"
 iterations = 120
 milliseconds = 60.0
 
+[prediction]
+objects = "measured"
+
 [monitor]
 object_speed = 1.8
 lag = 0.05
@@ -694,6 +697,7 @@ void check_fault_error(std::string_view old, std::string_view text, const std::s
 
 TEST_CASE("without [faults], [guard], [solver] and [monitor] the scenario has none of them") {
   const Scenario s = parse(std::string(kValid));
+  CHECK(s.track_objects);  // without [prediction], each object is predicted from its track
   CHECK_FALSE(s.faults.any);
   CHECK_FALSE(s.guard);
   CHECK_FALSE(s.monitor);
@@ -739,6 +743,7 @@ TEST_CASE("every fault, the guard, the solve budget and the monitor are read") {
   CHECK(s.solve.budget == rmpc::control::SolveBudget::kWallClock);
   CHECK(s.solve.iterations == 120);
   CHECK(s.solve.milliseconds == 60.0);
+  CHECK_FALSE(s.track_objects);  // [prediction] objects = "measured"
   REQUIRE(s.monitor);
   CHECK(s.monitor->object_speed == 1.8);
   CHECK(s.monitor->lag == 0.05);
@@ -824,6 +829,12 @@ TEST_CASE("each fault key: a bad value is a located error with its range") {
                     "0 is outside the allowed range [1, 100000]");
   check_fault_error("milliseconds = 60.0", "milliseconds = 0", "solver.milliseconds",
                     "not positive");
+  check_fault_error("objects = \"measured\"", "objects = \"kalman\"", "prediction.objects",
+                    "'kalman' is not an object prediction (tracked or measured)");
+  check_fault_error("objects = \"measured\"", "objects = false", "prediction.objects",
+                    "expected a string");
+  check_fault_error("objects = \"measured\"", "objects = \"measured\"\nhorizon = 2",
+                    "prediction.horizon", "unknown key", 1);
   check_fault_error("object_speed = 1.8", "object_speed = 0", "monitor.object_speed",
                     "not positive");
   check_fault_error("lag = 0.05", "lag = -0.1", "monitor.lag", outside + "[0, 10] s");

@@ -9,6 +9,7 @@ add_library(rmpc_control
   src/command.cpp
   src/measurement_guard.cpp
   src/nominal_trajectory.cpp
+  src/object_tracker.cpp
   src/phase.cpp
   src/rmpc_controller.cpp
   src/robust_invariant_set.cpp

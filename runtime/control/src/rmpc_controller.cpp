@@ -61,7 +61,8 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
               closed_loop_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()),
-      layout_(layout_of(solver_.package())) {
+      layout_(layout_of(solver_.package())),
+      tracker_(arm.delta_v, arm.dt, kGuardCapacity, settings.track_objects) {
   const auto& pkg = solver_.package();
   if (!(settings_.solve_budget_ms > 0) || settings_.solve_budget_iterations < 1 ||
       settings_.clear_samples < 1)
@@ -128,13 +129,13 @@ Joints RmpcController::clamp(Joints u, const Joints& x) const {
   return u;
 }
 
-double RmpcController::reach(double ahead) const {
+double RmpcController::reach(const ObjectMeasurement& o, double ahead) const {
   const double a = settings_.object_acceleration;
-  return a > 0.0 ? arm_.delta_v * ahead + 0.5 * a * ahead * ahead : arm_.delta_v * ahead;
+  return a > 0.0 ? o.velocity_bound * ahead + 0.5 * a * ahead * ahead : o.velocity_bound * ahead;
 }
 
 double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
-  return o.radius + settings_.link_radius + settings_.margin + reach(ahead);
+  return o.radius + settings_.link_radius + settings_.margin + reach(o, ahead);
 }
 
 bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
@@ -189,7 +190,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
-      predictions_.push_back(PredictedDisc{o.id, i, p, reach(ahead)});
+      predictions_.push_back(PredictedDisc{o.id, i, p, reach(o, ahead)});
       d_min_ = std::min(d_min_, (p - p4_now).norm());
       // Its inner edge seen from the base.
       const double grow = grown(o, ahead);
@@ -353,8 +354,9 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
+  const double a_max = settings_.object_acceleration;
   if (!guard_) {
-    Command cmd = decide(m);
+    Command cmd = decide(tracker_.update(m, a_max));
     cmd.predictions = predictions_;
     return cmd;
   }
@@ -369,7 +371,7 @@ Command RmpcController::step(const Measurement& m) {
     cmd.mode = Mode::kStopped;
     cmd.stop_cause = cause;
   } else {
-    cmd = decide(checked);
+    cmd = decide(tracker_.update(checked, a_max));
   }
   cmd.guard_events = guard_->events();
   cmd.predictions = predictions_;

@@ -24,7 +24,8 @@ SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory tra
       trajectory_(std::move(trajectory)),
       params_(params),
       tracking_(tracking),
-      distance_(std::numeric_limits<double>::infinity()) {
+      distance_(std::numeric_limits<double>::infinity()),
+      tracker_(arm.delta_v, arm.dt, kGuardCapacity, params.track_objects) {
   if (!(params.r3 > 0.0) || !(params.r2 >= params.r3))
     throw std::invalid_argument(
         fmt::format("ssm controller: radii must satisfy 0 < r3 <= r2, got r3 = {}, r2 = {}",
@@ -51,7 +52,7 @@ Command SsmController::step(const Measurement& m) {
   }
   predictions_.clear();
   if (!guard_) {
-    Command cmd = decide(m);
+    Command cmd = decide(tracker_.update(m, params_.object_acceleration));
     cmd.predictions = predictions_;
     return cmd;
   }
@@ -61,7 +62,7 @@ Command SsmController::step(const Measurement& m) {
     cmd.mode = Mode::kStopped;  // u = 0, s frozen
     cmd.stop_cause = cause;
   } else {
-    cmd = decide(checked);
+    cmd = decide(tracker_.update(checked, params_.object_acceleration));
   }
   cmd.guard_events = guard_->events();
   cmd.predictions = predictions_;
@@ -81,7 +82,7 @@ Command SsmController::decide(const Measurement& m) {
     const Eigen::Vector2d ph = o.position + o.velocity * o.age;
     // Where the measurement allows it to be now; r3 is the margin for the rest.
     const double drift = params_.object_acceleration * o.age * o.age / 2.0;
-    predictions_.push_back(PredictedDisc{o.id, 0, ph, arm_.delta_v * o.age + drift});
+    predictions_.push_back(PredictedDisc{o.id, 0, ph, o.velocity_bound * o.age + drift});
     const FootprintDistance nearest = footprint_distance(arm, ph);
     const Eigen::Vector2d away = nearest.nearest - ph;
     const double centre = nearest.distance;

@@ -6,6 +6,7 @@ control::RmpcSettings rmpc_settings(const Scenario& s) {
   control::RmpcSettings settings;
   settings.link_radius = s.link_radius;
   settings.object_acceleration = acceleration_bound(s);
+  settings.track_objects = s.track_objects;
   settings.budget = s.solve.budget;
   settings.solve_budget_iterations = s.solve.iterations;
   settings.solve_budget_ms = s.solve.milliseconds;
@@ -18,6 +19,7 @@ control::RmpcSettings rmpc_settings(const Scenario& s) {
 control::SsmParameters ssm_parameters(const Scenario& s) {
   control::SsmParameters p = s.ssm;
   p.object_acceleration = acceleration_bound(s);
+  p.track_objects = s.track_objects;
   return p;
 }
 

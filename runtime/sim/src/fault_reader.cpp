@@ -156,12 +156,26 @@ void read_solver(const Reader& r, const Table& top, SolveSettings& v) {
   v.milliseconds = positive_in(r, tb, "milliseconds", limits::kSolveBudgetMs);
 }
 
+void read_prediction(const Reader& r, const Table& top, Scenario& s) {
+  const Table tb = r.table(top, "prediction");
+  r.expect_keys(tb, {"objects"});
+  const std::string objects = r.string(tb, "objects");
+  if (objects == "tracked")
+    s.track_objects = true;
+  else if (objects == "measured")
+    s.track_objects = false;
+  else
+    r.fail(Reader::line(tb, "objects"), join(tb.path, "objects"),
+           fmt::format("'{}' is not an object prediction (tracked or measured)", objects));
+}
+
 }  // namespace
 
 void read_optional_tables(const Reader& r, const Table& top, Scenario& s) {
   if (has(top, "faults")) s.faults = read_fault_table(r, r.table(top, "faults"));
   if (has(top, "guard")) read_guard(r, top, s);
   if (has(top, "solver")) read_solver(r, top, s.solve);
+  if (has(top, "prediction")) read_prediction(r, top, s);
   if (has(top, "monitor")) s.monitor = read_monitor_table(r, r.table(top, "monitor"));
 }
 

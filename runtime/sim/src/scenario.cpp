@@ -332,7 +332,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
   Scenario s;
   const Table top{root, ""};
   r.expect_keys(top, {"name", "arm", "objects", "task", "detection", "random", "sensor", "safety",
-                      "ssm", "simulation", "faults", "guard", "solver", "monitor"});
+                      "ssm", "simulation", "faults", "guard", "solver", "prediction", "monitor"});
   s.name = r.string(top, "name");
   s.arm = arm_file(r, top, base_dir, s.arm_file);
   const double nominal_duration = read_task(r, top, s);

@@ -18,6 +18,9 @@ struct ObjectMeasurement {
   double height = 0.0;                                 // (m)
   double radius = 0.0;                                 // (m), known exactly
   double age = 0.0;  // how long ago it was measured (s): predict from t - age
+  // |true velocity - velocity| <= velocity_bound (m/s): set by an ObjectTracker (delta_v for a
+  // single measurement, less once the object's history narrows it); the sensor leaves it 0.
+  double velocity_bound = 0.0;
 };
 
 struct Measurement {

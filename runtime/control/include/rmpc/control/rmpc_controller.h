@@ -1,9 +1,11 @@
 // RmpcController: Algorithm 1 of the paper, for the whole arm. The arm follows the phase-based
 // nominal trajectory while nothing threatens it. Each sample every measured object is predicted
 // over the horizon, p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay),
-// its radius grown by the arm's capsule radius, a margin and delta_v t + a_max t^2 / 2 with
+// its radius grown by the arm's capsule radius, a margin and r_v t + a_max t^2 / 2 with
 // t = age + i dt, the reach the velocity error and the objects' acceleration bound allow (W';
-// a_max = 0 is the paper's constant velocity). Where a predicted object touches the footprint of
+// a_max = 0 is the paper's constant velocity). p, v, age and r_v are the object's track
+// (ObjectTracker); with RmpcSettings::track_objects off, its latest measurement and r_v = delta_v
+// (the paper's). Where a predicted object touches the footprint of
 // the nominal plan's links (their projection on the floor) within the horizon, a collision is
 // imminent: the controller switches to the RMPC whole-arm-rmpc (nlp/whole_arm_rmpc.h), with X
 // tightened into X_r(k) stage by stage for every object in the arm's vertical plane at that stage:
@@ -42,6 +44,7 @@
 #include "rmpc/control/guard_settings.h"
 #include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/object_tracker.h"
 #include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/solve_budget.h"
 #include "rmpc/solver/nlp_solver.h"
@@ -55,8 +58,11 @@ struct RmpcSettings {
   double lift_reserve = 0.15;  // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;  // the disks shrink no faster than this from the arm (m/s)
   // a_max, the objects' acceleration bound (m/s^2): a prediction t ahead grows by
-  // a_max t^2 / 2 besides delta_v t (0: the paper's constant velocity).
+  // a_max t^2 / 2 besides r_v t (0: the paper's constant velocity).
   double object_acceleration = 0.0;
+  // Each object predicted from its track (ObjectTracker: the velocity's error bound narrowed by
+  // its history); false: from its latest measurement alone, with delta_v (the paper's).
+  bool track_objects = true;
   SolveBudget budget = SolveBudget::kIterations;
   double solve_budget_ms = kDefaultSolveBudgetMs;  // kWallClock: a slower solve is not used (< dt)
   // kIterations: a solve taking more Ipopt iterations (warm start and cold retry together) is
@@ -127,8 +133,9 @@ class RmpcController final : public Controller {
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
-  // How far an object can be from its prediction `ahead` seconds on (m): W' without the radii.
-  double reach(double ahead) const;
+  // How far an object can be from its prediction `ahead` seconds on (m): W' without the radii,
+  // with the tracker's bound on its velocity.
+  double reach(const ObjectMeasurement& o, double ahead) const;
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
   // The package's blocks the controller reads (w) and sets (p), looked up by name once.
@@ -158,6 +165,7 @@ class RmpcController final : public Controller {
   long solves_ = 0;                            // solves asked for, for the injected faults
   solver::Solution previous_;
   std::optional<MeasurementGuard> guard_;
+  ObjectTracker tracker_;  // between the guard (if any) and decide()
 };
 
 }  // namespace rmpc::control

@@ -2,7 +2,8 @@
 // 2013), which follows the nominal trajectory by its phase clock s and slows down or stops by
 // the separation from the objects.
 //
-// Each sample, every measured object is predicted to the present, p_h = position + velocity * age,
+// Each sample, every measured object is predicted to the present, p_h = position + velocity * age
+// (from its track, ObjectTracker, unless SsmParameters::track_objects is off),
 // and d = |p_r - p_h| - radius is the horizontal (2-D) distance from the arm to the object's
 // surface, p_r the nearest point of the links' projection on the floor (ArmFootprint, from the
 // measured joints). The paper measures d to the end effector P4 alone; then an object passing
@@ -38,6 +39,7 @@
 #include "rmpc/control/measurement.h"
 #include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/object_tracker.h"
 #include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/ssm_parameters.h"
 
@@ -78,6 +80,7 @@ class SsmController final : public Controller {
   double distance_;
   bool done_ = false;
   std::optional<MeasurementGuard> guard_;
+  ObjectTracker tracker_;                   // between the guard (if any) and decide()
   std::vector<PredictedDisc> predictions_;  // this sample's, stage 0 of every object
 };
 

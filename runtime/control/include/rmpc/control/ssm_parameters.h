@@ -13,6 +13,9 @@ struct SsmParameters {
   // a_max, the objects' acceleration bound (m/s^2, sim::ssm_parameters): d is measured
   // to the edge of the disc a_max age^2 / 2 about the prediction (0: the paper's baseline).
   double object_acceleration = 0.0;
+  // Each object predicted to now from its track (ObjectTracker); false: from its latest
+  // measurement alone (the paper's).
+  bool track_objects = true;
 };
 
 }  // namespace rmpc::control

@@ -9,10 +9,12 @@
 // as a motion model: waypoints, cart, walker, group, keep_away or approach (motion_paths.h),
 // each declaring its top_speed and top_acceleration, which the loader checks the model's
 // parameters against; [random.motion] (DrawnMotion) moves the drawn objects likewise.
-// Four tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
+// Five tables are optional: [faults] (the faults injected, FaultSettings), [guard] (the
 // controllers' measurement guard, control::GuardSettings; without it they take every
 // measurement as it comes), [solver] (the RMPC's solve budget; without it the defaults of
-// control::RmpcSettings) and [monitor] (the safety monitor between controller and arm,
+// control::RmpcSettings), [prediction] (objects = "tracked", the default: each object predicted
+// from its track, control::ObjectTracker; "measured": from its latest measurement, the paper's)
+// and [monitor] (the safety monitor between controller and arm,
 // safety::MonitorSettings; without it every command reaches the arm).
 #pragma once
 
@@ -86,6 +88,7 @@ struct Scenario {
   FaultSettings faults;
   std::optional<control::GuardSettings> guard;  // detection_radius set to the scenario's
   SolveSettings solve;
+  bool track_objects = true;  // [prediction] objects: "tracked" (true) or "measured"
   std::optional<safety::MonitorSettings> monitor;
   // The arm's joints at t = 0: the start of the task's nominal trajectory (task.home with the
   // gripper vertical, control::NominalTrajectory::start_state()).

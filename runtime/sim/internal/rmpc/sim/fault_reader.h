@@ -1,4 +1,5 @@
-// The scenario's optional tables [faults], [guard], [solver] and [monitor] (scenario.h), read with
+// The scenario's optional tables [faults], [guard], [solver], [prediction] and [monitor]
+// (scenario.h), read with
 // the same located, range-checked errors as the rest of the file. The [faults] reader is also a
 // campaign family's `faults` table (rmpc::campaign), which takes exactly the same keys.
 #pragma once
@@ -11,7 +12,7 @@
 
 namespace rmpc::sim {
 
-// Reads whichever of the four tables `top` holds into s (s.detection_radius already read).
+// Reads whichever of the five tables `top` holds into s (s.detection_radius already read).
 void read_optional_tables(const config::toml_reader::Reader& r,
                           const config::toml_reader::Table& top, Scenario& s);
 

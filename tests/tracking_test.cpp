@@ -1,0 +1,72 @@
+// Object tracking in the closed loop: beside people standing 0.5 m from the pick and the place
+// the task finishes with both controllers, and over seeded batches of every motion model
+// (examples/scenarios/motion-*.toml) the tracked predictions hold the truth: zero prediction
+// misses.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include "default_arm_whole_n20.h"
+#include "rmpc/control/nominal_trajectory.h"
+#include "rmpc/control/rmpc_controller.h"
+#include "rmpc/control/ssm_controller.h"
+#include "rmpc/sim/controller_settings.h"
+#include "rmpc/sim/scenario.h"
+#include "rmpc/sim/simulator.h"
+
+namespace {
+
+using rmpc::sim::RunResult;
+using rmpc::sim::Scenario;
+
+const std::filesystem::path kScenarios =
+    std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "scenarios";
+
+RunResult run(const std::string& controller, const Scenario& sc) {
+  rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
+  if (controller == "ssm") {
+    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), rmpc::sim::ssm_parameters(sc),
+                                     {}, sc.guard);
+    return rmpc::sim::Simulator(sc).run(ssm);
+  }
+  rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
+                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_),
+                                     rmpc::sim::rmpc_settings(sc));
+  return rmpc::sim::Simulator(sc).run(rmpc);
+}
+
+}  // namespace
+
+TEST_CASE("people standing 0.5 m from the pick and the place: the task finishes") {
+  const Scenario sc = rmpc::sim::load_scenario(kScenarios / "standing-by-the-place.toml");
+  REQUIRE(sc.track_objects);
+  for (const std::string controller : {"rmpc", "ssm"}) {
+    INFO(controller);
+    const RunResult r = run(controller, sc);
+    CHECK(r.summary.task_done);
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.prediction_misses == 0);
+    CHECK(r.summary.predictions_checked > 0);
+  }
+}
+
+TEST_CASE("every motion model, seeded: the tracked predictions hold the truth") {
+  // Seeds 1 to 4 of each: the baseline checks stage 0 of every object at every sample, the RMPC
+  // every stage of the horizon (the runs of 1 and 2).
+  for (const char* name : {"motion-approach", "motion-cart", "motion-group", "motion-stop-and-go",
+                           "motion-walker", "motion-waypoints"}) {
+    const Scenario base = rmpc::sim::load_scenario(kScenarios / (std::string(name) + ".toml"));
+    REQUIRE(base.track_objects);
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
+      for (const std::string controller : {"rmpc", "ssm"}) {
+        if (controller == "rmpc" && seed > 2) continue;
+        INFO(name << ", seed " << seed << ", " << controller);
+        const RunResult r = run(controller, rmpc::sim::reseeded(base, seed));
+        CHECK(r.summary.prediction_misses == 0);
+        CHECK(r.summary.predictions_checked > 0);
+      }
+  }
+}
