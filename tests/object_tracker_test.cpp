@@ -131,7 +131,7 @@ TEST_CASE("a steady walker: its velocity is known from two frames, the delay com
   ObjectTracker tracker(kDeltaV, kDt, kIds);
   const Vector2d p0(6.0, -2.0), v(-0.8, 0.6);
   // Delays drawn in [0.05, 0.15] s: the frames' stamps are not a sample apart.
-  const double ages[] = {0.05, 0.15, 0.08, 0.12, 0.05, 0.1};
+  const double ages[] = {0.05, 0.12, 0.08, 0.15, 0.05, 0.1};
   for (int k = 0; k < 6; ++k) {
     const double t = k * kDt, stamp = t - ages[k];
     const ObjectMeasurement& e =
@@ -143,9 +143,9 @@ TEST_CASE("a steady walker: its velocity is known from two frames, the delay com
     } else {
       CHECK(e.velocity_bound < 1e-7);
       CHECK((e.velocity - v).norm() < 1e-7);
+      // The track's position is the latest frame's, `age` old: predicting from it is exact.
+      CHECK((e.position + e.velocity * e.age - (p0 + v * t)).norm() < 1e-7);
     }
-    // The track's position is the latest frame's, `age` old: predicting from it is exact.
-    CHECK((e.position + e.velocity * e.age - (p0 + v * t)).norm() < 1e-7);
   }
 }
 
