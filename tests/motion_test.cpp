@@ -22,6 +22,7 @@
 #include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/motion_paths.h"
 #include "rmpc/sim/scenario.h"
+#include "rmpc/sim/sensor_model.h"
 #include "rmpc/sim/simulator.h"
 
 namespace {
@@ -334,7 +335,6 @@ top_acceleration = 2.0
 waypoints = [{ point = [4.0, 2.0], speed = 1.0, pause = 1.0 }, { point = [4.0, -4.0], speed = 1.0, pause = 0.0 }]
 )");
   REQUIRE(rmpc::sim::acceleration_bound(sc) == 2.0);
-  REQUIRE(rmpc::sim::ssm_parameters(sc).object_acceleration == 2.0);
   for (const std::string controller : {"rmpc", "ssm"}) {
     INFO(controller);
     const RunResult r = run(controller, sc);
@@ -342,13 +342,11 @@ waypoints = [{ point = [4.0, 2.0], speed = 1.0, pause = 1.0 }, { point = [4.0, -
     CHECK(r.summary.prediction_misses == 0);
     CHECK(r.summary.collisions == 0);
   }
-  // The paper's constant-velocity prediction (a_max = 0) misses it.
-  rmpc::control::RmpcSettings paper = rmpc::sim::rmpc_settings(sc);
-  paper.object_acceleration = 0.0;
-  rmpc::control::RmpcController rmpc(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
-                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), paper);
-  const RunResult r = rmpc::sim::Simulator(sc).run(rmpc);
-  REQUIRE(r.summary.prediction_misses > 0);
+  // The paper's constant-velocity prediction (a_max = 0, the same path declared straight) misses
+  // it.
+  Scenario paper = sc;
+  paper.objects[0].top_acceleration = 0.0;
+  REQUIRE(run("rmpc", paper).summary.prediction_misses > 0);
 }
 
 TEST_CASE("reactive objects within their bounds: no prediction misses, replayed exactly") {
@@ -403,4 +401,64 @@ TEST_CASE("Z's warning time: the acceleration bound shortens it; a_max = 0 is th
   const double t = rmpc::control::RobustInvariantSet(arm, z).warning_time();
   REQUIRE(speed * t + 0.5 * t * t == Approx(path));
   REQUIRE(t < path / speed);
+}
+
+TEST_CASE("each object's prediction grows with its own acceleration bound, not the scenario's") {
+  // A straight walker (a_max = 0) beside a stochastic walker (a_max = 1 m/s^2).
+  const Scenario sc = short_with(R"(
+[[objects]]
+position = [1.383, 4.973]
+velocity = [0.205, -0.564]
+radius = 0.3
+height = 2.8
+start = 0.0
+end = inf
+
+[[objects]]
+position = [5.0, -3.0]
+radius = 0.3
+height = 1.8
+start = 0.0
+end = inf
+[objects.motion]
+model = "walker"
+top_speed = 1.0
+top_acceleration = 1.0
+mean_velocity = [-0.5, 0.0]
+reversion = 0.5
+wander = 0.5
+step = 0.5
+)");
+  rmpc::sim::SensorModel sensor(sc);
+  rmpc::control::Measurement m;
+  sensor.measure(1.0, sc.x0, sc.objects, m);
+  REQUIRE(m.objects.size() == 2);
+  const double delta_v = sc.arm.delta_v, dt = sc.arm.dt;
+  const auto expected = [&](int id, double ahead) {
+    const double a = id == 0 ? 0.0 : 1.0;
+    return delta_v * ahead + 0.5 * a * ahead * ahead;
+  };
+  const auto age = [&](int id) { return m.objects[static_cast<std::size_t>(id)].age; };
+  REQUIRE(m.objects[0].acceleration == 0.0);
+  REQUIRE(m.objects[1].acceleration == 1.0);
+  const auto check = [&](const rmpc::control::Command& cmd) {
+    int discs[2] = {0, 0};
+    for (const rmpc::control::PredictedDisc& d : cmd.predictions) {
+      INFO("object " << d.id << " stage " << d.stage);
+      REQUIRE((d.id == 0 || d.id == 1));
+      ++discs[d.id];
+      CHECK(d.radius == Approx(expected(d.id, age(d.id) + d.stage * dt)).margin(1e-12));
+    }
+    REQUIRE(discs[0] > 0);
+    REQUIRE(discs[0] == discs[1]);
+  };
+  rmpc::control::RmpcController rmpc(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_),
+                                     rmpc::sim::rmpc_settings(sc));
+  check(rmpc.step(m));
+  rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                   rmpc::sim::ssm_parameters(sc), {}, sc.guard);
+  check(ssm.step(m));
+  // Z keeps the worst object's bound: the scenario's largest.
+  REQUIRE(rmpc::sim::acceleration_bound(sc) == 1.0);
 }

@@ -128,13 +128,13 @@ Joints RmpcController::clamp(Joints u, const Joints& x) const {
   return u;
 }
 
-double RmpcController::reach(double ahead) const {
-  const double a = settings_.object_acceleration;
+double RmpcController::reach(const ObjectMeasurement& o, double ahead) const {
+  const double a = o.acceleration;
   return a > 0.0 ? arm_.delta_v * ahead + 0.5 * a * ahead * ahead : arm_.delta_v * ahead;
 }
 
 double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
-  return o.radius + settings_.link_radius + settings_.margin + reach(ahead);
+  return o.radius + settings_.link_radius + settings_.margin + reach(o, ahead);
 }
 
 bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
@@ -189,7 +189,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
-      predictions_.push_back(PredictedDisc{o.id, i, p, reach(ahead)});
+      predictions_.push_back(PredictedDisc{o.id, i, p, reach(o, ahead)});
       d_min_ = std::min(d_min_, (p - p4_now).norm());
       // Its inner edge seen from the base.
       const double grow = grown(o, ahead);

@@ -80,13 +80,14 @@ Command SsmController::decide(const Measurement& m) {
   for (const ObjectMeasurement& o : m.objects) {
     const Eigen::Vector2d ph = o.position + o.velocity * o.age;
     // Where the measurement allows it to be now; r3 is the margin for the rest.
-    const double drift = params_.object_acceleration * o.age * o.age / 2.0;
+    // With the object's acceleration bound, d is measured to the edge of the disc a_max age^2 / 2
+    // about the prediction (a_max = 0: the paper's baseline).
+    const double drift = o.acceleration * o.age * o.age / 2.0;
     predictions_.push_back(PredictedDisc{o.id, 0, ph, arm_.delta_v * o.age + drift});
     const FootprintDistance nearest = footprint_distance(arm, ph);
     const Eigen::Vector2d away = nearest.nearest - ph;
     const double centre = nearest.distance;
-    const double d =
-        params_.object_acceleration > 0.0 ? centre - o.radius - drift : centre - o.radius;
+    const double d = o.acceleration > 0.0 ? centre - o.radius - drift : centre - o.radius;
     d_min = std::min(d_min, d);
     if (d >= params_.r3 && d <= params_.r2 && centre > 0.0)
       push += params_.repulsive_gain / (d * d) * (away / centre);

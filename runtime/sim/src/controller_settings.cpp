@@ -5,7 +5,6 @@ namespace rmpc::sim {
 control::RmpcSettings rmpc_settings(const Scenario& s) {
   control::RmpcSettings settings;
   settings.link_radius = s.link_radius;
-  settings.object_acceleration = acceleration_bound(s);
   settings.budget = s.solve.budget;
   settings.solve_budget_iterations = s.solve.iterations;
   settings.solve_budget_ms = s.solve.milliseconds;
@@ -16,9 +15,7 @@ control::RmpcSettings rmpc_settings(const Scenario& s) {
 }
 
 control::SsmParameters ssm_parameters(const Scenario& s) {
-  control::SsmParameters p = s.ssm;
-  p.object_acceleration = acceleration_bound(s);
-  return p;
+  return s.ssm;
 }
 
 }  // namespace rmpc::sim

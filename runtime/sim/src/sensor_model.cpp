@@ -55,6 +55,7 @@ void SensorModel::measure(double t, const model::Joints<double>& x, std::span<co
     m.velocity = c.velocity(seen) + Eigen::Vector2d(r * std::cos(angle), r * std::sin(angle));
     m.height = c.height + w_z;
     m.radius = c.radius;
+    m.acceleration = c.acceleration_bound();
     m.age = t - seen;
   }
 }

@@ -1,7 +1,7 @@
 // Measurement: what a controller sees at a sample. The arm's joints exactly; each object only
 // through the sensor: position, velocity and height with bounded errors (|w_v| <= delta_v,
-// |w_z| <= delta_z), taken `age` seconds ago (the measurement delay). Controllers never see the
-// simulator's truth.
+// |w_z| <= delta_z), taken `age` seconds ago (the measurement delay), and its size and declared
+// acceleration bound exactly. Controllers never see the simulator's truth.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,6 +17,9 @@ struct ObjectMeasurement {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // (m/s)
   double height = 0.0;                                 // (m)
   double radius = 0.0;                                 // (m), known exactly
+  // a_max, the bound its motion model declares (m/s^2), known as its radius is: a prediction t
+  // ahead grows by a_max t^2 / 2 besides delta_v t (0: the paper's constant velocity).
+  double acceleration = 0.0;
   double age = 0.0;  // how long ago it was measured (s): predict from t - age
 };
 

@@ -2,7 +2,7 @@
 // nominal trajectory while nothing threatens it. Each sample every measured object is predicted
 // over the horizon, p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay),
 // its radius grown by the arm's capsule radius, a margin and delta_v t + a_max t^2 / 2 with
-// t = age + i dt, the reach the velocity error and the objects' acceleration bound allow (W';
+// t = age + i dt, the reach the velocity error and the object's own acceleration bound allow (W';
 // a_max = 0 is the paper's constant velocity). Where a predicted object touches the footprint of
 // the nominal plan's links (their projection on the floor) within the horizon, a collision is
 // imminent: the controller switches to the RMPC whole-arm-rmpc (nlp/whole_arm_rmpc.h), with X
@@ -54,9 +54,6 @@ struct RmpcSettings {
   double height_margin = 0.2;  // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;  // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;  // the disks shrink no faster than this from the arm (m/s)
-  // a_max, the objects' acceleration bound (m/s^2): a prediction t ahead grows by
-  // a_max t^2 / 2 besides delta_v t (0: the paper's constant velocity).
-  double object_acceleration = 0.0;
   SolveBudget budget = SolveBudget::kIterations;
   double solve_budget_ms = kDefaultSolveBudgetMs;  // kWallClock: a slower solve is not used (< dt)
   // kIterations: a solve taking more Ipopt iterations (warm start and cold retry together) is
@@ -127,8 +124,9 @@ class RmpcController final : public Controller {
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
-  // How far an object can be from its prediction `ahead` seconds on (m): W' without the radii.
-  double reach(double ahead) const;
+  // How far an object can be from its prediction `ahead` seconds on (m): W' without the radii,
+  // with the object's own acceleration bound.
+  double reach(const ObjectMeasurement& o, double ahead) const;
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
   // The package's blocks the controller reads (w) and sets (p), looked up by name once.

@@ -10,9 +10,6 @@ struct SsmParameters {
   double r3 = 1.5;              // radius of the critical region (m), < r2
   double slow_factor = 0.4;     // v_adjusted / v_nominal in the active region
   double repulsive_gain = 0.5;  // k of eq. (29) (m^3/s^2 scaled to rad/s of the base)
-  // a_max, the objects' acceleration bound (m/s^2, sim::ssm_parameters): d is measured
-  // to the edge of the disc a_max age^2 / 2 about the prediction (0: the paper's baseline).
-  double object_acceleration = 0.0;
 };
 
 }  // namespace rmpc::control

@@ -9,8 +9,6 @@ namespace rmpc::sim {
 
 // The defaults of control::RmpcSettings with the scenario's links' radius, its [solver] budget,
 // its [guard] and its injected solver faults ([faults.solver]).
-// Both with the objects' acceleration bound of the scenario as it is run (acceleration_bound), so
-// a scenario whose objects are replaced (a campaign's family) gets its own.
 control::RmpcSettings rmpc_settings(const Scenario& scenario);
 
 // The scenario's [ssm] radii and gains.

@@ -97,7 +97,9 @@ struct Scenario {
 };
 
 // a_max, the largest acceleration any object of the scenario may have (m/s^2): the motions'
-// declared top_acceleration, 0 when every object walks a straight line.
+// declared top_acceleration, 0 when every object walks a straight line. The worst object Z
+// (the robust invariant set) is built for; each object's prediction uses its own
+// (Cylinder::acceleration_bound, as measured).
 double acceleration_bound(const Scenario& scenario);
 
 // The samples a run of the scenario simulates at most: max_time / dt, rounded up.
