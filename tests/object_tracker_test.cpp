@@ -69,8 +69,9 @@ constexpr double kDt = 0.1;      // the sample time (s)
 constexpr std::size_t kIds = 4;
 
 // One object measured at time t, its frame `age` old: at `position` then, velocity measured as
-// `velocity`.
-Measurement frame(double t, Vector2d position, Vector2d velocity, double age, int id = 0) {
+// `velocity`, its acceleration bound a_max.
+Measurement frame(double t, Vector2d position, Vector2d velocity, double age, double a_max,
+                  int id = 0) {
   Measurement m;
   m.t = t;
   ObjectMeasurement o;
@@ -80,6 +81,7 @@ Measurement frame(double t, Vector2d position, Vector2d velocity, double age, in
   o.height = 1.8;
   o.radius = 0.3;
   o.age = age;
+  o.acceleration = a_max;
   m.objects.push_back(o);
   return m;
 }
@@ -108,7 +110,7 @@ TEST_CASE("a standing object: the velocity bound shrinks from delta_v to a_max T
     const double t = k * kDt;
     // Errors a third of delta_v: the measured discs hold the positions' disc about zero.
     const ObjectMeasurement& e =
-        tracker.update(frame(t, p, sensor_error(k, 1.0 / 3.0), 0.1), a_max).objects.front();
+        tracker.update(frame(t, p, sensor_error(k, 1.0 / 3.0), 0.1, a_max)).objects.front();
     require_holds(e, Vector2d::Zero());
     CHECK(tracker.restarted(0) == (k == 0));
     if (k == 0) CHECK(e.velocity_bound == kDeltaV);
@@ -123,7 +125,7 @@ TEST_CASE("a standing object: the velocity bound shrinks from delta_v to a_max T
   ObjectTracker still(kDeltaV, kDt, kIds);
   for (int k = 0; k < 3; ++k)
     bound =
-        still.update(frame(k * kDt, p, sensor_error(k), 0.1), 0.0).objects.front().velocity_bound;
+        still.update(frame(k * kDt, p, sensor_error(k), 0.1, 0.0)).objects.front().velocity_bound;
   CHECK(bound < 1e-8);
 }
 
@@ -135,7 +137,7 @@ TEST_CASE("a steady walker: its velocity is known from two frames, the delay com
   for (int k = 0; k < 6; ++k) {
     const double t = k * kDt, stamp = t - ages[k];
     const ObjectMeasurement& e =
-        tracker.update(frame(t, p0 + v * stamp, v + sensor_error(k), ages[k]), 0.0).objects.front();
+        tracker.update(frame(t, p0 + v * stamp, v + sensor_error(k), ages[k], 0.0)).objects.front();
     require_holds(e, v);
     if (k == 0) {
       CHECK(e.velocity_bound == kDeltaV);
@@ -159,7 +161,7 @@ TEST_CASE("a turn beyond a_max starts the track over from the measurement") {
   for (int k = 0; k <= 11; ++k) {
     const double t = k * kDt + 0.1, stamp = t - 0.1;
     const ObjectMeasurement& e =
-        tracker.update(frame(t, truth(stamp), velocity(stamp), 0.1), a_max).objects.front();
+        tracker.update(frame(t, truth(stamp), velocity(stamp), 0.1, a_max)).objects.front();
     require_holds(e, velocity(stamp));
     if (k == 10) bound_before = e.velocity_bound;  // the stamp at the corner, still on +x
     if (k == 11) {
@@ -183,12 +185,12 @@ TEST_CASE("a late frame leaves the track as it is; a reappearing object starts o
   for (int k = 0; k < 10; ++k) {
     const double t = k * kDt, stamp = t - 0.1;
     last =
-        tracker.update(frame(t, p0 + v * stamp, v + sensor_error(k), 0.1), a_max).objects.front();
+        tracker.update(frame(t, p0 + v * stamp, v + sensor_error(k), 0.1, a_max)).objects.front();
   }
   // At t = 1.0 the frame is 0.35 s old, older than the track's latest (0.8 s).
   const double t = 1.0, stamp = t - 0.35;
   const ObjectMeasurement& late =
-      tracker.update(frame(t, p0 + v * stamp, v + sensor_error(10), 0.35), a_max).objects.front();
+      tracker.update(frame(t, p0 + v * stamp, v + sensor_error(10), 0.35, a_max)).objects.front();
   CHECK_FALSE(tracker.restarted(0));
   CHECK(late.position == last.position);
   CHECK(late.velocity == last.velocity);
@@ -198,7 +200,7 @@ TEST_CASE("a late frame leaves the track as it is; a reappearing object starts o
   // Not reported at 1.1 and 1.2 s: at 1.3 s it is back, and its track starts over.
   const double back = 1.3;
   const ObjectMeasurement& again =
-      tracker.update(frame(back, p0 + v * (back - 0.1), v + sensor_error(13), 0.1), a_max)
+      tracker.update(frame(back, p0 + v * (back - 0.1), v + sensor_error(13), 0.1, a_max))
           .objects.front();
   CHECK(tracker.restarted(0));
   CHECK(again.velocity_bound == kDeltaV);
@@ -209,8 +211,8 @@ TEST_CASE("untracked, each object is its latest measurement with delta_v") {
   ObjectTracker tracker(kDeltaV, kDt, kIds, false);
   CHECK_FALSE(tracker.tracked());
   for (int k = 0; k < 5; ++k) {
-    const Measurement m = frame(k * kDt, Vector2d(1.0, 2.0), sensor_error(k), 0.07, 2);
-    const ObjectMeasurement& e = tracker.update(m, 0.5).objects.front();
+    const Measurement m = frame(k * kDt, Vector2d(1.0, 2.0), sensor_error(k), 0.07, 0.5, 2);
+    const ObjectMeasurement& e = tracker.update(m).objects.front();
     CHECK(e.id == 2);
     CHECK(e.position == m.objects.front().position);
     CHECK(e.velocity == m.objects.front().velocity);
@@ -227,7 +229,7 @@ TEST_CASE("the tracker refuses a negative velocity error or a sample time that i
 
 TEST_CASE("update() allocates nothing once it holds room for the ids") {
   ObjectTracker tracker(kDeltaV, kDt, kIds);
-  Measurement m = frame(0.0, Vector2d(4.0, 0.0), Vector2d(-0.5, 0.0), 0.1, 0);
+  Measurement m = frame(0.0, Vector2d(4.0, 0.0), Vector2d(-0.5, 0.0), 0.1, 0.5);
   m.objects.push_back(m.objects.front());
   m.objects.back().id = 3;
   double sum = 0.0;
@@ -235,7 +237,7 @@ TEST_CASE("update() allocates nothing once it holds room for the ids") {
   for (int k = 0; k < 100; ++k) {
     m.t = k * kDt;
     for (ObjectMeasurement& o : m.objects) o.position = Vector2d(4.0 - 0.5 * (m.t - 0.1), o.id);
-    for (const ObjectMeasurement& e : tracker.update(m, 0.5).objects) sum += e.velocity_bound;
+    for (const ObjectMeasurement& e : tracker.update(m).objects) sum += e.velocity_bound;
   }
   CHECK(g_allocations.load() == before);
   CHECK(std::isfinite(sum));

@@ -88,7 +88,8 @@ bool ObjectTracker::advance(Track& tr, const ObjectMeasurement& o, double stamp,
   return true;
 }
 
-ObjectMeasurement ObjectTracker::estimate(const ObjectMeasurement& o, double t, double a_max) {
+ObjectMeasurement ObjectTracker::estimate(const ObjectMeasurement& o, double t) {
+  const double a_max = o.acceleration;
   ObjectMeasurement e = o;
   e.velocity_bound = velocity_error_;
   if (!tracked_ || o.id < 0 || !finite(o, t) || !(a_max >= 0.0)) return e;
@@ -112,11 +113,11 @@ ObjectMeasurement ObjectTracker::estimate(const ObjectMeasurement& o, double t, 
   return e;
 }
 
-const Measurement& ObjectTracker::update(const Measurement& m, double a_max) {
+const Measurement& ObjectTracker::update(const Measurement& m) {
   out_.t = m.t;
   out_.x = m.x;
   out_.objects.clear();
-  for (const ObjectMeasurement& o : m.objects) out_.objects.push_back(estimate(o, m.t, a_max));
+  for (const ObjectMeasurement& o : m.objects) out_.objects.push_back(estimate(o, m.t));
   return out_;
 }
 

@@ -130,7 +130,7 @@ Joints RmpcController::clamp(Joints u, const Joints& x) const {
 }
 
 double RmpcController::reach(const ObjectMeasurement& o, double ahead) const {
-  const double a = settings_.object_acceleration;
+  const double a = o.acceleration;
   return a > 0.0 ? o.velocity_bound * ahead + 0.5 * a * ahead * ahead : o.velocity_bound * ahead;
 }
 
@@ -354,9 +354,8 @@ Command RmpcController::step(const Measurement& m) {
     done_ = true;
     return Command{};
   }
-  const double a_max = settings_.object_acceleration;
   if (!guard_) {
-    Command cmd = decide(tracker_.update(m, a_max));
+    Command cmd = decide(tracker_.update(m));
     cmd.predictions = predictions_;
     return cmd;
   }
@@ -371,7 +370,7 @@ Command RmpcController::step(const Measurement& m) {
     cmd.mode = Mode::kStopped;
     cmd.stop_cause = cause;
   } else {
-    cmd = decide(tracker_.update(checked, a_max));
+    cmd = decide(tracker_.update(checked));
   }
   cmd.guard_events = guard_->events();
   cmd.predictions = predictions_;

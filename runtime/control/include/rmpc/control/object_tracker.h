@@ -5,8 +5,9 @@
 //
 // It rests on what the sensor guarantees (the paper's W, eq. 20, as sim::SensorModel draws it):
 // a measured position is exact at its time stamp t - age, the age is exact, the measured velocity
-// is within delta_v of the truth; and on the object's acceleration being at most a_max (what its
-// motion declares; 0 for a straight walker). Then the velocity v at the latest stamp lies in
+// is within delta_v of the truth; and on the object's acceleration being at most a_max, as its
+// measurement declares (ObjectMeasurement::acceleration: 0 for a straight walker). Then the
+// velocity v at the latest stamp lies in
 //  - the measured velocity's disc, radius delta_v;
 //  - for each earlier position p_j of the window, T seconds before the latest p, the disc about
 //    the mean velocity (p - p_j) / T of radius a_max T / 2 (+ 2 kPositionTolerance / T);
@@ -54,9 +55,8 @@ class ObjectTracker {
 
   // The estimates of m's objects, in m's order: position at the track's latest stamp, age the
   // time since it (s), velocity the centre of the velocity disc and velocity_bound its radius;
-  // id, radius and height as given. a_max: the objects' acceleration bound (m/s^2). Valid
-  // until the next call.
-  const Measurement& update(const Measurement& m, double a_max);
+  // id, radius, height and acceleration as given. Valid until the next call.
+  const Measurement& update(const Measurement& m);
 
   bool tracked() const { return tracked_; }
   // Whether the object's track started over at its last update (new, reappeared, inconsistent).
@@ -77,7 +77,7 @@ class ObjectTracker {
     double velocity_radius = 0.0;
   };
   // One object's estimate at time t.
-  ObjectMeasurement estimate(const ObjectMeasurement& o, double t, double a_max);
+  ObjectMeasurement estimate(const ObjectMeasurement& o, double t);
   void restart(Track& track, const ObjectMeasurement& o, double stamp) const;
   // Narrows the track to the new frame; false when the history is inconsistent with it.
   bool advance(Track& track, const ObjectMeasurement& o, double stamp, double a_max) const;

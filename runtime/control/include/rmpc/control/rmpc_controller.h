@@ -2,7 +2,7 @@
 // nominal trajectory while nothing threatens it. Each sample every measured object is predicted
 // over the horizon, p_hat(t + i dt) = p + v (age + i dt) (compensating the measurement's delay),
 // its radius grown by the arm's capsule radius, a margin and r_v t + a_max t^2 / 2 with
-// t = age + i dt, the reach the velocity error and the objects' acceleration bound allow (W';
+// t = age + i dt, the reach the velocity error and the object's own acceleration bound allow (W';
 // a_max = 0 is the paper's constant velocity). p, v, age and r_v are the object's track
 // (ObjectTracker); with RmpcSettings::track_objects off, its latest measurement and r_v = delta_v
 // (the paper's). Where a predicted object touches the footprint of
@@ -57,9 +57,6 @@ struct RmpcSettings {
   double height_margin = 0.2;  // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;  // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;  // the disks shrink no faster than this from the arm (m/s)
-  // a_max, the objects' acceleration bound (m/s^2): a prediction t ahead grows by
-  // a_max t^2 / 2 besides r_v t (0: the paper's constant velocity).
-  double object_acceleration = 0.0;
   // Each object predicted from its track (ObjectTracker: the velocity's error bound narrowed by
   // its history); false: from its latest measurement alone, with delta_v (the paper's).
   bool track_objects = true;
@@ -134,7 +131,7 @@ class RmpcController final : public Controller {
   bool rejoin_clear(const Measurement& m, double s) const;
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
   // How far an object can be from its prediction `ahead` seconds on (m): W' without the radii,
-  // with the tracker's bound on its velocity.
+  // with the tracker's bound on its velocity and the object's own acceleration bound.
   double reach(const ObjectMeasurement& o, double ahead) const;
   model::Joints<double> clamp(model::Joints<double> u, const model::Joints<double>& x) const;
 
