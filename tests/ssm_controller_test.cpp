@@ -197,7 +197,11 @@ TEST_CASE("critical region: stop with the phase clock frozen", "[ssm]") {
 }
 
 TEST_CASE("objects are predicted to now and measured to their surface", "[ssm]") {
-  SsmController c = make_controller();
+  // Each measurement on its own (the paper's prediction): a tracker would keep the first,
+  // newer frame over the second, older one.
+  SsmParameters untracked;
+  untracked.track_objects = false;
+  SsmController c(default_arm(), NominalTrajectory(default_arm(), test_task(2)), untracked);
   const Joints x = c.trajectory().x(0.0);
   Measurement m = measure(x);
   ObjectMeasurement o = object_at(x, {0.0, 5.3});
