@@ -65,7 +65,8 @@ Scenario with(std::string_view tables, const char* file = "short.toml") {
 RunResult run(const std::string& controller, const Scenario& sc) {
   rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
   if (controller == "ssm") {
-    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), sc.ssm, {}, sc.guard);
+    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), rmpc::sim::ssm_parameters(sc),
+                                     {}, sc.guard);
     return rmpc::sim::Simulator(sc).run(ssm);
   }
   rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
@@ -147,9 +148,14 @@ TEST_CASE("NaN and infinite positions: refused, predicted and counted") {
     INFO(controller);
     const RunResult r = run(controller, sc);
     const int injected = count(r, RunEventKind::kInvalid);
+    // The sample at which a controller finds the task done, its last, it reads no measurement.
+    const double last = r.summary.completion_time - 1.5 * sc.arm.dt;
+    const auto seen = std::count_if(r.events.begin(), r.events.end(), [&](const auto& e) {
+      return e.kind == RunEventKind::kInvalid && e.t < last;
+    });
     CHECK(injected > 20);
-    CHECK(count(r, RunEventKind::kRejected, "non-finite") == injected);
-    CHECK(r.summary.measurements_rejected == injected);
+    CHECK(count(r, RunEventKind::kRejected, "non-finite") == seen);
+    CHECK(r.summary.measurements_rejected == seen);
     CHECK(r.summary.faults_injected == injected);
     CHECK(r.summary.predictions >= injected - 2);  // but for a first report, never valid
     CHECK(r.summary.collisions == 0);
@@ -349,7 +355,10 @@ TEST_CASE("a faulty run is a function of its scenario and seed") {
 TEST_CASE("the safety monitor stops a baseline fooled by old frames before it strikes") {
   // Every frame of paper.toml 10 s late, no guard: the baseline steers by where the objects were
   // and drives into one. The monitor grows each reachable set by the frames' age and stops it.
-  const std::string late = "\n[faults.late]\nrate = 1.0\nextra = 10.0\n";
+  // With the paper's prediction: a tracker knows a straight walker's velocity exactly, and so
+  // where it is 10 s on.
+  const std::string late =
+      "\n[faults.late]\nrate = 1.0\nextra = 10.0\n[prediction]\nobjects = \"measured\"\n";
   const RunResult blind = run("ssm", with(late, "paper.toml"));
   CHECK(blind.summary.collisions > 0);
   CHECK(blind.summary.monitor_interventions == 0);
@@ -375,9 +384,13 @@ TEST_CASE("the safety monitor stops a baseline fooled by old frames before it st
 }
 
 TEST_CASE("with clean measurements and slow walkers, the monitor does not get in the way") {
+  // With the paper's prediction. The monitor trusts no measured velocity: the tracked RMPC passes
+  // closer to a walker than the monitor's reachable set allows, and the monitor slows it.
+  const std::string paper = "\n[prediction]\nobjects = \"measured\"\n";
   for (const char* controller : {"ssm", "rmpc"}) {
     INFO(controller);
-    const RunResult a = run(controller, with("")), b = run(controller, with(kMonitor));
+    const RunResult a = run(controller, with(paper)),
+                    b = run(controller, with(paper + std::string(kMonitor)));
     CHECK(b.summary.monitor_interventions == 0);
     CHECK(same_rows(a, b));
   }
