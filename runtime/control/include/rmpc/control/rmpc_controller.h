@@ -53,7 +53,7 @@ namespace rmpc::control {
 
 struct RmpcSettings {
   double link_radius = 0.1;    // the arm's capsule radius (m)
-  double margin = 0.15;        // added to every object's radius for the footprint test (m)
+  double margin = 0.25;        // added to every object's radius for the footprint test (m)
   double height_margin = 0.2;  // the raised floor clears h + delta_z by this (m)
   double lift_reserve = 0.15;  // fly over only objects this far below lift_limit() (m)
   double retract_speed = 0.8;  // the disks shrink no faster than this from the arm (m/s)
