@@ -79,7 +79,7 @@ add_test(NAME codegen_independent_test
 
 # The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
-          ssm_controller_test measurement_guard_test)
+          ssm_controller_test measurement_guard_test station_watch_test)
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
   target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -116,6 +116,11 @@ target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJE
 rmpc_add_test(fault_injection_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim)
 target_include_directories(fault_injection_test PRIVATE support)
 target_compile_definitions(fault_injection_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Blocked stations in the closed loop, for both controllers, and their run file.
+rmpc_add_test(blocked_station_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim)
+target_compile_definitions(blocked_station_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(blocked_station_test PRIVATE support)  # scratch_dir.h
 
 # The motion models, and the prediction misses of both controllers in the closed loop.
 rmpc_add_test(motion_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim rmpc::config)

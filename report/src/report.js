@@ -128,7 +128,7 @@ function perRun(parent, title, yLabel, pick, extraSeries = [], extraColumns = []
 
 function summaryTable(parent) {
   const rows = [
-    ['task done', (s) => (s.task_done ? 'yes' : 'no (max_time reached)')],
+    ['task done', (s) => (s.task_done ? 'yes' : `no: ${s.unfinished || 'time ran out'}`)],
     ['completion time', (s) => (s.task_done ? fmt(s.completion_time, 2, 's') : '—')],
     ['cycles done', (s) => String(s.cycles_done)],
     ['simulated time', (s) => fmt(s.simulated_time, 2, 's')],
@@ -137,6 +137,7 @@ function summaryTable(parent) {
     ['collisions (arm moving)', (s) => String(s.collisions)],
     ['struck while stopped', (s) => String(s.struck_while_stopped)],
     ['time stopped', (s) => fmt(s.time_stopped, 2, 's')],
+    ['time blocked at a station', (s) => `${fmt(s.time_blocked ?? 0, 2, 's')} (${s.blocks ?? 0})`],
     ['time in RMPC mode', (s) => fmt(s.time_rmpc, 2, 's')],
     ['solves', (s) => String(s.solves)],
     ['solve time median', (s) => (s.solves ? fmt(s.solve_ms_median, 2, 'ms') : '—')],
@@ -486,8 +487,8 @@ function replayCursor(u) {
 // ---- Fault events -------------------------------------------------------------------------
 
 // The kinds of rmpc::sim::RunEventKind, in its order; a kind not listed gets a lane of its own.
-const eventKinds = ['dropout', 'missed', 'invalid', 'outlier', 'frozen', 'late', 'rejected', 'predicted', 'stop', 'fallback', 'intervention'];
-const eventColors = ['#7f3c8d', '#11a579', '#f2b701', '#a0522d', '#3969ac', '#80ba5a', '#e68310', '#008695', '#d62728', '#4b4b8f', '#e73f74'];
+const eventKinds = ['dropout', 'missed', 'invalid', 'outlier', 'frozen', 'late', 'rejected', 'predicted', 'stop', 'fallback', 'intervention', 'blocked', 'unblocked'];
+const eventColors = ['#7f3c8d', '#11a579', '#f2b701', '#a0522d', '#3969ac', '#80ba5a', '#e68310', '#008695', '#d62728', '#4b4b8f', '#e73f74', '#8c564b', '#2ca02c'];
 const eventColor = (k) => eventColors[eventKinds.indexOf(k)] ?? '#555555';
 const kMaxEventRows = 5000;  // per run, in the table; the chart shows them all
 
@@ -549,7 +550,8 @@ function eventsSection() {
   const source = data.runs.map((r) => `${r.controller}: ${r.events_file || (r.file ? 'no events file beside the run' : 'as simulated')}`).join('; ');
   const s = section('Fault events',
     'What the scenario\'s [faults] injected (dropout, missed, invalid, outlier, frozen, late), what the controller\'s guard made of it ' +
-    '(rejected with its cause, predicted), and each stop as it begins or changes cause and each fallback, with its cause. ' +
+    '(rejected with its cause, predicted), and each stop as it begins or changes cause and each fallback, with its cause; ' +
+    'a station an object keeps the arm from (blocked, with the station and the object) and the arm going on to it (unblocked). ' +
     `On the report's time axis, one lane per kind; hover over a marker for the events of that sample; a click on a row moves the replay there. From: ${source}.`, 'fault-events');
   const withEvents = data.runs.filter((r) => r.events.t.length > 0);
   if (!withEvents.length) s.append(el('p', { class: 'note', text: 'No run has a fault event.' }));

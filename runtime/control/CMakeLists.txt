@@ -12,7 +12,8 @@ add_library(rmpc_control
   src/phase.cpp
   src/rmpc_controller.cpp
   src/robust_invariant_set.cpp
-  src/ssm_controller.cpp)
+  src/ssm_controller.cpp
+  src/station_watch.cpp)
 add_library(rmpc::control ALIAS rmpc_control)
 target_include_directories(rmpc_control
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -49,6 +49,9 @@ void add_causes(const RunRecord& r, FamilyStatistics& s) {
   s.monitor_interventions += r.monitor_interventions;
   s.faults_injected += r.faults_injected;
   s.measurements_rejected += r.measurements_rejected;
+  s.ended_blocked += r.ended_blocked ? 1 : 0;
+  s.ended_stopped += r.ended_stopped ? 1 : 0;
+  s.blocks += r.blocks;
 }
 
 }  // namespace
@@ -151,22 +154,25 @@ void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& row
     for (const long x : v) text += fmt::format("{}{}", text.empty() ? "" : "/", x);
     return text;
   };
-  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-             "", w, "", cw, "", "collisions", "unavoid", "struck", "monitor",
-             "stops at base/critical/", "fallbacks failed/time/", "faults", "measures", "ratio");
-  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-             "family", w, "ctrl", cw, "runs", "runs/total", "-able", "stopped", "interv",
-             "object lost/never valid", "iterations/injected", "injectd", "refused", "median");
+  constexpr const char* kLine =
+      "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>14} {:>6} {:>6}\n";
+  fmt::print(out, kLine, "", w, "", cw, "", "collisions", "unavoid", "struck", "monitor",
+             "stops at base/critical/", "fallbacks failed/time/", "faults", "measures", "not done",
+             "block", "ratio");
+  fmt::print(out, kLine, "family", w, "ctrl", cw, "runs", "runs/total", "-able", "stopped",
+             "interv", "object lost/never valid", "iterations/injected", "injectd", "refused",
+             "blkd/stop/time", "-ages", "median");
   for (const FamilyStatistics& s : rows) {
     const StopCounts& st = s.stops_by;
     const FallbackCounts& fb = s.fallbacks_by;
-    fmt::print(out,
-               "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
-               s.family, w, s.controller, cw, s.runs, slashed({s.collided, s.collisions}),
-               s.unavoidable, s.struck, s.monitor_interventions,
-               slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
-               slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}),
-               s.faults_injected, s.measurements_rejected, number(s.ratio.median, 3));
+    const long ran_out = s.unfinished - s.ended_blocked - s.ended_stopped;
+    fmt::print(
+        out, kLine, s.family, w, s.controller, cw, s.runs, slashed({s.collided, s.collisions}),
+        s.unavoidable, s.struck, s.monitor_interventions,
+        slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
+        slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}), s.faults_injected,
+        s.measurements_rejected, slashed({s.ended_blocked, s.ended_stopped, ran_out}), s.blocks,
+        number(s.ratio.median, 3));
   }
 }
 

@@ -16,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using R = RunRecord;
 
-const std::array<RunColumn, 41> kColumns = {{
+const std::array<RunColumn, 45> kColumns = {{
     {"objects", &R::objects},
     {"fastest", &R::fastest},
     {"beyond_assumed_speed", &R::beyond_assumed_speed},
@@ -54,6 +54,10 @@ const std::array<RunColumn, 41> kColumns = {{
     {"measurements_rejected", &R::measurements_rejected},
     {"predictions", &R::predictions},
     {"monitor_interventions", &R::monitor_interventions},
+    {"blocks", &R::blocks},
+    {"time_blocked", &R::time_blocked},
+    {"ended_blocked", &R::ended_blocked},
+    {"ended_stopped", &R::ended_stopped},
     {"solve_ms_median", &R::solve_ms_median, true},
     {"solve_ms_p99", &R::solve_ms_p99, true},
     {"solve_ms_max", &R::solve_ms_max, true},
@@ -168,6 +172,10 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.measurements_rejected = s.measurements_rejected;
   r.predictions = s.predictions;
   r.monitor_interventions = s.monitor_interventions;
+  r.blocks = s.blocks;
+  r.time_blocked = s.time_blocked;
+  r.ended_blocked = s.outcome() == sim::RunSummary::Outcome::kBlocked ? 1 : 0;
+  r.ended_stopped = s.outcome() == sim::RunSummary::Outcome::kStopped ? 1 : 0;
   r.solve_ms_median = s.solve_ms_median;
   r.solve_ms_p99 = s.solve_ms_p99;
   r.solve_ms_max = s.solve_ms_max;

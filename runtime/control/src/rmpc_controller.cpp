@@ -79,6 +79,11 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   const ArmEnvelope envelope = arm_envelope(arm_);
   lift_limit_ = envelope.lift_limit;
   retract_radius_ = envelope.retract_radius;
+  // The waiting pose's radii: home's, never inside what the arm can retract into.
+  const model::ArmPoints<double> home =
+      model::arm_points<double>(arm_.links, trajectory_.waypoints().home);
+  wait_in_ = std::max({retract_radius_, home.p2.head<2>().norm(), home.p3.head<2>().norm()});
+  wait_out_ = std::max(retract_radius_, home.p4.head<2>().norm());
   // Sized once; assess() fills them every sample.
   for (auto* stage : {&z_req_, &r_in_, &r_out_, &theta_lo_, &theta_hi_})
     stage->assign(static_cast<std::size_t>(horizon_), 0.0);
@@ -172,6 +177,8 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   const double theta_now = m.x[3];
   d_min_ = std::numeric_limits<double>::infinity();
   predictions_.clear();
+  holder_ = ClockHolder{};
+  double deepest = 0.0;  // the holder's d_arm - grow
   for (const ObjectMeasurement& o : m.objects) {
     const double z_over = o.height + arm_.delta_z + settings_.height_margin;
     // Fly over it or retract from it, whichever asks less of the arm from where it is now (the
@@ -203,6 +210,10 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
               .distance,
           footprint_distance(now, p).distance);
       if (d_arm < grow) t.any = true;
+      if (d_arm - grow < deepest) {
+        deepest = d_arm - grow;
+        holder_ = ClockHolder{o.id, predicted(o, o.age), grown(o, o.age)};
+      }
       if (inner >= r_eff) continue;  // beyond the arm's reach
 
       // X_r at this stage. What the arm must do to have this object in its vertical plane:
@@ -237,6 +248,14 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
         r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - moved));
     }
   }
+  // A station blocked (at the last sample): the disks shrink towards home's radii as fast as the
+  // arm retracts, and rmpc_command turns it to home's bearing; every object's constraints stay.
+  if (watch_.blocked())
+    for (std::size_t k = 0; k < static_cast<std::size_t>(horizon_); ++k) {
+      const double moved = settings_.retract_speed * static_cast<double>(k + 1) * dt;
+      r_in_[k] = std::min(r_in_[k], std::max(wait_in_, in_now - moved));
+      r_out_[k] = std::min(r_out_[k], std::max(wait_out_, out_now - moved));
+    }
   return t;
 }
 
@@ -260,7 +279,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     return params_[static_cast<std::size_t>(b.at(k, i))];
   };
   for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i];
-  p(l.theta_ref, 0) = trajectory_.x(s_ + n * arm_.dt)[3];  // progress: the base rotation ahead
+  // Progress, the base rotation ahead; blocked at a station, home's bearing (the waiting pose).
+  p(l.theta_ref, 0) =
+      watch_.blocked() ? trajectory_.waypoints().home[3] : trajectory_.x(s_ + n * arm_.dt)[3];
   for (int k = 0; k < n; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     p(l.z_req, k) = z_req_[uk];
@@ -347,6 +368,12 @@ double RmpcController::rejoin_point(const Joints& x) const {
 }
 
 Command RmpcController::step(const Measurement& m) {
+  Command cmd = sample(m);
+  if (!done_) cmd.blocked = watch_.update(trajectory_, m.t, s_, holder_);
+  return cmd;
+}
+
+Command RmpcController::sample(const Measurement& m) {
   if (done_ ||
       (s_ >= trajectory_.duration() &&
        (m.x - trajectory_.final_state()).lpNorm<Eigen::Infinity>() <= settings_.done_tolerance)) {
@@ -362,6 +389,7 @@ Command RmpcController::step(const Measurement& m) {
   Command cmd;
   if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
     predictions_.clear();
+    holder_ = ClockHolder{};
     if (since_solve_ >= 0) ++since_solve_;
     state_ = State::kStopped;
     stop_cause_ = cause;

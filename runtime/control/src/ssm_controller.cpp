@@ -41,6 +41,12 @@ SsmController::SsmController(const config::ArmConfig& arm, NominalTrajectory tra
 }
 
 Command SsmController::step(const Measurement& m) {
+  Command cmd = sample(m);
+  if (!done_) cmd.blocked = watch_.update(trajectory_, m.t, s_, holder_);
+  return cmd;
+}
+
+Command SsmController::sample(const Measurement& m) {
   const double duration = trajectory_.duration();
   if (done_ || (s_ >= duration && (m.x - trajectory_.final_state()).lpNorm<Eigen::Infinity>() <=
                                       tracking_.tolerance)) {
@@ -50,6 +56,7 @@ Command SsmController::step(const Measurement& m) {
     return cmd;
   }
   predictions_.clear();
+  holder_ = ClockHolder{};
   if (!guard_) {
     Command cmd = decide(m);
     cmd.predictions = predictions_;
@@ -77,6 +84,7 @@ Command SsmController::decide(const Measurement& m) {
   const Eigen::Vector2d pr = arm.p4.head<2>();
   double d_min = std::numeric_limits<double>::infinity();
   Eigen::Vector2d push = Eigen::Vector2d::Zero();  // (m/s)
+  ClockHolder nearest_object;
   for (const ObjectMeasurement& o : m.objects) {
     const Eigen::Vector2d ph = o.position + o.velocity * o.age;
     // Where the measurement allows it to be now; r3 is the margin for the rest.
@@ -87,6 +95,7 @@ Command SsmController::decide(const Measurement& m) {
     const double centre = nearest.distance;
     const double d =
         params_.object_acceleration > 0.0 ? centre - o.radius - drift : centre - o.radius;
+    if (d < d_min) nearest_object = ClockHolder{o.id, ph, o.radius + drift + params_.r3};
     d_min = std::min(d_min, d);
     if (d >= params_.r3 && d <= params_.r2 && centre > 0.0)
       push += params_.repulsive_gain / (d * d) * (away / centre);
@@ -96,6 +105,7 @@ Command SsmController::decide(const Measurement& m) {
   if (d_min < params_.r3) {
     cmd.mode = Mode::kStopped;  // u = 0, s frozen
     cmd.stop_cause = StopCause::kCriticalRegion;
+    holder_ = nearest_object;
     return cmd;
   }
   const bool slowed = d_min <= params_.r2;

@@ -53,6 +53,7 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.key("summary");
   w.begin_object();
   w.field("task_done", s.task_done);
+  w.field("unfinished", s.unfinished);
   w.field("completion_time", s.completion_time);
   w.field("cycles_done", s.cycles_done);
   w.field("simulated_time", s.simulated_time);
@@ -74,6 +75,8 @@ void write_summary(JsonWriter& w, const sim::RunSummary& s) {
   w.field("faults_injected", s.faults_injected);
   w.field("measurements_rejected", s.measurements_rejected);
   w.field("predictions", s.predictions);
+  w.field("blocks", s.blocks);
+  w.field("time_blocked", s.time_blocked);
   w.end_object();
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "rmpc/sim/sorted_statistics.h"
 
@@ -26,8 +27,9 @@ struct Column {
   int with_miss = 0;
   int stops_at_base = 0, stops_critical = 0, stops_lost = 0, stops_never_valid = 0;
   int fallbacks_failed = 0, fallbacks_over = 0, fallbacks_injected = 0;
+  int blocks = 0, ended_blocked = 0, ended_stopped = 0, ran_out = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
-  std::vector<double> completion, stopped, rmpc_time;
+  std::vector<double> completion, stopped, rmpc_time, blocked;
 };
 
 Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
@@ -59,6 +61,12 @@ Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
     c.worst_clearance = std::min(c.worst_clearance, s.min_clearance);
     c.stopped.push_back(s.time_stopped);
     c.rmpc_time.push_back(s.time_rmpc);
+    c.blocks += s.blocks;
+    c.blocked.push_back(s.time_blocked);
+    const RunSummary::Outcome o = s.outcome();
+    c.ended_blocked += o == RunSummary::Outcome::kBlocked ? 1 : 0;
+    c.ended_stopped += o == RunSummary::Outcome::kStopped ? 1 : 0;
+    c.ran_out += o == RunSummary::Outcome::kTimeRanOut ? 1 : 0;
   }
   return c;
 }
@@ -92,6 +100,10 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
   };
   row("", "rmpc", "ssm");
   row("tasks done", fmt::format("{}/{}", r.done, n), fmt::format("{}/{}", s.done, n));
+  const auto ended = [](const Column& c) {
+    return fmt::format("{} / {} / {}", c.ended_blocked, c.ended_stopped, c.ran_out);
+  };
+  row("  not done: blocked / stopped / ran out", ended(r), ended(s));
   const double r_mean = mean(r.completion), s_mean = mean(s.completion);
   row("completion time median", fmt::format("{:.2f} s", median(r.completion)),
       fmt::format("{:.2f} s", median(s.completion)));
@@ -106,6 +118,8 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
       fmt::format("{:.3f} m", s.worst_clearance));
   row("time stopped mean", fmt::format("{:.2f} s", mean(r.stopped)),
       fmt::format("{:.2f} s", mean(s.stopped)));
+  row("time blocked mean", fmt::format("{:.2f} s ({})", mean(r.blocked), r.blocks),
+      fmt::format("{:.2f} s ({})", mean(s.blocked), s.blocks));
   row("time in RMPC mode mean", fmt::format("{:.2f} s", mean(r.rmpc_time)), "");
   const double solve_median = median(solves), solve_p99 = nearest_rank(solves, 0.99);
   row("solves", fmt::format("{}", solves.size()), "");
@@ -132,6 +146,10 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
              "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
              "worst {:.3f} (the paper: 0.603)\n",
              ratios.size(), median(ratios), mean_ratio, worst_ratio);
+  for (const BatchEntry& e : b.entries)
+    for (const auto& [name, run] : {std::pair{"rmpc", &e.rmpc}, std::pair{"ssm", &e.ssm}})
+      if (!run->task_done)
+        fmt::print(out, "not done: seed {} {}: {}\n", e.seed, name, run->unfinished);
   fmt::print(out, "simulated {:.0f} s in {:.1f} s: {:.1f}x real time\n", b.simulated_time,
              b.wall_time, b.wall_time > 0 ? b.simulated_time / b.wall_time : 0.0);
 }

@@ -28,9 +28,10 @@ constexpr std::string_view kMetaPrefix = "# rmpc run: ";
 constexpr std::size_t kFixedColumns = 17;  // t .. clearance
 constexpr std::size_t kObjectColumns = 4;
 constexpr std::array<std::string_view, 2> kControllers = {"rmpc", "ssm"};
-// The first line's keys, in the order they are written; all but seed, unavoidable and the
-// prediction counts (absent in a file written before they were recorded) are required.
-constexpr std::array<std::string_view, 16> kMetaKeys = {"controller",
+// The first line's keys, in the order they are written; all but seed, unavoidable, the
+// prediction counts (absent in a file written before they were recorded) and unfinished (written
+// only for a run not done) are required.
+constexpr std::array<std::string_view, 17> kMetaKeys = {"controller",
                                                         "scenario",
                                                         "arm",
                                                         "arm_fingerprint",
@@ -45,7 +46,8 @@ constexpr std::array<std::string_view, 16> kMetaKeys = {"controller",
                                                         "struck_while_stopped",
                                                         "unavoidable",
                                                         "prediction_misses",
-                                                        "predictions_checked"};
+                                                        "predictions_checked",
+                                                        "unfinished"};
 constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();
 constexpr std::int64_t kMaxPredictions = std::numeric_limits<long>::max();
 
@@ -131,6 +133,8 @@ void read_meta_value(const CsvLineReader& in, std::string_view key, std::string_
     s.prediction_misses = in.integer_in(value, label, 0, kMaxPredictions);
   else if (key == "predictions_checked")
     s.predictions_checked = in.integer_in(value, label, 0, kMaxPredictions);
+  else if (key == "unfinished")
+    s.unfinished = name_in(in, key, value);
 }
 
 // The first line into `r`; returns the number of samples it announces.
@@ -158,7 +162,8 @@ std::size_t read_meta(CsvLineReader& in, RunResult& r) {
   }
   for (std::string_view key : kMetaKeys) {
     if (key == "seed" || key == "unavoidable" || key == "prediction_misses" ||
-        key == "predictions_checked" || std::find(seen.begin(), seen.end(), key) != seen.end())
+        key == "predictions_checked" || key == "unfinished" ||
+        std::find(seen.begin(), seen.end(), key) != seen.end())
       continue;
     if (key == "samples")
       in.fail(
@@ -254,6 +259,8 @@ void check_outcome(const CsvLineReader& in, const RunResult& r) {
         "min_clearance={}: "
         "a contact is a clearance <= 0, so the file was changed",
         contacts, o.min_clearance));
+  if (o.task_done && !o.unfinished.empty())
+    in.fail_file(fmt::format("the first line has done=1 and unfinished={}", o.unfinished));
   if (o.prediction_misses > o.predictions_checked)
     in.fail_file(fmt::format("the first line has prediction_misses={} above predictions_checked={}",
                              o.prediction_misses, o.predictions_checked));
@@ -282,13 +289,16 @@ void write_run_csv(std::FILE* out, const RunResult& r) {
              "{}controller={}; scenario={}; arm={}; arm_fingerprint={}; dt={}; link_radius={}{}; "
              "samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
              "struck_while_stopped={}; unavoidable={}; prediction_misses={}; "
-             "predictions_checked={}\n",
+             "predictions_checked={}{}\n",
              kMetaPrefix, run_csv_name(r.controller), run_csv_name(r.scenario), run_csv_name(r.arm),
              r.arm_fingerprint, r.dt, r.link_radius,
              r.seed ? fmt::format("; seed={}", *r.seed) : std::string(), r.samples.size(),
              r.summary.task_done ? 1 : 0, r.summary.cycles_done, r.summary.min_clearance,
              r.summary.collisions, r.summary.struck_while_stopped, r.summary.unavoidable_contacts,
-             r.summary.prediction_misses, r.summary.predictions_checked);
+             r.summary.prediction_misses, r.summary.predictions_checked,
+             r.summary.task_done || r.summary.unfinished.empty()
+                 ? std::string()
+                 : fmt::format("; unfinished={}", run_csv_name(r.summary.unfinished)));
   fmt::print(out, "{}\n", run_csv_header(r.object_count));
   fmt::memory_buffer row;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {

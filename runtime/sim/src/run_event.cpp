@@ -5,9 +5,9 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::array<std::string_view, 11> kNames = {
-    "dropout",  "missed",    "invalid", "outlier",  "frozen",      "late",
-    "rejected", "predicted", "stop",    "fallback", "intervention"};
+constexpr std::array<std::string_view, 13> kNames = {
+    "dropout",   "missed", "invalid",  "outlier",      "frozen",  "late",     "rejected",
+    "predicted", "stop",   "fallback", "intervention", "blocked", "unblocked"};
 // The names of control::guard_event_name (but "predicted", an event of its own),
 // control::stop_cause_name and control::fallback_cause_name, but "none".
 constexpr std::array<std::string_view, 4> kRejectedCauses = {"non-finite", "too old",
@@ -15,6 +15,8 @@ constexpr std::array<std::string_view, 4> kRejectedCauses = {"non-finite", "too 
 constexpr std::array<std::string_view, 4> kStopCauses = {"object at base", "critical region",
                                                          "object lost", "no valid measurement"};
 constexpr std::array<std::string_view, 2> kInterventionCauses = {"slowed", "stopped"};
+// control::phase_name of the stations.
+constexpr std::array<std::string_view, 2> kStations = {"pick", "place"};
 constexpr std::array<std::string_view, 5> kFallbackCauses = {"solve failed", "over time budget",
                                                              "over iteration budget", "injected",
                                                              "injected over budget"};
@@ -41,6 +43,9 @@ std::span<const std::string_view> run_event_causes(RunEventKind k) {
       return kFallbackCauses;
     case RunEventKind::kIntervention:
       return kInterventionCauses;
+    case RunEventKind::kBlocked:
+    case RunEventKind::kUnblocked:
+      return kStations;
     default:
       return {};
   }

@@ -47,6 +47,28 @@ std::string_view cause_in(const CsvLineReader& in, std::string_view text, RunEve
                       run_event_name(kind), list));
 }
 
+// A blocked event (the last of `events`) names an object and comes while no blockage is in force
+// (`open`: its index, or none); an unblocked one lifts the blockage in force, naming its object
+// and station.
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+void check_blockage(const CsvLineReader& in, const std::vector<RunEvent>& events,
+                    std::size_t& open) {
+  const RunEvent& e = events.back();
+  if (e.kind == RunEventKind::kBlocked) {
+    if (e.object < 0) in.fail("column object: a blocked event must name an object, not -1");
+    if (open != kNone)
+      in.fail(
+          fmt::format("a blocked event while object {} still blocks the {} (no unblocked event)",
+                      events[open].object, events[open].cause));
+    open = events.size() - 1;
+  } else if (e.kind == RunEventKind::kUnblocked) {
+    if (open == kNone || events[open].object != e.object || events[open].cause != e.cause)
+      in.fail(fmt::format("an unblocked event of object {} at the {} without its blocked event",
+                          e.object, e.cause));
+    open = kNone;
+  }
+}
+
 }  // namespace
 
 std::filesystem::path events_csv_path(const std::filesystem::path& run_csv) {
@@ -76,6 +98,7 @@ void read_events_csv(const std::filesystem::path& path, RunResult& r) {
   r.events.clear();
   std::size_t last = 0;
   const auto most_object = static_cast<std::int64_t>(r.object_count) - 1;
+  std::size_t open = kNone;  // the blockage in force
   while (in.next()) {
     const std::vector<std::string_view> f = in.cells(4);
     const std::size_t sample = sample_at(in, f[0], r);
@@ -86,11 +109,13 @@ void read_events_csv(const std::filesystem::path& path, RunResult& r) {
     if (!kind)
       in.fail(fmt::format(
           "column event: unknown event {} (dropout, missed, invalid, outlier, frozen, late, "
-          "rejected, predicted, stop or fallback)",
+          "rejected, predicted, stop, fallback, intervention, blocked or unblocked)",
           quoted(f[2])));
     r.events.push_back(RunEvent{r.samples[sample].t, object, *kind, cause_in(in, f[3], *kind)});
+    check_blockage(in, r.events, open);
   }
   count_events(r.events, r.summary);
+  fill_outcome(r);
 }
 
 }  // namespace rmpc::sim

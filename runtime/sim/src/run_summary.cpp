@@ -2,8 +2,17 @@
 
 #include <cmath>
 #include <cstddef>
+#include <string_view>
 
 namespace rmpc::sim {
+
+RunSummary::Outcome RunSummary::outcome() const {
+  const std::string_view why = unfinished;
+  if (task_done) return Outcome::kDone;
+  if (why.starts_with("blocked")) return Outcome::kBlocked;
+  if (why.starts_with("protective stop")) return Outcome::kStopped;
+  return Outcome::kTimeRanOut;
+}
 
 double rms_jerk(std::span<const Eigen::Vector3d> p, double dt) {
   if (p.size() < 4) return 0.0;

@@ -87,6 +87,24 @@ void record_reactions(double t, const control::Command& cmd, const Sample* previ
         RunEvent{t, -1, RunEventKind::kFallback, control::fallback_cause_name(cmd.cause)});
 }
 
+// A station an object keeps the arm from, as the controller's report of it begins and ends.
+void record_blockage(double t, const std::optional<control::Blockage>& now,
+                     std::optional<control::Blockage>& before, std::vector<RunEvent>& events) {
+  const auto same = [](const control::Blockage& a, const control::Blockage& b) {
+    return a.object == b.object && a.station == b.station && a.since == b.since;
+  };
+  const auto station = [](RunEventKind kind, const control::Blockage& b) {
+    return run_event_causes(kind)[b.station == control::Phase::kPick ? 0 : 1];
+  };
+  if (before && (!now || !same(*before, *now)))
+    events.push_back(RunEvent{t, before->object, RunEventKind::kUnblocked,
+                              station(RunEventKind::kUnblocked, *before)});
+  if (now && (!before || !same(*before, *now)))
+    events.push_back(
+        RunEvent{t, now->object, RunEventKind::kBlocked, station(RunEventKind::kBlocked, *now)});
+  before = now;
+}
+
 // The controllers' predicted discs waiting for their stage's sample, checked against the truth
 // there (a reactive object's future is known only then).
 class PredictionCheck {
@@ -184,6 +202,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
   };
 
   PredictionCheck predictions;
+  std::optional<control::Blockage> blocked;
   model::Joints<double> x = x0;
   double t = 0.0;
   bool done = false;
@@ -210,6 +229,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     predictions.add(k, cmd.predictions);
     predictions.at(k, t, objects, r.summary);  // stage 0
     record_reactions(t, cmd, r.samples.empty() ? nullptr : &r.samples.back(), r.events);
+    record_blockage(t, cmd.blocked, blocked, r.events);
     // The one place where the controller's command reaches the arm: through the monitor, if any,
     // which sees what the controller saw.
     model::Joints<double> u = cmd.u;

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <fmt/format.h>
+
 namespace rmpc::sim {
 
 void count_events(std::span<const RunEvent> events, RunSummary& s) {
@@ -24,10 +26,54 @@ void count_events(std::span<const RunEvent> events, RunSummary& s) {
         break;
       case RunEventKind::kStop:
       case RunEventKind::kFallback:
+      case RunEventKind::kBlocked:
+      case RunEventKind::kUnblocked:
         break;
       default:
         ++s.faults_injected;
     }
+  }
+}
+
+void fill_outcome(RunResult& r) {
+  RunSummary& s = r.summary;
+  s.blocks = 0;
+  s.time_blocked = 0.0;
+  const RunEvent* open = nullptr;  // the blockage not yet lifted
+  const RunEvent* last_stop = nullptr;
+  for (const RunEvent& e : r.events) {
+    if (e.kind == RunEventKind::kBlocked) {
+      ++s.blocks;
+      open = &e;
+    } else if (e.kind == RunEventKind::kUnblocked && open) {
+      s.time_blocked += e.t - open->t;
+      open = nullptr;
+    } else if (e.kind == RunEventKind::kStop) {
+      last_stop = &e;
+    }
+  }
+  if (open) s.time_blocked += r.t_final - open->t;
+  if (s.task_done) {
+    s.unfinished.clear();
+    return;
+  }
+  if (!s.unfinished.empty()) return;  // read from a run file's first line
+  if (open) {
+    s.unfinished = fmt::format("blocked at the {} by object {} since {:.1f} s", open->cause,
+                               open->object, open->t);
+  } else if (!r.samples.empty() && r.samples.back().mode == control::Mode::kStopped) {
+    // Since the stop the run ended in began; its cause as the controller gave it, or (a run read
+    // back, whose rows do not hold it) as its stop event did.
+    auto first = r.samples.rbegin();
+    while (first + 1 != r.samples.rend() && (first + 1)->mode == control::Mode::kStopped) ++first;
+    const control::StopCause cause = r.samples.back().stop_cause;
+    const std::string_view name = cause != control::StopCause::kNone
+                                      ? control::stop_cause_name(cause)
+                                  : last_stop ? last_stop->cause
+                                              : std::string_view("-");
+    s.unfinished = fmt::format("protective stop ({}) since {:.1f} s", name, first->t);
+  } else {
+    s.unfinished = "time ran out";
   }
 }
 
@@ -87,6 +133,7 @@ void fill_sample_statistics(RunResult& r, const Eigen::Vector3d& p4_final, doubl
   s.iterations_p99 = static_cast<int>(nearest_rank(iterations, 0.99));
   s.iterations_max = iterations.empty() ? 0 : static_cast<int>(iterations.back());
   count_events(r.events, s);
+  fill_outcome(r);
   s.rms_jerk = rms_jerk(p4, dt);
   s.vertical_reversals = vertical_reversals(p4, dt);
 }

@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 31;
+constexpr std::size_t kRows = 33;
 
 struct Row {
   const char* figure;
@@ -64,6 +64,7 @@ std::array<Row, kRows> rows(const RunSummary& s) {
                                     : fmt::format("{:.3f} m", s.min_clearance);
   return {{
       {"task done", s.task_done ? "yes" : "no"},
+      {"unfinished", s.task_done ? std::string("-") : s.unfinished},
       {"completion time", seconds(s.task_done ? s.completion_time : NAN)},
       {"cycles done", fmt::format("{}", s.cycles_done)},
       {"simulated time", seconds(s.simulated_time)},
@@ -76,6 +77,8 @@ std::array<Row, kRows> rows(const RunSummary& s) {
        fmt::format("{} of {} predicted discs", s.prediction_misses, s.predictions_checked)},
       {"time stopped", seconds(s.time_stopped)},
       {"stops", stops(s)},
+      {"time blocked",
+       fmt::format("{:.2f} s ({} blockage{})", s.time_blocked, s.blocks, s.blocks == 1 ? "" : "s")},
       {"faults injected", fmt::format("{}", s.faults_injected)},
       {"measurements rejected", fmt::format("{}", s.measurements_rejected)},
       {"objects predicted", fmt::format("{} object-samples", s.predictions)},

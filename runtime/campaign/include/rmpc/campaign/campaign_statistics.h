@@ -51,6 +51,10 @@ struct FamilyStatistics {
   FallbackCounts fallbacks_by;
   long monitor_interventions = 0;
   long faults_injected = 0, measurements_rejected = 0;
+  // The runs not done (unfinished) that ended blocked at a station, and in a protective stop; the
+  // rest ran out of time. And the blockages over the runs.
+  int ended_blocked = 0, ended_stopped = 0;
+  long blocks = 0;
 };
 
 // Per family (the reference first, then the spec's order) and controller (its order), over the
@@ -59,7 +63,8 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
                                                   const std::vector<RunRecord>& records);
 
 void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
-// The contacts, causes and faults of the same rows, with the median ratio to the baseline.
+// The contacts, causes and faults of the same rows, why runs were not done (blocked, stopped or
+// out of time) and the blockages, with the median ratio to the baseline.
 void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
 
 }  // namespace rmpc::campaign

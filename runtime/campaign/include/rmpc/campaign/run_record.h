@@ -48,6 +48,11 @@ struct RunRecord {
   long fallbacks_injected = 0;
   long faults_injected = 0, measurements_rejected = 0, predictions = 0;
   long monitor_interventions = 0;  // commands the safety monitor replaced by a stop
+  // Blocked stations: the blockages, their time (s), and how a run not done ended (1: blocked at a
+  // station, or in a protective stop; neither: its time ran out).
+  long blocks = 0;
+  double time_blocked = 0.0;
+  long ended_blocked = 0, ended_stopped = 0;
   // Wall times: the machine's, not the run's.
   double solve_ms_median = 0.0, solve_ms_p99 = 0.0, solve_ms_max = 0.0;
   double wall_time = 0.0;  // (s) of the whole run

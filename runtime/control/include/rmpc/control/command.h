@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rmpc/control/blockage.h"
 #include "rmpc/control/guard_event.h"
 #include "rmpc/control/predicted_disc.h"
 #include "rmpc/model/arm_kinematics.h"
@@ -62,6 +63,8 @@ struct Command {
   // Where the controller assumed each object it planned on to be, stage by stage (empty when it
   // predicted none); valid until the controller's next step.
   std::span<const PredictedDisc> predictions;
+  // The station an object keeps the arm from (StationWatch), while it does.
+  std::optional<Blockage> blocked;
 };
 
 }  // namespace rmpc::control

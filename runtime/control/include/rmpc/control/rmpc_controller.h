@@ -30,6 +30,16 @@
 // a protective stop. With a guard (RmpcSettings::guard) every measurement passes a
 // MeasurementGuard first: the controller plans on what it accepts and predicts, and stops
 // (with the guard's cause) when the guard finds the prediction unsound.
+//
+// A pick or a place an object keeps the arm from (StationWatch: the phase clock held there, the
+// object the one whose prediction comes deepest into the nominal plan's footprint) is reported in
+// Command::blocked. While it is, the RMPC itself takes the arm to its waiting pose, retracted to
+// home's radii at home's bearing (tucked in above the base, out of the way of the station and of
+// anyone passing it): theta_ref is home's bearing and R_in, R_out shrink towards home's radii as
+// fast as the arm retracts, with every object's constraints in force, so the wait is as safe as
+// any RMPC step. Once the plan at the station is clear of the predictions, the arm rejoins the
+// plan as after any RMPC episode (the nearest point between where the RMPC took over and the
+// station) and the watch lifts the blockage as the phase clock moves.
 #pragma once
 
 #include <optional>
@@ -44,6 +54,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/solve_budget.h"
+#include "rmpc/control/station_watch.h"
 #include "rmpc/solver/nlp_solver.h"
 
 namespace rmpc::control {
@@ -103,6 +114,7 @@ class RmpcController final : public Controller {
   double retract_radius() const { return retract_radius_; }
   int fallbacks() const { return fallbacks_; }
   const NominalTrajectory& trajectory() const { return trajectory_; }
+  const std::optional<Blockage>& blocked() const { return watch_.blocked(); }
 
  private:
   struct Threat {
@@ -119,6 +131,8 @@ class RmpcController final : public Controller {
                                       double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
+  // One sample, before the station watch.
+  Command sample(const Measurement& m);
   // One sample on the measurement the guard (if any) let through.
   Command decide(const Measurement& m);
   // The solve of this sample, or none (an injected failure: a default, failed summary).
@@ -149,6 +163,7 @@ class RmpcController final : public Controller {
   int clear_count_ = 0, fallbacks_ = 0;
   bool done_ = false, have_plan_ = false;
   double lift_limit_ = 0.0, retract_radius_ = 0.0;
+  double wait_in_ = 0.0, wait_out_ = 0.0;  // the waiting pose's R_in and R_out (m)
   std::vector<double> z_req_, r_in_, r_out_, theta_lo_, theta_hi_, params_;
   std::vector<PredictedDisc> predictions_;     // assess()'s, stages 1..N of every object
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
@@ -158,6 +173,8 @@ class RmpcController final : public Controller {
   long solves_ = 0;                            // solves asked for, for the injected faults
   solver::Solution previous_;
   std::optional<MeasurementGuard> guard_;
+  ClockHolder holder_;  // assess()'s: the object nearest to hitting the plan, if any
+  StationWatch watch_;
 };
 
 }  // namespace rmpc::control

@@ -25,6 +25,10 @@
 // every measurement passes a MeasurementGuard first, as in the RMPC: the baseline keeps its
 // distance to what it accepts and predicts, and stops with the guard's cause when the guard finds
 // the prediction unsound.
+//
+// A pick or a place the nearest object keeps the arm from (StationWatch: the phase clock frozen by
+// it in the critical region) is reported in Command::blocked. The arm waits where it stopped, r3
+// from the object, and goes on along the trajectory once the object is beyond r3.
 #pragma once
 
 #include <optional>
@@ -40,6 +44,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/predicted_disc.h"
 #include "rmpc/control/ssm_parameters.h"
+#include "rmpc/control/station_watch.h"
 
 namespace rmpc::control {
 
@@ -66,8 +71,10 @@ class SsmController final : public Controller {
   // object).
   double phase_time() const { return s_; }
   double distance() const { return distance_; }
+  const std::optional<Blockage>& blocked() const { return watch_.blocked(); }
 
  private:
+  Command sample(const Measurement& m);  // one sample, before the station watch
   Command decide(const Measurement& m);
 
   config::ArmConfig arm_;
@@ -79,6 +86,8 @@ class SsmController final : public Controller {
   bool done_ = false;
   std::optional<MeasurementGuard> guard_;
   std::vector<PredictedDisc> predictions_;  // this sample's, stage 0 of every object
+  ClockHolder holder_;                      // the object that stopped the arm, if any
+  StationWatch watch_;
 };
 
 }  // namespace rmpc::control

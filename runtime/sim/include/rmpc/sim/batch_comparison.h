@@ -28,12 +28,13 @@ struct BatchComparison {
   void add(std::uint64_t seed, const RunResult& rmpc, const RunResult& ssm);
 };
 
-// The paired figures: tasks done, completion time (median, mean) and the ratio rmpc/ssm per
-// scenario (median, mean, worst), collisions and contacts with a standing arm and prediction
-// misses (totals, and the scenarios with any), the worst clearance, time stopped and in RMPC mode,
-// solve times pooled (median, p99, max), fallbacks (and by cause), unavoidable contacts, stops (and
-// by cause), the faults injected, measurements rejected, objects predicted and monitor
-// interventions, and the batch's real-time factor.
+// The paired figures: tasks done (and why not: blocked, stopped, time ran out), completion time
+// (median, mean) and the ratio rmpc/ssm per scenario (median, mean, worst), collisions and contacts
+// with a standing arm and prediction misses (totals, and the scenarios with any), the worst
+// clearance, time stopped and in RMPC mode, solve times pooled (median, p99, max), fallbacks (and
+// by cause), unavoidable contacts, stops (and by cause), the faults injected, measurements
+// rejected, objects predicted and monitor interventions, the time blocked at a station (mean, and
+// the blockages), the batch's real-time factor, and a line naming the reason for each run not done.
 void print_batch_table(std::FILE* out, const BatchComparison& batch);
 
 // One row per scenario: seed, then for rmpc and ssm: done, completion time, min clearance,

@@ -1,10 +1,12 @@
 // The time series of a RunResult as CSV. The first line says what the run was made from,
 //   # rmpc run: controller=rmpc; scenario=paper; arm=default-arm; arm_fingerprint=<16 hex>;
 //     dt=0.1; link_radius=0.1; seed=7; samples=300; done=1; cycles=3; min_clearance=0.5251;
-//     collisions=0; struck_while_stopped=0; unavoidable=0
+//     collisions=0; struck_while_stopped=0; unavoidable=0; prediction_misses=0;
+//     predictions_checked=4200[; unfinished=blocked at the place by object 0 since 12.4 s]
 // (one line; seed: the [random] seed of the drawn objects, optional when read; samples: the
 // number of rows, so that a file cut at a row boundary is known; then the outcome: the summary's
-// task_done, cycles_done, min_clearance (over the sub-steps) and contacts), then a header, then
+// task_done, cycles_done, min_clearance (over the sub-steps), contacts, prediction counts and, for
+// a run not done, why (RunSummary::unfinished; optional when read)), then a header, then
 // one row per sample,
 //   t, alpha, beta, gamma, theta, u_alpha, u_beta, u_gamma, u_theta, mode, fallback, solve_ms,
 //   iterations, p4x, p4y, p4z, clearance, then obj<i>_x, obj<i>_y, obj<i>_h, obj<i>_present
@@ -52,12 +54,13 @@ std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 // the text found, on anything the writer does not write: not a regular file or larger than
 // config::limits::kMaxRunBytes; a first line with a missing, unknown or repeated key or a bad
 // value (controller rmpc or ssm, dt within kSampleTime, link_radius within kLength, counts
-// non-negative integers, done 0 or 1); a header of other columns; a row of another length, a
-// cell that is not a finite number in its range (joints kAngle, rates kRate, P4 kCoordinate,
-// clearance finite or inf, solve_ms >= 0, iterations a non-negative integer, flags 0 or 1, mode a
-// mode's name); a time that is not k dt for row k (rows missing, repeated or out of order); other
-// than `samples` rows, or a last line without its line end (a truncated file); an outcome the
-// rows contradict (min_clearance is the least clearance, contacts exactly when it is <= 0).
+// non-negative integers, done 0 or 1, unfinished only with done=0); a header of other columns; a
+// row of another length, a cell that is not a finite number in its range (joints kAngle, rates
+// kRate, P4 kCoordinate, clearance finite or inf, solve_ms >= 0, iterations a non-negative integer,
+// flags 0 or 1, mode a mode's name); a time that is not k dt for row k (rows missing, repeated or
+// out of order); other than `samples` rows, or a last line without its line end (a truncated file);
+// an outcome the rows contradict (min_clearance is the least clearance, contacts exactly when it is
+// <= 0).
 RunResult read_run_csv(const std::filesystem::path& path);
 
 // The scenario a run was made with: `scenario` itself, or with its drawn objects and sensor

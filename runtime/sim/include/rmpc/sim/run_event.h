@@ -25,10 +25,14 @@ enum class RunEventKind {
   // The safety monitor (safety::SafetyMonitor).
   kIntervention,  // a command slowed or replaced by a stop (cause "slowed", "stopped"); object:
                   // the one whose reachable set decided
+  // The task (control::StationWatch).
+  kBlocked,    // an object keeps the arm from a station (cause "pick", "place"): the object
+  kUnblocked,  // the arm goes on to that station (the object that blocked it)
 };
 
 // "dropout", "missed", "invalid", "outlier", "frozen", "late", "rejected", "predicted", "stop",
-// "fallback", "intervention"; and the kind of a name (nullopt for any other).
+// "fallback", "intervention", "blocked", "unblocked"; and the kind of a name (nullopt for any
+// other).
 std::string_view run_event_name(RunEventKind k);
 std::optional<RunEventKind> run_event_from_name(std::string_view name);
 // The causes an event of kind k may carry (empty: none, written "-").

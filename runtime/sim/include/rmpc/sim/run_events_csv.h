@@ -16,7 +16,8 @@ std::filesystem::path events_csv_path(const std::filesystem::path& run_csv);
 void write_events_csv(const std::filesystem::path& path, const RunResult& r);
 
 // Reads the events of a run read back by read_run_csv into r.events, and counts them into
-// r.summary (faults_injected, measurements_rejected, predictions, monitor_interventions). Throws
+// r.summary (faults_injected, measurements_rejected, predictions, monitor_interventions; blocks,
+// time_blocked and unfinished by fill_outcome). Throws
 // std::runtime_error naming the file and line, as read_run_csv does, on a bad header, a t that is
 // not one of r's samples or goes back in time, an object outside [-1, object_count), an unknown
 // event or a cause it cannot carry, a row of another length or a last line cut.

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <string>
 
 namespace rmpc::sim {
 
@@ -42,6 +43,14 @@ struct RunSummary {
   // Commands the safety monitor slowed or replaced by a stop (0 without one).
   int monitor_interventions = 0;
   double time_rmpc = 0.0;  // (s) in Mode::kRmpc or Mode::kRejoin
+  // Stations an object kept the arm from (RunEventKind::kBlocked, until kUnblocked or the end).
+  int blocks = 0;
+  double time_blocked = 0.0;  // (s)
+  // Why the task is not done, empty when it is: "blocked at the place by object 3 since 12.4 s",
+  // "protective stop (object lost) since 80.0 s" or "time ran out" (fill_outcome).
+  std::string unfinished;
+  enum class Outcome { kDone, kBlocked, kStopped, kTimeRanOut };
+  Outcome outcome() const;  // the kind of unfinished (kTimeRanOut for any other text)
 
   // Solver effort over the samples that solved (all 0 when none did): Ipopt iterations (the
   // same on any machine) and wall times (not).
