@@ -3,6 +3,7 @@
 // unblocked one when the arm goes on); the RMPC waits at its waiting pose, retracted towards home,
 // and the task finishes once the object has gone. An object that never goes leaves the task
 // unfinished, and the summary says why; the reason survives the run file.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -288,7 +288,7 @@ TEST_CASE("the CSV has a first line, a header and one row per sample") {
             rmpc::config::arm_fingerprint(s.arm) + "; dt=0.1; link_radius=0.1; seed=1" +
             fmt::format("; samples={}; done={}; cycles={}; min_clearance={}; collisions={}; "
                         "struck_while_stopped={}; unavoidable={}; prediction_misses={}; "
-                        "predictions_checked={}",
+                        "predictions_checked={}; unfinished=time ran out",
                         r.samples.size(), r.summary.task_done ? 1 : 0, r.summary.cycles_done,
                         r.summary.min_clearance, r.summary.collisions,
                         r.summary.struck_while_stopped, r.summary.unavoidable_contacts,
