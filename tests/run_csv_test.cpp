@@ -266,12 +266,27 @@ TEST_CASE("the first line: every key once, known, with a valid value") {
           "key scenario: 'sh\\x01ort' holds a control character");
   refused(with_meta("samples", "0"), "key samples: '0' is not an integer in [1, 1000000]");
   refused(with_meta("colour", "red"), "unknown key 'colour' in the first line");
+  // Why a run is not done: optional, never empty, and only for a run not done.
+  REQUIRE(good().run.summary.task_done);
+  refused(with_meta("unfinished", ""), "key unfinished: empty");
+  CHECK_THAT(run_error(with_meta("unfinished", "time ran out")),
+             Contains("the first line has done=1 and unfinished=time ran out"));
+  {
+    write(kBad, with_meta("unfinished", "blocked at the place by object 0 since 12.4 s"));
+    // As written for a run not done: read back as it stands.
+    std::string text = read(kBad);
+    text.replace(text.find("done=1"), 6, "done=0");
+    write(kBad, text);
+    const RunResult back = rmpc::sim::read_run_csv(kBad);
+    CHECK_FALSE(back.summary.task_done);
+    CHECK(back.summary.unfinished == "blocked at the place by object 0 since 12.4 s");
+  }
   refused(with_line(1, good().lines[0] + "; done=1"), "key done appears twice in the first line");
   refused(with_meta("arm", "", true), "the first line has no arm");
   refused(with_line(1, good().lines[0] + "; oops"), "'oops' is not key=value");
   // Separators are counted before the line is split: a line of them costs no memory.
   refused(with_line(1, good().lines[0] + std::string(100000, ';')),
-          "100016 fields separated by ';', more than the 64 this line can have");
+          "100016 fields separated by ';', more than the 68 this line can have");
   CHECK_THAT(run_error(with_line(2, std::string(100000, ','))),
              Contains(at(2) + "100001 fields separated by ','"));
   CHECK_THAT(run_error(with_line(late_row(), std::string(100000, ','))),
