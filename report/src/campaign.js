@@ -102,7 +102,8 @@
       'collision of the moving arm, and its contact episodes; unavoidable: contacts no stop could ' +
       'avoid (the object inside the column about the base, or touching sooner after it could be ' +
       'seen than the sensor\'s delay and a sample); monitor interventions: commands the safety ' +
-      'monitor slowed or replaced by a stop; faults injected and measurements the guard refused; ratio: the median ' +
+      'monitor slowed or replaced by a stop; faults injected and measurements the guard refused; runs not done that ' +
+      'ended blocked at a station or in a protective stop (the rest ran out of time), and the blockages; ratio: the median ' +
       'completion time over the baseline\'s.');
     const columns = [
       { label: 'family', value: (r) => r.family },
@@ -123,6 +124,9 @@
       { label: 'injected', value: (r) => r.fallbacks_by.injected },
       { label: 'faults injected', value: (r) => r.faults_injected },
       { label: 'refused', value: (r) => r.measurements_rejected },
+      { label: 'not done: blocked', value: (r) => r.ended_blocked },
+      { label: 'stopped', value: (r) => r.ended_stopped },
+      { label: 'blockages', value: (r) => r.blocks },
       { label: 'ratio median', value: (r) => (r.ratio ? r.ratio.median : null), digits: 3 },
     ];
     const table = el('table', { class: 'summary', id: 'causes' });

@@ -58,6 +58,9 @@ void causes(JsonWriter& w, const campaign::FamilyStatistics& s) {
   w.field("injected", s.fallbacks_by.injected);
   w.end_object();
   w.field("monitor_interventions", s.monitor_interventions);
+  w.field("ended_blocked", s.ended_blocked);
+  w.field("ended_stopped", s.ended_stopped);
+  w.field("blocks", s.blocks);
   w.field("faults_injected", s.faults_injected);
   w.field("measurements_rejected", s.measurements_rejected);
 }
