@@ -84,6 +84,7 @@ TEST_CASE("an object standing on the place for a while: blocked, then unblocked,
     CHECK(blocked[0].cause == "place");
     CHECK(unblocked[0].cause == "place");
     CHECK(blocked[0].t < leaves);
+    CHECK(blocked[0].t > 0.0);
     // Going on once it has gone (the way to the place checked clear first).
     CHECK(unblocked[0].t >= leaves);
     CHECK(unblocked[0].t <= leaves + 5.0);
@@ -92,7 +93,7 @@ TEST_CASE("an object standing on the place for a while: blocked, then unblocked,
   }
 }
 
-TEST_CASE("the RMPC waits blocked at its waiting pose: retracted to home's radius and bearing") {
+TEST_CASE("the RMPC waits for an object on the station retracted to home's radius and bearing") {
   const Scenario sc = standing_on_place(kInf, 45.0);
   const RunResult r = run("rmpc", sc);
   const auto blocked = of_kind(r, RunEventKind::kBlocked);

@@ -82,6 +82,7 @@ TEST_CASE("a clock held kHold at the place by an object blocks it, and moving on
   CHECK(b->object == 3);
   CHECK(b->station == Phase::kPlace);
   CHECK(b->since == Approx(11.0));
+  CHECK(b->on_station);
   // It stays so, naming the same object and time, while the clock creeps and whoever holds it.
   const auto still = hold(w, 11.1, 5.0, s + 0.5 * StationWatch::kResume, ClockHolder{});
   REQUIRE(still);
@@ -120,4 +121,11 @@ TEST_CASE("in transit the station is blocked only while the object's disc covers
   StationWatch off;
   const ClockHolder on_the_arc{2, Eigen::Vector2d(3.5, 0.0), 0.8};
   CHECK_FALSE(hold(off, 0.0, 5.0, s, on_the_arc));
+  // At the station itself (descending to it) such an object blocks it, though not standing on it.
+  StationWatch descending;
+  const auto& descend_to_place = nth(Phase::kDescend, 1);
+  const auto near = hold(descending, 0.0, 2.0, descend_to_place.start + 0.5, on_the_arc);
+  REQUIRE(near);
+  CHECK(near->station == Phase::kPlace);
+  CHECK_FALSE(near->on_station);
 }

@@ -249,7 +249,8 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     }
   }
   // A station blocked (at the last sample): the disks shrink towards home's radii as fast as the
-  // arm retracts, and rmpc_command turns it to home's bearing; every object's constraints stay.
+  // arm retracts (and rmpc_command turns it to home's bearing if the object is on the station);
+  // every object's constraints stay.
   if (watch_.blocked())
     for (std::size_t k = 0; k < static_cast<std::size_t>(horizon_); ++k) {
       const double moved = settings_.retract_speed * static_cast<double>(k + 1) * dt;
@@ -279,9 +280,10 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     return params_[static_cast<std::size_t>(b.at(k, i))];
   };
   for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i];
-  // Progress, the base rotation ahead; blocked at a station, home's bearing (the waiting pose).
-  p(l.theta_ref, 0) =
-      watch_.blocked() ? trajectory_.waypoints().home[3] : trajectory_.x(s_ + n * arm_.dt)[3];
+  // Progress, the base rotation ahead; blocked by an object on the station, home's bearing.
+  const std::optional<Blockage>& blocked = watch_.blocked();
+  p(l.theta_ref, 0) = blocked && blocked->on_station ? trajectory_.waypoints().home[3]
+                                                     : trajectory_.x(s_ + n * arm_.dt)[3];
   for (int k = 0; k < n; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     p(l.z_req, k) = z_req_[uk];

@@ -44,8 +44,9 @@ const std::optional<Blockage>& StationWatch::update(const NominalTrajectory& nom
   if (!bound) return blocked_;
   const Eigen::Vector3d& station =
       bound->station == Phase::kPick ? nominal.task().pick : nominal.task().place;
-  if (bound->transit && (station.head<2>() - holder.centre).norm() > holder.radius) return blocked_;
-  blocked_ = Blockage{holder.object, bound->station, t};
+  const bool on_station = (station.head<2>() - holder.centre).norm() <= holder.radius;
+  if (bound->transit && !on_station) return blocked_;
+  blocked_ = Blockage{holder.object, bound->station, t, on_station};
   return blocked_;
 }
 

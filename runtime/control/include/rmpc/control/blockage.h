@@ -10,6 +10,7 @@ struct Blockage {
   int object = -1;                // the object's id
   Phase station = Phase::kPlace;  // Phase::kPick or Phase::kPlace
   double since = 0.0;             // the sample it was found blocked at (s)
+  bool on_station = false;        // the object's disc (ClockHolder) covers the station
 };
 
 }  // namespace rmpc::control

@@ -33,13 +33,14 @@
 //
 // A pick or a place an object keeps the arm from (StationWatch: the phase clock held there, the
 // object the one whose prediction comes deepest into the nominal plan's footprint) is reported in
-// Command::blocked. While it is, the RMPC itself takes the arm to its waiting pose, retracted to
-// home's radii at home's bearing (tucked in above the base, out of the way of the station and of
-// anyone passing it): theta_ref is home's bearing and R_in, R_out shrink towards home's radii as
-// fast as the arm retracts, with every object's constraints in force, so the wait is as safe as
-// any RMPC step. Once the plan at the station is clear of the predictions, the arm rejoins the
-// plan as after any RMPC episode (the nearest point between where the RMPC took over and the
-// station) and the watch lifts the blockage as the phase clock moves.
+// Command::blocked. While it is, the RMPC itself takes the arm to its waiting pose: R_in and R_out
+// shrink towards home's radii as fast as the arm retracts, leaving the ring about it free for
+// anyone passing, and with the object on the station (its disc covering it) theta_ref is home's
+// bearing, out of the station's way (otherwise the arm stays at the bearing the RMPC steers to,
+// ready to go on). Every object's constraints stay in force, so the wait is as safe as any RMPC
+// step. Once the plan at the station is clear of the predictions, the arm rejoins the plan as
+// after any RMPC episode (the nearest point between where the RMPC took over and the station) and
+// the watch lifts the blockage as the phase clock moves.
 #pragma once
 
 #include <optional>
