@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -481,6 +482,118 @@ TEST_CASE("the statistics count contacts, stops and fallbacks by cause, and inte
   CHECK(make_record("crossings", 3, run, spec.base, spec.assumed_max_speed).monitor_interventions ==
         3);
   fs::remove_all(dir);
+}
+
+TEST_CASE("the statistics: time lost over the baseline's where it lost 5 s, prediction misses") {
+  const CampaignSpec spec = parse(tiny_spec(3));
+  const auto record = [](const std::string& family, std::int64_t seed, const char* controller,
+                         double completion) {
+    RunRecord r;
+    r.family = family, r.seed = seed, r.controller = controller;
+    r.done = 1, r.completion_time = completion;
+    return r;
+  };
+  std::vector<RunRecord> records = {
+      record(kReferenceFamily, 3, "rmpc", 20.0), record(kReferenceFamily, 3, "ssm", 21.0),
+      // Lost 2 s against the baseline's 10 s: 0.2.
+      record("crossings", 3, "rmpc", 22.0), record("crossings", 3, "ssm", 31.0),
+      // The baseline lost 4 s, under 5: no ratio.
+      record("crossings", 4, "rmpc", 20.5), record("crossings", 4, "ssm", 25.0),
+      // Lost 6 s against 12 s: 0.5.
+      record("crossings", 5, "rmpc", 26.0), record("crossings", 5, "ssm", 33.0)};
+  records[2].prediction_misses = 3;
+  records[6].prediction_misses = 1;
+  const auto stats = campaign_statistics(spec, records);
+  const auto row = [&](const char* controller) {
+    const auto it = std::find_if(stats.begin(), stats.end(), [&](const FamilyStatistics& s) {
+      return s.family == "crossings" && s.controller == controller;
+    });
+    REQUIRE(it != stats.end());
+    return *it;
+  };
+  const FamilyStatistics rmpc = row("rmpc"), ssm = row("ssm");
+  CHECK(rmpc.lost.n == 3);
+  CHECK(rmpc.lost.worst == Approx(6.0));
+  REQUIRE(rmpc.lost_ratio.n == 2);
+  CHECK(rmpc.lost_ratio.worst == Approx(0.5));
+  CHECK(rmpc.lost_ratio.median >= 0.2);
+  CHECK(rmpc.lost_ratio.median <= 0.5);
+  CHECK(ssm.lost_ratio.n == 0);  // the baseline against itself: none
+  CHECK(rmpc.prediction_misses == 4);
+  CHECK(rmpc.with_miss == 2);
+  CHECK(ssm.prediction_misses == 0);
+  const auto printed = [&](void (*print)(std::FILE*, const std::vector<FamilyStatistics>&)) {
+    std::FILE* f = std::tmpfile();
+    REQUIRE(f != nullptr);
+    print(f, stats);
+    std::rewind(f);
+    std::string text;
+    for (int c; (c = std::fgetc(f)) != EOF;) text += static_cast<char>(c);
+    std::fclose(f);
+    return text;
+  };
+  CHECK_THAT(printed(print_campaign_table), Contains("lost / ssm's") && Contains("0.500"));
+  CHECK_THAT(printed(print_causes_table), Contains("pred misses") && Contains(" 2/4 "));
+  // Stored per run, and taken from the run's summary.
+  CHECK(decode_record(encode_record(records[2])).prediction_misses == 3);
+  rmpc::sim::RunResult run;
+  run.controller = "rmpc";
+  run.summary.prediction_misses = 7;
+  CHECK(make_record("crossings", 3, run, spec.base, spec.assumed_max_speed).prediction_misses == 7);
+}
+
+TEST_CASE("a crossing family's motion table moves its objects as [random.motion] does") {
+  const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/motion.toml");
+  REQUIRE(spec.families.size() == 6);
+  using rmpc::sim::DrawnMotionKind;
+  const std::pair<const char*, std::optional<DrawnMotionKind>> expected[] = {
+      {"straight", std::nullopt},
+      {"walker", DrawnMotionKind::kWalker},
+      {"stop-and-go", DrawnMotionKind::kStopAndGo},
+      {"cart", DrawnMotionKind::kCart},
+      {"approach", DrawnMotionKind::kApproach},
+      {"keep-away", DrawnMotionKind::kKeepAway}};
+  for (std::size_t i = 0; i < spec.families.size(); ++i) {
+    const Family& f = spec.families[i];
+    INFO(f.name);
+    CHECK(f.name == expected[i].first);
+    REQUIRE(f.objects.motion.has_value() == expected[i].second.has_value());
+    if (f.objects.motion) CHECK(f.objects.motion->kind == *expected[i].second);
+    const auto sc = run_scenario(spec, f, 1);
+    REQUIRE(!sc.objects.empty());
+    for (const auto& c : sc.objects) {
+      CHECK(c.acceleration_bound() ==
+            (f.objects.motion ? f.objects.motion->top_acceleration : 0.0));
+      CHECK(c.t_end > c.t_start);
+    }
+    if (f.objects.motion && f.objects.motion->kind == DrawnMotionKind::kCart) {
+      // From rest, and from rest again after stopping at each of its legs' ends.
+      const auto& c = sc.objects[0];
+      const auto at_rest =
+          std::count_if(c.path.begin(), c.path.end(), [](const auto& g) { return g.v.isZero(); });
+      CHECK(at_rest >= 4);
+      CHECK(c.path.front().v.isZero());
+      // Standing at the end of its line, on the detection circle, when it leaves.
+      CHECK(c.path.back().position(c.path.back().t0).norm() ==
+            Approx(spec.base.detection_radius).epsilon(1e-9));
+    }
+  }
+  // A bad motion table, at its key; none for a kind that does not walk a line.
+  const std::string good = tiny_spec(2);
+  const std::string cart =
+      "station_clearance = 0.0\nmotion = { model = \"cart\", "
+      "top_acceleration = 0.4, legs = 3 }";
+  REQUIRE_NOTHROW(parse(replaced(good, "station_clearance = 0.0", cart)));
+  CHECK_THAT(
+      error_of(replaced(good, "station_clearance = 0.0", replaced(cart, "cart", "teleport"))),
+      Contains("families[0].motion.model: 'teleport' is not a motion model for drawn "
+               "objects (expected one of: walker, stop_and_go, cart, approach, keep_away)"));
+  CHECK_THAT(
+      error_of(replaced(good, "station_clearance = 0.0", replaced(cart, "legs = 3", "legs = 0"))),
+      Contains("families[0].motion.legs: 0 is outside the allowed range [1, 20]"));
+  CHECK_THAT(error_of(replaced(good, "sensor_delay = [0.15, 0.15]",
+                               "motion = { model = \"cart\", top_acceleration = 0.4, legs = 3 }")),
+             Contains("families[1].motion: unknown key"));
 }
 
 TEST_CASE("each family kind draws by its rule, the same for the same seed") {

@@ -6,6 +6,8 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -213,6 +215,54 @@ TEST_CASE("simulate says when speed_factor makes the objects faster than Z assum
   REQUIRE(none.code == 0);
   CHECK_THAT(none.out, Contains("robust invariant set Z"));
   CHECK_THAT(none.out, !Contains("speed_factor"));
+}
+
+namespace {
+
+// The number of seconds after `label` in a command's output ("label 12.30 s"); NaN if absent.
+double seconds_after(const std::string& out, const std::string& label) {
+  const auto at = out.find(label);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(out.substr(at + label.size()));
+}
+
+}  // namespace
+
+TEST_CASE("simulate and compare print the time lost against the task with no objects") {
+  const Result one = rmpc("simulate --scenario " + kShort.string() + " --controller ssm");
+  REQUIRE(one.code == 0);
+  const double done = seconds_after(one.out, "completion time ");
+  const double alone = seconds_after(one.out, "completion time with no objects: ");
+  CHECK_THAT(one.out, Contains("(the scenario's objects removed)"));
+  REQUIRE(alone > 0.0);
+  CHECK(alone < done);  // the baseline slows for short.toml's two walkers
+  CHECK(seconds_after(one.out, "time lost to the objects: ") == Approx(done - alone).margin(0.01));
+
+  const Result pair = rmpc("compare --scenario " + kShort.string());
+  REQUIRE(pair.code == 0);
+  CHECK_THAT(pair.out, Contains("completion time with no objects rmpc/ssm: "));
+  CHECK(seconds_after(pair.out, "completion time with no objects rmpc/ssm: ") == Approx(alone));
+  const auto lost_at = pair.out.find("time lost to the objects rmpc/ssm: ");
+  REQUIRE(lost_at != std::string::npos);
+  double lost_rmpc = 0.0, lost_ssm = 0.0;
+  REQUIRE(std::sscanf(pair.out.c_str() + lost_at,
+                      "time lost to the objects rmpc/ssm: %lf s / %lf s", &lost_rmpc,
+                      &lost_ssm) == 2);
+  CHECK(lost_ssm == Approx(done - alone).margin(0.01));
+  if (lost_ssm >= 5.0)
+    CHECK(seconds_after(pair.out, "time lost rmpc/ssm: ") ==
+          Approx(lost_rmpc / lost_ssm).margin(1e-3));
+  else
+    CHECK_THAT(pair.out, Contains("time lost rmpc/ssm: - (the baseline lost less than 5 s)"));
+
+  const fs::path random = kSource / "examples" / "scenarios" / "random.toml";
+  const Result batch = rmpc("compare --scenario " + random.string() + " --batch 2 --seed 1");
+  REQUIRE(batch.code == 0);
+  for (const char* row : {"completion time with no objects", "time lost to the objects median",
+                          "time lost to the objects worst"})
+    CHECK_THAT(batch.out, Contains(row));
+  CHECK_THAT(batch.out, Contains("in which the baseline lost 5 s or more") ||
+                            Contains("no scenario in which the baseline lost 5 s or more"));
 }
 
 TEST_CASE("compare --csv-dir writes both controllers' files all or none") {

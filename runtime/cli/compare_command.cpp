@@ -57,12 +57,16 @@ int compare_one(const sim::Scenario& sc, const std::filesystem::path& csv_dir) {
   const sim::RunResult a = run_scenario("rmpc", sc);
   set_activity(fmt::format("running {} with ssm", sc.name));
   const sim::RunResult b = run_scenario("ssm", sc);
+  set_activity(fmt::format("running {} with no objects", sc.name));
+  const std::optional<double> a_alone = no_object_time("rmpc", sc);
+  const std::optional<double> b_alone = no_object_time("ssm", sc);
   fmt::print("scenario {}\n", sc.name);
   sim::print_summary_pair(stdout, a.summary, "rmpc", b.summary, "ssm");
   print_invariant_set_check(stdout, sc);
   if (a.summary.task_done && b.summary.task_done)
     fmt::print("completion time rmpc/ssm: {:.3f} (the paper: 41.46 s / 68.75 s = 0.603)\n",
                a.summary.completion_time / b.summary.completion_time);
+  print_time_lost_pair(stdout, a.summary, a_alone, b.summary, b_alone);
   if (!csv_dir.empty()) {
     write_runs(csv_dir, a, b);
     fmt::print("time series written to {}\n", csv_dir.string());
@@ -84,6 +88,10 @@ int compare_batch(const std::filesystem::path& file, const sim::Scenario& sc, lo
         first_seed, count, last_first));
   sim::BatchComparison batch;
   batch.scenario = sc.name;
+  // Once for the batch: with no objects the seed changes nothing (sim::without_objects).
+  set_activity(fmt::format("running {} with no objects", sc.name));
+  batch.rmpc_no_objects = no_object_time("rmpc", sc);
+  batch.ssm_no_objects = no_object_time("ssm", sc);
   for (std::size_t i = 0; i < total; ++i) {
     const std::uint64_t seed = first_seed + i;
     set_activity(fmt::format("running {} with seed {}", sc.name, seed));
@@ -139,11 +147,14 @@ extern const CliCommand kCompareCommand{
     "compare",
     "  rmpc compare --scenario FILE [--csv-dir DIR]\n"
     "      runs the RMPC and the speed-and-separation baseline on the scenario, side by side,\n"
-    "      and writes DIR/rmpc.csv, DIR/ssm.csv and their plans\n"
+    "      with the time each lost to the objects (against the scenario with none) and the\n"
+    "      ratio of the two, and writes DIR/rmpc.csv, DIR/ssm.csv and their plans\n"
     "  rmpc compare --scenario FILE --batch K [--seed S] [--csv-dir DIR]\n"
     "      the same over K variants (K in [1, 100000]) of the scenario, its random objects and\n"
     "      sensor errors drawn from seeds S, S+1, ... (S in [0, 2^64 - K]; default: the\n"
-    "      scenario's [random] seed); prints the paired table and writes DIR/batch.csv\n"
+    "      scenario's [random] seed); prints the paired table (the time lost and its ratio\n"
+    "      median over the scenarios where the baseline lost at least 5 s among it) and\n"
+    "      writes DIR/batch.csv\n"
     "      (the files of a compare are written all or none)\n",
     compare};
 

@@ -21,6 +21,7 @@
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/robust_invariant_set.h"
+#include "rmpc/sim/time_lost.h"
 
 namespace rmpc::cli {
 namespace {
@@ -62,6 +63,50 @@ sim::RunResult run_scenario(std::string_view controller, const sim::Scenario& sc
     fmt::print(stderr, "rmpc: the cached solver package was rebuilt: {}\n",
                package.rebuilt_because);
   return campaign::closed_loop_run(controller, sc, &package.library.package());
+}
+
+std::optional<double> no_object_time(std::string_view controller, const sim::Scenario& sc) {
+  const sim::RunSummary s = run_scenario(controller, sim::without_objects(sc)).summary;
+  if (!s.task_done) return std::nullopt;
+  return s.completion_time;
+}
+
+namespace {
+
+// "12.30 s", or why there is no such time.
+std::string seconds_or(std::optional<double> t, const char* otherwise) {
+  return t ? fmt::format("{:.2f} s", *t) : std::string(otherwise);
+}
+
+std::optional<double> lost(const sim::RunSummary& run, std::optional<double> no_objects) {
+  if (!run.task_done || !no_objects) return std::nullopt;
+  return run.completion_time - *no_objects;
+}
+
+}  // namespace
+
+void print_time_lost(std::FILE* out, const sim::RunSummary& run, std::optional<double> no_objects) {
+  fmt::print(out, "completion time with no objects: {} (the scenario's objects removed)\n",
+             seconds_or(no_objects, "not done"));
+  fmt::print(out, "time lost to the objects: {}\n",
+             seconds_or(lost(run, no_objects), "- (a task not done)"));
+}
+
+void print_time_lost_pair(std::FILE* out, const sim::RunSummary& rmpc,
+                          std::optional<double> rmpc_no_objects, const sim::RunSummary& ssm,
+                          std::optional<double> ssm_no_objects) {
+  fmt::print(out,
+             "completion time with no objects rmpc/ssm: {} / {} (the scenario's objects removed)\n",
+             seconds_or(rmpc_no_objects, "not done"), seconds_or(ssm_no_objects, "not done"));
+  const std::optional<double> a = lost(rmpc, rmpc_no_objects), b = lost(ssm, ssm_no_objects);
+  fmt::print(out, "time lost to the objects rmpc/ssm: {} / {}\n",
+             seconds_or(a, "- (a task not done)"), seconds_or(b, "- (a task not done)"));
+  const std::optional<double> ratio = a && b ? sim::lost_ratio(*a, *b) : std::nullopt;
+  if (ratio)
+    fmt::print(out, "time lost rmpc/ssm: {:.3f} (the target: at most 0.3)\n", *ratio);
+  else if (a && b)
+    fmt::print(out, "time lost rmpc/ssm: - (the baseline lost less than {:g} s)\n",
+               sim::kLostRatioMinimum);
 }
 
 namespace {

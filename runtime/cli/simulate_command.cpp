@@ -60,6 +60,8 @@ int simulate(const Arguments& args) {
   set_activity(fmt::format("running {} with {}", sc.name, controller));
   const sim::RunResult run = run_scenario(runs, sc);
   sim::print_summary(stdout, run.summary, run.controller);
+  set_activity(fmt::format("running {} with {} and no objects", sc.name, controller));
+  print_time_lost(stdout, run.summary, no_object_time(runs, sc));
   print_invariant_set_check(stdout, sc);
   if (!csv.empty()) {
     write_run(csv, run);
@@ -75,7 +77,8 @@ extern const CliCommand kSimulateCommand{
     "simulate",
     "  rmpc simulate --scenario FILE --controller rmpc|ssm [--seed S] [--csv FILE]\n"
     "  rmpc simulate --spec FILE --family NAME --seed S --controller C [--csv FILE]\n"
-    "      runs one scenario with one controller, prints its summary and writes the time series\n"
+    "      runs one scenario with one controller, prints its summary, the task's time with the\n"
+    "      scenario's objects removed and the time lost to them, and writes the time series\n"
     "      (and the plans and fault events beside it, all or none); --seed S in [0, 2^64 - 1]\n"
     "      draws its random objects and sensor errors anew; --spec, --family and --seed replay\n"
     "      one run of a campaign (rmpc campaign), the same scenario as the campaign ran, bit for\n"

@@ -23,7 +23,8 @@ add_library(rmpc_sim
   src/sorted_statistics.cpp
   src/simulator.cpp
   src/summary_statistics.cpp
-  src/summary_table.cpp)
+  src/summary_table.cpp
+  src/time_lost.cpp)
 add_library(rmpc::sim ALIAS rmpc_sim)
 target_include_directories(rmpc_sim
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -13,6 +13,7 @@
 #include "rmpc/config/fnv1a.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/config/toml_reader.h"
+#include "rmpc/sim/drawn_motion_reader.h"
 #include "rmpc/sim/fault_reader.h"
 #include "rmpc/sim/random_stream.h"
 
@@ -120,9 +121,9 @@ FamilyKind read_kind(const Reader& r, const Table& tb) {
 void expect_family_keys(const Reader& r, const Table& tb, FamilyKind kind) {
   switch (kind) {
     case FamilyKind::kCrossing:
-      return r.expect_keys(
-          tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
-               "station_clearance", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
+      return r.expect_keys(tb, {"name", "kind", "count", "start", "radius", "height", "speed",
+                                "miss_distance", "station_clearance", "motion", "sensor_delay",
+                                "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kCrowd:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "speed", "miss_distance",
@@ -130,7 +131,7 @@ void expect_family_keys(const Reader& r, const Table& tb, FamilyKind kind) {
     case FamilyKind::kTall:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height_above", "speed", "miss_distance",
-               "sensor_delay", "sensor_error_scale", "faults", "monitor"});
+               "motion", "sensor_delay", "sensor_error_scale", "faults", "monitor"});
     case FamilyKind::kStanding:
       return r.expect_keys(
           tb, {"name", "kind", "count", "start", "radius", "height", "near", "distance", "duration",
@@ -223,6 +224,9 @@ Family read_family(const Reader& r, const Table& tb, const CampaignSpec& spec) {
              fmt::format("a family named '{}' is already defined", f.name));
   read_count(r, tb, f.objects);
   read_kind_keys(r, tb, spec.base, f.objects);
+  if (tb.t.get("motion") != nullptr)
+    f.objects.motion = sim::read_drawn_motion_table(r, r.table(tb, "motion"), spec.base,
+                                                    f.objects.count_max, f.objects.speed.lower);
   if (tb.t.get("sensor_delay") != nullptr)
     f.sensor_delay = range_in(r, tb, "sensor_delay", limits::kDuration);
   if (tb.t.get("sensor_error_scale") != nullptr)

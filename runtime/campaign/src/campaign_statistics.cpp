@@ -11,6 +11,7 @@
 
 #include "rmpc/campaign/clopper_pearson.h"
 #include "rmpc/sim/sorted_statistics.h"
+#include "rmpc/sim/time_lost.h"
 
 namespace rmpc::campaign {
 namespace {
@@ -49,6 +50,8 @@ void add_causes(const RunRecord& r, FamilyStatistics& s) {
   s.monitor_interventions += r.monitor_interventions;
   s.faults_injected += r.faults_injected;
   s.measurements_rejected += r.measurements_rejected;
+  s.prediction_misses += r.prediction_misses;
+  s.with_miss += r.prediction_misses > 0 ? 1 : 0;
 }
 
 }  // namespace
@@ -71,7 +74,8 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
       s.controller = c;
       s.least_clearance = std::numeric_limits<double>::infinity();
       const auto t_ref = reference.find(c);
-      std::vector<double> completion, ratio, lost;
+      const auto b_ref = reference.find(kBaseline);
+      std::vector<double> completion, ratio, lost, lost_ratio;
       for (const RunRecord& r : records) {
         if (r.family != f->name || r.controller != c) continue;
         ++s.runs;
@@ -87,12 +91,18 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
         completion.push_back(r.completion_time);
         if (t_ref != reference.end()) lost.push_back(r.completion_time - t_ref->second);
         const auto b = baseline.find({r.family, r.seed});
-        if (c != kBaseline && b != baseline.end()) ratio.push_back(r.completion_time / b->second);
+        if (c == kBaseline || b == baseline.end()) continue;
+        ratio.push_back(r.completion_time / b->second);
+        if (t_ref != reference.end() && b_ref != reference.end())
+          if (const auto q =
+                  sim::lost_ratio(r.completion_time - t_ref->second, b->second - b_ref->second))
+            lost_ratio.push_back(*q);
       }
       s.collision_upper = s.runs > 0 ? clopper_pearson_upper(s.collided, s.runs) : kNaN;
       s.completion = spread(std::move(completion));
       s.ratio = spread(std::move(ratio));
       s.lost = spread(std::move(lost));
+      s.lost_ratio = spread(std::move(lost_ratio));
       out.push_back(std::move(s));
     }
   return out;
@@ -115,28 +125,29 @@ std::pair<std::size_t, std::size_t> column_widths(const std::vector<FamilyStatis
 void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows) {
   const auto [w, cw] = column_widths(rows);
   fmt::print(out,
-             "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>20} {:>6} {:>6} {:>6} "
-             "{:>5} {:>7}\n",
+             "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>21} {:>20} {:>20} {:>13} {:>6} {:>6} "
+             "{:>6} {:>5} {:>7}\n",
              "", w, "", cw, "", "runs with", "p(coll)", "struck", "completion (s)", "ratio to ssm",
-             "time lost (s)", "fall-", "", "not", "fast", "least");
+             "time lost (s)", "lost / ssm's", "fall-", "", "not", "fast", "least");
   fmt::print(out,
              "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} {:>6} "
-             "{:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
+             "{:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
              "family", w, "ctrl", cw, "runs", "collision", "<= 95%", "stopped", "median", "p90",
-             "worst", "median", "p90", "worst", "median", "p90", "worst", "backs", "stops", "done",
-             "objs", "clear");
+             "worst", "median", "p90", "worst", "median", "p90", "worst", "median", "worst",
+             "backs", "stops", "done", "objs", "clear");
   for (const FamilyStatistics& s : rows) {
     const std::string clear =
         std::isinf(s.least_clearance) ? std::string("-") : number(s.least_clearance, 3);
     fmt::print(out,
                "{:<{}} {:<{}} {:>5} {:>9} {:>7} {:>7} {:>7}{:>7}{:>7} {:>6} {:>6} {:>6} {:>6} "
-               "{:>6} {:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
+               "{:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>5} {:>7}\n",
                s.family, w, s.controller, cw, s.runs, s.collided, number(s.collision_upper, 4),
                s.struck, number(s.completion.median, 2), number(s.completion.p90, 2),
                number(s.completion.worst, 2), number(s.ratio.median, 3), number(s.ratio.p90, 3),
                number(s.ratio.worst, 3), number(s.lost.median, 2), number(s.lost.p90, 2),
-               number(s.lost.worst, 2), s.fallbacks, s.stops, s.unfinished, s.beyond_assumed_speed,
-               clear);
+               number(s.lost.worst, 2), number(s.lost_ratio.median, 3),
+               number(s.lost_ratio.worst, 3), s.fallbacks, s.stops, s.unfinished,
+               s.beyond_assumed_speed, clear);
   }
 }
 
@@ -151,22 +162,30 @@ void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& row
     for (const long x : v) text += fmt::format("{}{}", text.empty() ? "" : "/", x);
     return text;
   };
-  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+  fmt::print(out,
+             "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>11} "
+             "{:>6}\n",
              "", w, "", cw, "", "collisions", "unavoid", "struck", "monitor",
-             "stops at base/critical/", "fallbacks failed/time/", "faults", "measures", "ratio");
-  fmt::print(out, "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+             "stops at base/critical/", "fallbacks failed/time/", "faults", "measures",
+             "pred misses", "ratio");
+  fmt::print(out,
+             "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>11} "
+             "{:>6}\n",
              "family", w, "ctrl", cw, "runs", "runs/total", "-able", "stopped", "interv",
-             "object lost/never valid", "iterations/injected", "injectd", "refused", "median");
+             "object lost/never valid", "iterations/injected", "injectd", "refused", "runs/total",
+             "median");
   for (const FamilyStatistics& s : rows) {
     const StopCounts& st = s.stops_by;
     const FallbackCounts& fb = s.fallbacks_by;
     fmt::print(out,
-               "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>6}\n",
+               "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>11} "
+               "{:>6}\n",
                s.family, w, s.controller, cw, s.runs, slashed({s.collided, s.collisions}),
                s.unavoidable, s.struck, s.monitor_interventions,
                slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
                slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}),
-               s.faults_injected, s.measurements_rejected, number(s.ratio.median, 3));
+               s.faults_injected, s.measurements_rejected,
+               slashed({s.with_miss, s.prediction_misses}), number(s.ratio.median, 3));
   }
 }
 

@@ -16,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using R = RunRecord;
 
-const std::array<RunColumn, 41> kColumns = {{
+const std::array<RunColumn, 42> kColumns = {{
     {"objects", &R::objects},
     {"fastest", &R::fastest},
     {"beyond_assumed_speed", &R::beyond_assumed_speed},
@@ -53,6 +53,7 @@ const std::array<RunColumn, 41> kColumns = {{
     {"faults_injected", &R::faults_injected},
     {"measurements_rejected", &R::measurements_rejected},
     {"predictions", &R::predictions},
+    {"prediction_misses", &R::prediction_misses},
     {"monitor_interventions", &R::monitor_interventions},
     {"solve_ms_median", &R::solve_ms_median, true},
     {"solve_ms_p99", &R::solve_ms_p99, true},
@@ -167,6 +168,7 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.faults_injected = s.faults_injected;
   r.measurements_rejected = s.measurements_rejected;
   r.predictions = s.predictions;
+  r.prediction_misses = s.prediction_misses;
   r.monitor_interventions = s.monitor_interventions;
   r.solve_ms_median = s.solve_ms_median;
   r.solve_ms_p99 = s.solve_ms_p99;

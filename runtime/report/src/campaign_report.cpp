@@ -60,6 +60,7 @@ void causes(JsonWriter& w, const campaign::FamilyStatistics& s) {
   w.field("monitor_interventions", s.monitor_interventions);
   w.field("faults_injected", s.faults_injected);
   w.field("measurements_rejected", s.measurements_rejected);
+  w.field("prediction_misses", s.prediction_misses);
 }
 
 void statistics(JsonWriter& w, const std::vector<campaign::FamilyStatistics>& rows) {
@@ -76,6 +77,7 @@ void statistics(JsonWriter& w, const std::vector<campaign::FamilyStatistics>& ro
     spread(w, "completion", s.completion);
     spread(w, "ratio", s.ratio);
     spread(w, "lost", s.lost);
+    spread(w, "lost_ratio", s.lost_ratio);
     w.field("fallbacks", s.fallbacks);
     w.field("stops", s.stops);
     w.field("unfinished", s.unfinished);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "rmpc/sim/sorted_statistics.h"
+#include "rmpc/sim/time_lost.h"
 
 namespace rmpc::sim {
 namespace {
@@ -63,6 +64,21 @@ Column column(const BatchComparison& b, RunSummary BatchEntry::*which) {
   return c;
 }
 
+// The runs' time lost to their objects (s), over the runs done; none without a time with no
+// objects.
+std::vector<double> time_lost(const Column& c, std::optional<double> no_objects) {
+  std::vector<double> lost;
+  if (no_objects)
+    for (const double t : c.completion) lost.push_back(t - *no_objects);
+  return lost;
+}
+
+// "12.30 s" for a sample's median or worst; "-" for an empty one.
+std::string seconds(std::vector<double>& v, bool worst) {
+  if (v.empty()) return "-";
+  return fmt::format("{:.2f} s", worst ? *std::max_element(v.begin(), v.end()) : median(v));
+}
+
 }  // namespace
 
 void BatchComparison::add(std::uint64_t seed, const RunResult& rmpc, const RunResult& ssm) {
@@ -96,6 +112,14 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
   row("completion time median", fmt::format("{:.2f} s", median(r.completion)),
       fmt::format("{:.2f} s", median(s.completion)));
   row("completion time mean", fmt::format("{:.2f} s", r_mean), fmt::format("{:.2f} s", s_mean));
+  const auto alone = [](std::optional<double> t) {
+    return t ? fmt::format("{:.2f} s", *t) : std::string("not done");
+  };
+  row("completion time with no objects", alone(b.rmpc_no_objects), alone(b.ssm_no_objects));
+  std::vector<double> r_lost = time_lost(r, b.rmpc_no_objects);
+  std::vector<double> s_lost = time_lost(s, b.ssm_no_objects);
+  row("time lost to the objects median", seconds(r_lost, false), seconds(s_lost, false));
+  row("time lost to the objects worst", seconds(r_lost, true), seconds(s_lost, true));
   row("collisions (arm moving)", fmt::format("{} in {}", r.collisions, r.with_collision),
       fmt::format("{} in {}", s.collisions, s.with_collision));
   row("struck while stopped", fmt::format("{} in {}", r.struck, r.with_struck),
@@ -132,6 +156,22 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
              "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
              "worst {:.3f} (the paper: 0.603)\n",
              ratios.size(), median(ratios), mean_ratio, worst_ratio);
+  std::vector<double> lost_ratios;
+  if (b.rmpc_no_objects && b.ssm_no_objects)
+    for (const BatchEntry& e : b.entries)
+      if (e.rmpc.task_done && e.ssm.task_done)
+        if (const std::optional<double> q = lost_ratio(e.rmpc.completion_time - *b.rmpc_no_objects,
+                                                       e.ssm.completion_time - *b.ssm_no_objects))
+          lost_ratios.push_back(*q);
+  if (lost_ratios.empty())
+    fmt::print(out, "time lost rmpc/ssm: no scenario in which the baseline lost {:g} s or more\n",
+               kLostRatioMinimum);
+  else
+    fmt::print(out,
+               "time lost rmpc/ssm over {} scenarios in which the baseline lost {:g} s or more: "
+               "median {:.3f}, worst {:.3f} (the target: median at most 0.3)\n",
+               lost_ratios.size(), kLostRatioMinimum, median(lost_ratios),
+               *std::max_element(lost_ratios.begin(), lost_ratios.end()));
   fmt::print(out, "simulated {:.0f} s in {:.1f} s: {:.1f}x real time\n", b.simulated_time,
              b.wall_time, b.wall_time > 0 ? b.simulated_time / b.wall_time : 0.0);
 }

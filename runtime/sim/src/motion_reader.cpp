@@ -1,5 +1,7 @@
 #include "motion_reader.h"
 
+#include "rmpc/sim/drawn_motion_reader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -114,7 +116,12 @@ WalkerMotion read_walker(const Reader& r, const Table& tb, const Scenario& s) {
 }  // namespace
 
 DrawnMotion read_drawn_motion(const Reader& r, const Table& random, const Scenario& s) {
-  const Table tb = r.table(random, "motion");
+  return read_drawn_motion_table(r, r.table(random, "motion"), s, s.random.count,
+                                 s.random.speed_min);
+}
+
+DrawnMotion read_drawn_motion_table(const Reader& r, const Table& tb, const Scenario& s, int count,
+                                    double speed_min) {
   const std::string model = r.string(tb, "model");
   DrawnMotion m;
   if (model == "walker") {
@@ -123,19 +130,23 @@ DrawnMotion read_drawn_motion(const Reader& r, const Table& random, const Scenar
     const WalkerMotion w = read_walker(r, tb, s);
     m.reversion = w.reversion, m.wander = w.wander, m.step = w.step;
     // Each drawn walker has a segment per step while it crosses the detection circle.
-    const double crossing = 2.0 * s.detection_radius / s.random.speed_min;
+    const double crossing = 2.0 * s.detection_radius / speed_min;
     const double per_object = std::ceil(crossing / m.step) + 1.0;
-    if (per_object * s.random.count > static_cast<double>(limits::kMaxPathSegments))
+    if (per_object * count > static_cast<double>(limits::kMaxPathSegments))
       r.fail(Reader::line(tb, "step"), join(tb.path, "step"),
              fmt::format("{} drawn walkers of up to {:.0f} segments (a crossing of {:.3g} s at "
                          "the least speed, in steps of {} s) exceed the limit of {} per scenario",
-                         s.random.count, per_object, crossing, m.step, limits::kMaxPathSegments));
+                         count, per_object, crossing, m.step, limits::kMaxPathSegments));
   } else if (model == "stop_and_go") {
     r.expect_keys(tb, {"model", "top_acceleration", "pause"});
     m.kind = DrawnMotionKind::kStopAndGo;
     const auto pause = r.range(tb, "pause");
     (void)r.numbers_in<2>(tb, "pause", {"min", "max"}, limits::kDuration);
     m.pause_min = pause.lower, m.pause_max = pause.upper;
+  } else if (model == "cart") {
+    r.expect_keys(tb, {"model", "top_acceleration", "legs"});
+    m.kind = DrawnMotionKind::kCart;
+    m.legs = r.integer_in(tb, "legs", 1, kMaxCartLegs);
   } else if (model == "approach" || model == "keep_away") {
     r.expect_keys(tb, {"model", "top_acceleration", "distance"});
     m.kind = model == "approach" ? DrawnMotionKind::kApproach : DrawnMotionKind::kKeepAway;
@@ -143,7 +154,7 @@ DrawnMotion read_drawn_motion(const Reader& r, const Table& random, const Scenar
   } else {
     r.fail(Reader::line(tb, "model"), join(tb.path, "model"),
            fmt::format("'{}' is not a motion model for drawn objects (expected one of: walker, "
-                       "stop_and_go, approach, keep_away)",
+                       "stop_and_go, cart, approach, keep_away)",
                        model));
   }
   m.top_acceleration = r.number_in(tb, "top_acceleration", limits::kObjectAcceleration);

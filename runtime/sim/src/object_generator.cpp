@@ -78,6 +78,15 @@ void apply_motion(const DrawnMotion& motion, const RandomObjects& spec, int i, d
       c.t_end = std::max(c.path.back().t0, c.t_start + 1e-3);
       break;
     }
+    case DrawnMotionKind::kCart: {
+      const Eigen::Vector2d dir = c.v / speed;
+      std::vector<Waypoint> stops;
+      for (int leg = 1; leg <= motion.legs; ++leg)
+        stops.push_back({c.p0 + chord * leg / motion.legs * dir, speed, 0.0});
+      c.path = waypoint_path(c.p0, c.t_start, stops, c.top_acceleration);
+      c.t_end = std::max(c.path.back().t0, c.t_start + 1e-3);
+      break;
+    }
     case DrawnMotionKind::kApproach:
     case DrawnMotionKind::kKeepAway:
       c.reaction.kind = motion.kind == DrawnMotionKind::kApproach ? ReactionKind::kApproach
@@ -167,6 +176,7 @@ RandomObjects crossing_spec(const ObjectFamily& f, const Scenario& sc, std::uint
   g.miss_min = f.miss.lower, g.miss_max = f.miss.upper;
   g.station_clearance = f.station_clearance;
   g.stations = {sc.task.pick.head<2>(), sc.task.place.head<2>()};
+  g.motion = f.motion;
   return g;
 }
 

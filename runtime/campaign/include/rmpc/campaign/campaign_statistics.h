@@ -2,10 +2,11 @@
 // the moving arm collided with the 95% Clopper-Pearson upper bound on the per-run collision
 // probability, completion time and the paired ratio to the baseline (ssm, same family and seed,
 // both done) and the time lost to the objects (against the same controller's reference run, the
-// task with no objects) as median, p90 (nearest rank) and worst, fallbacks, stops, unfinished
-// tasks, runs with an object beyond the assumed speed, and the least whole-arm clearance; and
-// what the fault families ask for: contacts by class, stops and fallbacks by cause, the safety
-// monitor's interventions, faults injected and measurements refused.
+// task with no objects) as median, p90 (nearest rank) and worst, and its ratio to the
+// baseline's (where the baseline lost at least sim::kLostRatioMinimum), fallbacks, stops,
+// unfinished tasks, runs with an object beyond the assumed speed, and the least whole-arm
+// clearance; and what the fault families ask for: contacts by class, stops and fallbacks by cause,
+// the safety monitor's interventions, faults injected, measurements refused and prediction misses.
 #pragma once
 
 #include <cstdio>
@@ -39,6 +40,9 @@ struct FamilyStatistics {
   Spread completion;             // (s) over the runs done
   Spread ratio;                  // completion / the baseline's (worst: the largest)
   Spread lost;                   // (s) completion - the reference run's (same controller)
+  // Its time lost over the baseline's on the same seed (sim::lost_ratio: where the baseline lost
+  // at least sim::kLostRatioMinimum).
+  Spread lost_ratio;
   long fallbacks = 0, stops = 0;
   int unfinished = 0;
   int beyond_assumed_speed = 0;
@@ -51,6 +55,8 @@ struct FamilyStatistics {
   FallbackCounts fallbacks_by;
   long monitor_interventions = 0;
   long faults_injected = 0, measurements_rejected = 0;
+  long prediction_misses = 0;
+  int with_miss = 0;  // runs with a prediction miss
 };
 
 // Per family (the reference first, then the spec's order) and controller (its order), over the
@@ -59,7 +65,8 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
                                                   const std::vector<RunRecord>& records);
 
 void print_campaign_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
-// The contacts, causes and faults of the same rows, with the median ratio to the baseline.
+// The contacts, causes, faults and prediction misses of the same rows, with the median ratio to
+// the baseline.
 void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& rows);
 
 }  // namespace rmpc::campaign

@@ -47,6 +47,7 @@ struct RunRecord {
   long stops_at_base = 0, stops_critical = 0, stops_object_lost = 0, stops_never_valid = 0;
   long fallbacks_injected = 0;
   long faults_injected = 0, measurements_rejected = 0, predictions = 0;
+  long prediction_misses = 0;      // predicted discs the object was outside of (RunSummary)
   long monitor_interventions = 0;  // commands the safety monitor replaced by a stop
   // Wall times: the machine's, not the run's.
   double solve_ms_median = 0.0, solve_ms_p99 = 0.0, solve_ms_max = 0.0;

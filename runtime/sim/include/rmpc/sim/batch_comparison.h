@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,13 +25,18 @@ struct BatchComparison {
   std::vector<double> rmpc_solve_ms;  // every solve of every RMPC run (ms)
   double simulated_time = 0.0;        // (s) over both controllers' runs
   double wall_time = 0.0;             // (s)
+  // The task's completion time with no objects, per controller (none: not done): the time lost
+  // of a run is its completion time less this.
+  std::optional<double> rmpc_no_objects, ssm_no_objects;
 
   void add(std::uint64_t seed, const RunResult& rmpc, const RunResult& ssm);
 };
 
 // The paired figures: tasks done, completion time (median, mean) and the ratio rmpc/ssm per
 // scenario (median, mean, worst), collisions and contacts with a standing arm and prediction
-// misses (totals, and the scenarios with any), the worst clearance, time stopped and in RMPC mode,
+// misses (totals, and the scenarios with any), the time lost to the objects (median, worst) and
+// the ratio of the RMPC's to the baseline's (median, worst; over the scenarios where the baseline
+// lost at least sim::kLostRatioMinimum), the worst clearance, time stopped and in RMPC mode,
 // solve times pooled (median, p99, max), fallbacks (and by cause), unavoidable contacts, stops (and
 // by cause), the faults injected, measurements rejected, objects predicted and monitor
 // interventions, and the batch's real-time factor.

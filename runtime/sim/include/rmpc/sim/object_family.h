@@ -3,11 +3,12 @@
 // objects (an integer in [count_min, count_max]) with radius, height and (moving kinds) speed
 // uniform in their ranges:
 //  - kCrossing: starts on the detection circle at a time in `start`, walks a straight line
-//    passing the base at a distance in `miss` ([random]'s rule, station_clearance included);
+//    passing the base at a distance in `miss` ([random]'s rule, station_clearance included),
+//    or moves about that line as `motion` says (DrawnMotion, [random.motion]'s models);
 //  - kCrowd: one such line for the whole group, its members spread uniformly over a disk of
 //    radius `spread` about the line's start and walking together;
 //  - kTall: a crossing whose height is `height` above the tallest object the RMPC can fly over
-//    (tall_threshold), so it must retract or stop instead;
+//    (tall_threshold), so it must retract or stop instead (with `motion` too);
 //  - kStanding: stands still from a time in `start` for a time in `duration`, its edge at a
 //    distance in `distance` from the pick, the place or the transfer path (`near`, one drawn);
 //  - kLate: appears inside the detection circle, at a radius in `appear_radius`, and walks a
@@ -19,11 +20,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "rmpc/control/phase.h"
 #include "rmpc/model/interval.h"
 #include "rmpc/sim/cylinder.h"
+#include "rmpc/sim/drawn_motion.h"
 #include "rmpc/sim/scenario.h"
 
 namespace rmpc::sim {
@@ -42,6 +45,7 @@ struct ObjectFamily {
   model::Interval speed{0.5, 1.5};                   // (m/s)
   model::Interval miss{2.5, 4.5};                    // (m) the path's least distance from the base
   double station_clearance = 0.0;                    // kCrossing (RandomObjects::station_clearance)
+  std::optional<DrawnMotion> motion;                 // kCrossing, kTall; none: straight lines
   double spread = 1.0;                               // kCrowd (m)
   std::vector<StandingNear> near;                    // kStanding
   model::Interval distance{0.5, 1.0};                // kStanding: edge from the point (m)
