@@ -16,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using R = RunRecord;
 
-const std::array<RunColumn, 45> kColumns = {{
+const std::array<RunColumn, 46> kColumns = {{
     {"objects", &R::objects},
     {"fastest", &R::fastest},
     {"beyond_assumed_speed", &R::beyond_assumed_speed},
@@ -53,6 +53,7 @@ const std::array<RunColumn, 45> kColumns = {{
     {"faults_injected", &R::faults_injected},
     {"measurements_rejected", &R::measurements_rejected},
     {"predictions", &R::predictions},
+    {"prediction_misses", &R::prediction_misses},
     {"monitor_interventions", &R::monitor_interventions},
     {"blocks", &R::blocks},
     {"time_blocked", &R::time_blocked},
@@ -171,6 +172,7 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.faults_injected = s.faults_injected;
   r.measurements_rejected = s.measurements_rejected;
   r.predictions = s.predictions;
+  r.prediction_misses = s.prediction_misses;
   r.monitor_interventions = s.monitor_interventions;
   r.blocks = s.blocks;
   r.time_blocked = s.time_blocked;
