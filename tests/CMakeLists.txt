@@ -6,7 +6,7 @@ target_link_libraries(rmpc_catch_main PUBLIC Catch2::Catch2 PRIVATE rmpc::compil
 # rmpc::test_support (the fixtures in support/) is defined from the top level, see
 # support/CMakeLists.txt.
 
-rmpc_add_test(expr_test LIBS rmpc::codegen rmpc::test_support)
+rmpc_add_test(expr_test LIBS rmpc::codegen rmpc::test_support rmpc::limit_malloc)
 rmpc_add_test(differentiation_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(function_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(output_files_test LIBS rmpc::io)
@@ -84,6 +84,7 @@ foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_s
   target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+target_link_libraries(ssm_controller_test PRIVATE rmpc::limit_malloc)
 
 # The simulator: scenario files, whole-arm clearance, the sensor model, the closed loop.
 foreach(t scenario_test arm_clearance_test sensor_model_test simulator_test run_csv_test)
@@ -109,7 +110,7 @@ set_tests_properties(firmware_qemu_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 6
 
 # The closed loop: Algorithm 1 with the checked-in package.
 rmpc_add_test(rmpc_controller_test LIBS rmpc::default_arm_n20 rmpc::default_arm_whole_n20
-                                         rmpc::control rmpc::sim)
+                                         rmpc::control rmpc::sim rmpc::limit_malloc)
 target_compile_definitions(rmpc_controller_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Faults injected into the closed loop, and both controllers' reactions.

@@ -3,66 +3,17 @@
 #include "rmpc/codegen/expr.h"
 
 #include <Eigen/Core>
-#include <atomic>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <vector>
 
+#include "limit_malloc.h"
 #include "rmpc/codegen/expr_num_traits.h"
 #include "rmpc/codegen/function.h"
 #include "rmpc/model/arm_kinematics.h"
-
-// Live heap blocks of the whole program, to see that dropped expressions give back their memory
-// (nodes and interning-table entries alike). Every replaceable form is replaced, so that no
-// block is allocated by one allocator and freed by another.
-namespace {
-std::atomic<long> g_live_blocks{0};
-void* counted_new(std::size_t n) noexcept {
-  void* p = std::malloc(n ? n : 1);
-  if (p) ++g_live_blocks;
-  return p;
-}
-void counted_delete(void* p) noexcept {
-  if (!p) return;
-  --g_live_blocks;
-  std::free(p);
-}
-}  // namespace
-void* operator new(std::size_t n) {
-  if (void* p = counted_new(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_new(n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_new(n);
-}
-void operator delete(void* p) noexcept {
-  counted_delete(p);
-}
-void operator delete[](void* p) noexcept {
-  counted_delete(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  counted_delete(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  counted_delete(p);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  counted_delete(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  counted_delete(p);
-}
 
 namespace {
 
@@ -313,7 +264,7 @@ TEST_CASE("nodes die with their last reference and the table does not grow") {
       const Expr e2 = e;
       (void)e2;
     }
-    live[round] = g_live_blocks.load();
+    live[round] = rmpc::testing::live_heap_blocks();
   }
   // The first round may size the table's bucket array for good; after that, nothing changes.
   for (int round = 2; round < kRounds; ++round) CHECK(live[round] == live[1]);

@@ -13,6 +13,7 @@
 
 #include "default_arm_n20.h"
 #include "default_arm_whole_n20.h"
+#include "limit_malloc.h"
 #include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
@@ -193,6 +194,56 @@ TEST_CASE("an object too tall to fly over: the arm retracts inside its edge") {
   CHECK(r4_min < 3.5 - 0.3);
   // It never rose over the object's top: the floor raising is only for what it can clear.
   for (const auto& s : r.samples) CHECK(s.p4.z() < 4.4 + 0.3);
+}
+
+TEST_CASE("step() allocates nothing outside Ipopt once the RMPC has solved, guard or none") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
+  const rmpc::sim::Cylinder& object = sc.objects.front();
+  for (const bool guarded : {false, true}) {
+    CAPTURE(guarded);
+    rmpc::control::RmpcSettings settings;
+    settings.link_radius = sc.link_radius;
+    if (guarded) settings.guard.emplace();
+    rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                    RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+    rmpc::control::Measurement m;
+    m.x = c.trajectory().x(0.0);
+    m.objects.resize(1);
+    rmpc::control::ObjectMeasurement& o = m.objects.front();
+    o.velocity = object.v;
+    o.height = object.height;
+    o.radius = object.radius;
+    // The Euler loop by hand (the simulator records, so it allocates), up to the crossing: the
+    // first solves (cold, then warm) size Ipopt's and the controller's buffers.
+    auto sample = [&](int k) {
+      m.t = k * sc.arm.dt;
+      o.position = object.p0 + object.v * m.t;
+      const rmpc::control::Command cmd = c.step(m);
+      m.x += sc.arm.dt * cmd.u;
+      return cmd.solved;
+    };
+    int k = 0, solved = 0;
+    while (solved < 3 && k * sc.arm.dt < t_mid + 5.0) solved += sample(k++) ? 1 : 0;
+    REQUIRE(solved == 3);
+    long allocations = 0;
+    solved = 0;
+    {
+      const rmpc::testing::LimitMalloc guard({.max_allocations = -1, .ignore_ipopt = true});
+      for (const int end = k + 20; k < end; ++k) solved += sample(k) ? 1 : 0;
+      allocations = guard.allocations();
+    }
+    CHECK(solved > 0);
+    CHECK(allocations == 0);
+    // The same counter without ignore_ipopt sees the solves' own allocations.
+    long with_ipopt = 0;
+    {
+      const rmpc::testing::LimitMalloc all;
+      for (bool done = false; !done && k * sc.arm.dt < t_mid + 5.0;) done = sample(k++);
+      with_ipopt = all.allocations();
+    }
+    CHECK(with_ipopt > 0);
+  }
 }
 
 TEST_CASE("lift limit and retract radius from the joint bounds, by hand") {

@@ -5,12 +5,11 @@
 #include <catch2/catch.hpp>
 
 #include "control_fixtures.h"
+#include "limit_malloc.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -22,51 +21,6 @@
 #include "rmpc/control/ssm_parameters.h"
 #include "rmpc/model/arm_kinematics.h"
 
-// Every allocation of the program is counted, for the check that step() makes none. All the
-// unaligned forms are replaced, so that each allocation is freed by its own kind (ASan checks).
-namespace {
-
-using rmpc::testing::default_arm;
-using rmpc::testing::test_task;
-std::atomic<long> g_allocations{0};
-void* counted_alloc(std::size_t n) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-}  // namespace
-void* operator new(std::size_t n) {
-  if (void* p = counted_alloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (void* p = counted_alloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_alloc(n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  return counted_alloc(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-
 using rmpc::control::Command;
 using rmpc::control::Measurement;
 using rmpc::control::Mode;
@@ -75,6 +29,8 @@ using rmpc::control::ObjectMeasurement;
 using rmpc::control::PickAndPlaceTask;
 using rmpc::control::SsmController;
 using rmpc::control::SsmParameters;
+using rmpc::testing::default_arm;
+using rmpc::testing::test_task;
 using Joints = rmpc::model::Joints<double>;
 
 namespace {
@@ -278,11 +234,14 @@ TEST_CASE("step() does not allocate", "[ssm]") {
   Measurement m = measure(c.trajectory().x(0.0));
   m.objects.push_back(object_at(m.x, {0.0, 2.3}));
   m.objects.push_back(object_at(m.x, {0.0, -9.0}));
-  const long before = g_allocations.load();
   double sum = 0.0;
-  for (int i = 0; i < 100; ++i) sum += c.step(m).u.sum();
-  const long after = g_allocations.load();
-  CHECK(after == before);
+  long allocations = 0;
+  {
+    const rmpc::testing::LimitMalloc guard;
+    for (int i = 0; i < 100; ++i) sum += c.step(m).u.sum();
+    allocations = guard.allocations();
+  }
+  CHECK(allocations == 0);
   CHECK(std::isfinite(sum));
 }
 

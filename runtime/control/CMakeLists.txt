@@ -1,7 +1,8 @@
 # rmpc::control: the controllers of the closed loop and what they share: the Controller
 # interface and its Command and Measurement, the pick-and-place task, the inverse kinematics, the
 # phase-based nominal trajectory, the robust invariant set Z and the speed-and-separation
-# baseline. Allocation-free once built (every controller's step()).
+# baseline. Every controller's step() allocates nothing outside Ipopt after its first solves
+# (controller.h says when).
 add_library(rmpc_control
   src/arm_envelope.cpp
   src/arm_footprint.cpp

@@ -85,6 +85,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
+  plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());
 }
 
 RmpcController::Layout RmpcController::layout_of(const solver::SolverPackage& pkg) {
@@ -300,8 +301,10 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     plan_age_ = 0;
     since_solve_ = 0;
     cmd.u = clamp(plan_u_[0], m.x);
-    cmd.plan.reserve(static_cast<std::size_t>(n));
-    for (const Joints& x : plan_x_) cmd.plan.push_back(model::end_effector<double>(arm_.links, x));
+    for (int k = 0; k < n; ++k)
+      plan_ee_[static_cast<std::size_t>(k)] =
+          model::end_effector<double>(arm_.links, plan_x_[static_cast<std::size_t>(k)]);
+    cmd.plan = plan_ee_;
   } else {
     // The safe action: the previous plan's next input while it lasts, else a stop.
     cmd.fallback = true;
@@ -330,8 +333,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
 
 solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
   if (injected_failure) return {};
-  return warm ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
-              : solver_.solve(params_);
+  if (!warm) return solver_.solve(params_);
+  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_);
+  return solver_.solve(params_, warm_start_);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {

@@ -333,20 +333,23 @@ const Solution& NlpSolver::solution() const {
 }
 
 Solution NlpSolver::shifted(const Solution& s, const SolverPackage& package) {
-  auto shift = [](const std::vector<double>& v, int stage) {
-    std::vector<double> out(v.size());
-    const auto st = static_cast<std::ptrdiff_t>(stage);
-    std::copy(v.begin() + st, v.end(), out.begin());
-    std::copy(v.end() - st, v.end(), out.end() - st);  // the last stage, repeated
-    return out;
-  };
   Solution out;
-  out.w = shift(s.w, package.stage_w());
-  out.z_l = shift(s.z_l, package.stage_w());
-  out.z_u = shift(s.z_u, package.stage_w());
-  out.lambda = shift(s.lambda, package.stage_g());
-  out.objective = s.objective;
+  shift(s, package, out);
   return out;
+}
+
+void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out) {
+  auto shift_vector = [](const std::vector<double>& v, int stage, std::vector<double>& to) {
+    to.resize(v.size());
+    const auto st = static_cast<std::ptrdiff_t>(stage);
+    std::copy(v.begin() + st, v.end(), to.begin());
+    std::copy(v.end() - st, v.end(), to.end() - st);  // the last stage, repeated
+  };
+  shift_vector(s.w, package.stage_w(), out.w);
+  shift_vector(s.z_l, package.stage_w(), out.z_l);
+  shift_vector(s.z_u, package.stage_w(), out.z_u);
+  shift_vector(s.lambda, package.stage_g(), out.lambda);
+  out.objective = s.objective;
 }
 
 }  // namespace rmpc::solver

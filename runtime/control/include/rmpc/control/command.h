@@ -54,8 +54,9 @@ struct Command {
   bool solved = false;                         // an optimisation ran this sample
   double solve_ms = 0.0;
   int iterations = 0;
-  // The planned end-effector path over the horizon while the RMPC is active (for the report).
-  std::vector<model::Vec3<double>> plan;
+  // The planned end-effector path over the horizon when the RMPC solved this sample (for the
+  // report); valid until the controller's next step.
+  std::span<const model::Vec3<double>> plan;
   // What the controller's measurement guard found this sample (empty without a guard); valid
   // until the controller's next step.
   std::span<const GuardEvent> guard_events;

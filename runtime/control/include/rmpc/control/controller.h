@@ -1,7 +1,9 @@
 // Controller: the interface every controller of the closed loop implements, so the RMPC and the
 // speed-and-separation baseline run in the same simulator and the same tests. A third
-// controller is a new file, not an edit of the loop. step() must not allocate once the
-// controller is built (beyond the Command's plan, reserved at construction).
+// controller is a new file, not an edit of the loop. Once a controller has made its first
+// solves, step() allocates nothing outside Ipopt (whose solves allocate their iterates) while the
+// objects' ids stay below kGuardCapacity: the Command's spans point into the controller's
+// buffers, sized at construction (checked with LimitMalloc in the controllers' tests).
 #pragma once
 
 #include <string_view>

@@ -153,10 +153,12 @@ class RmpcController final : public Controller {
   std::vector<PredictedDisc> predictions_;     // assess()'s, stages 1..N of every object
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
+  std::vector<model::Vec3<double>> plan_ee_;   // and the end effector along x_1 .. x_N
   int plan_age_ = 0;                           // samples since the plan was made
   int since_solve_ = -1;                       // samples since the last good solve (-1: none)
   long solves_ = 0;                            // solves asked for, for the injected faults
   solver::Solution previous_;
+  solver::Solution warm_start_;  // previous_ shifted by a stage, for the next warm solve
   std::optional<MeasurementGuard> guard_;
 };
 

@@ -78,6 +78,9 @@ class NlpSolver {
   // The previous solution moved one stage earlier, its last stage repeated: the receding
   // horizon's warm start.
   static Solution shifted(const Solution& s, const SolverPackage& package);
+  // The same into `out`, reusing its buffers: no allocation once they have the sizes. `out` must
+  // not be `s`.
+  static void shift(const Solution& s, const SolverPackage& package, Solution& out);
 
  private:
   struct Impl;
