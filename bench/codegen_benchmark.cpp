@@ -21,7 +21,7 @@
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/nlp/formulation.h"
-#include "rmpc/nlp/solver_package.h"
+#include "rmpc/nlp/package_source.h"
 
 namespace {
 

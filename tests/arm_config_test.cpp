@@ -141,8 +141,8 @@ void check_default_arm(const ArmConfig& c) {
   CHECK(c.weights[1] == 3.0);
   CHECK(c.weights[2] == 5.0);
   CHECK(c.weights[3] == 100.0);
-  CHECK(c.eps_max == 3.0);
-  CHECK(c.w_theta == 10.0);
+  CHECK(c.slack_max == 3.0);
+  CHECK(c.progress_weight == 10.0);
 
   CHECK(c.delta_r() == Approx(0.03).margin(1e-15));
   CHECK(c.reach_tightened() == Approx(4.97).margin(1e-15));  // the spec's R_eff
@@ -174,7 +174,8 @@ TEST_CASE("integers are accepted where numbers are expected") {
   CHECK(c.rate_bounds.alpha.lower == -1.0);
   CHECK(c.rate_bounds.alpha.upper == 1.0);
   CHECK(parse_arm_config(with_line(20, "ceiling = 6"), "ints.toml").z_max == 6.0);
-  CHECK(parse_arm_config(with_line(31, "progress_weight = 10"), "ints.toml").w_theta == 10.0);
+  CHECK(parse_arm_config(with_line(31, "progress_weight = 10"), "ints.toml").progress_weight ==
+        10.0);
 }
 
 TEST_CASE("equal bounds and zero disturbances are valid") {

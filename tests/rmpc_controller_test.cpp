@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,8 +30,9 @@ rmpc::sim::Scenario paper() {
   return rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/paper.toml");
 }
 
-rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc,
-                              const std::string& linear_solver = "rmpc_ldl") {
+rmpc::sim::RunResult run_rmpc(
+    const rmpc::sim::Scenario& sc,
+    rmpc::control::LinearSolver linear_solver = rmpc::control::LinearSolver::kRmpcLdl) {
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
   // The default, machine-independent iteration budget: the run does not depend on how loaded
@@ -107,7 +109,7 @@ TEST_CASE("the closed loop behaves the same with MUMPS as with the sparse LDL^T"
   const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
   sc.max_time = t_mid + 8.0;  // the crossing and the rejoin: every RMPC solve of the scenario
   const auto fast = run_rmpc(sc);
-  const auto mumps = run_rmpc(sc, "mumps");
+  const auto mumps = run_rmpc(sc, rmpc::control::LinearSolver::kMumps);
   REQUIRE(fast.summary.solves > 10);
   CHECK(mumps.summary.solves == fast.summary.solves);
   CHECK(mumps.summary.fallbacks == fast.summary.fallbacks);
@@ -423,4 +425,36 @@ TEST_CASE("a controller made for another problem is refused") {
       rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), no_iterations),
       Catch::Contains("budget"));
+  // Every field is checked, and the message names it.
+  const auto refused = [&](auto set, const char* field) {
+    rmpc::control::RmpcSettings s;
+    set(s);
+    CAPTURE(field);
+    CHECK_THROWS_WITH(
+        rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                      RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), s),
+        Catch::Contains(std::string("RmpcSettings::") + field));
+  };
+  using S = rmpc::control::RmpcSettings;
+  const double nan = std::nan("");
+  refused([](S& s) { s.link_radius = -0.1; }, "link_radius");
+  refused([&](S& s) { s.margin = nan; }, "margin");
+  refused([](S& s) { s.height_margin = -1.0; }, "height_margin");
+  refused([](S& s) { s.lift_reserve = -1.0; }, "lift_reserve");
+  refused([](S& s) { s.retract_speed = 0.0; }, "retract_speed");
+  refused([](S& s) { s.object_acceleration = -1.0; }, "object_acceleration");
+  refused([](S& s) { s.clear_samples = 0; }, "clear_samples");
+  refused([](S& s) { s.tracking_gain = 0.0; }, "tracking_gain");
+  refused([](S& s) { s.rejoin_window = 0.0; }, "rejoin_window");
+  refused([](S& s) { s.rejoin_speed = std::numeric_limits<double>::infinity(); }, "rejoin_speed");
+  refused([](S& s) { s.warm_start_age = -1; }, "warm_start_age");
+  refused([](S& s) { s.rejoin_tolerance = 0.0; }, "rejoin_tolerance");
+  refused([](S& s) { s.stop_horizon = -1.0; }, "stop_horizon");
+  refused([](S& s) { s.done_tolerance = 0.0; }, "done_tolerance");
+  refused([](S& s) { s.inject_failure_every = -1; }, "inject_failure_every");
+  refused([](S& s) { s.inject_slow_every = -1; }, "inject_slow_every");
+  refused([](S& s) { s.budget = static_cast<rmpc::control::SolveBudget>(7); }, "budget");
+  refused([](S& s) { s.linear_solver = static_cast<rmpc::control::LinearSolver>(7); },
+          "linear_solver");
+  CHECK(rmpc::control::RmpcSettings().problem().empty());
 }

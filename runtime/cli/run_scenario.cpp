@@ -21,6 +21,7 @@
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
 #include "rmpc/control/robust_invariant_set.h"
+#include "rmpc/sim/controller_settings.h"
 
 namespace rmpc::cli {
 namespace {
@@ -100,7 +101,7 @@ void print_invariant_set_check(std::FILE* out, const sim::Scenario& sc) {
   z.clearance = sc.link_radius;
   z.object_acceleration = sim::acceleration_bound(sc);
   // Ask for the objects the RMPC flies over; those it cannot clear it retracts from.
-  const control::RmpcSettings settings;
+  const control::RmpcSettings settings = sim::rmpc_settings(sc);  // as rmpc simulate runs
   const double lift = control::arm_envelope(sc.arm).lift_limit;
   z.object_height = 0.0;
   z.object_speed = sc.random.count > 0 ? sc.random.speed_max : 0.0;

@@ -21,7 +21,7 @@
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/paper_rmpc.h"
-#include "rmpc/nlp/solver_package.h"
+#include "rmpc/nlp/package_source.h"
 #include "rmpc/version.h"
 
 namespace {
@@ -139,7 +139,9 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-// FNV-1a over the configuration's bytes: names the exact input of a package.
+// FNV-1a over the configuration's bytes: names the exact input of a package, layout and
+// comments included, where config::arm_fingerprint names the arm's values (docs/decisions.md,
+// "Two digests of an arm").
 std::uint64_t file_hash(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

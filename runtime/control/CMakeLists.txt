@@ -12,6 +12,7 @@ add_library(rmpc_control
   src/nominal_trajectory.cpp
   src/phase.cpp
   src/rmpc_controller.cpp
+  src/rmpc_settings.cpp
   src/robust_invariant_set.cpp
   src/ssm_controller.cpp)
 add_library(rmpc::control ALIAS rmpc_control)

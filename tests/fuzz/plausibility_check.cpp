@@ -62,8 +62,8 @@ void PlausibilityCheck::arm(const config::ArmConfig& a) {
   c.in("controller.sample_time", a.dt, limits::kSampleTime);
   c.at_most("controller.horizon", a.horizon, limits::kMaxHorizon);
   for (double w : a.weights) c.in("controller.weights", w, limits::kWeight);
-  c.in("controller.slack_max", a.eps_max, limits::kWeight);
-  c.in("controller.progress_weight", a.w_theta, limits::kWeight);
+  c.in("controller.slack_max", a.slack_max, limits::kWeight);
+  c.in("controller.progress_weight", a.progress_weight, limits::kWeight);
 }
 
 void PlausibilityCheck::scenario(const sim::Scenario& s) {

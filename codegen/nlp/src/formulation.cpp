@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "rmpc/nlp/paper_rmpc.h"
-#include "rmpc/nlp/solver_package.h"
+#include "rmpc/nlp/package_source.h"
 #include "rmpc/nlp/whole_arm_rmpc.h"
 
 namespace rmpc::nlp {

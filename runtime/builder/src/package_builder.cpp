@@ -10,7 +10,7 @@
 
 #include "cache_entry.h"
 #include "rmpc/config/fnv1a.h"
-#include "rmpc/nlp/solver_package.h"
+#include "rmpc/nlp/package_source.h"
 
 namespace rmpc::builder {
 namespace {

@@ -109,12 +109,12 @@ void read_controller(const Reader& r, const Table& top, ArmConfig& c) {
   c.weights = r.numbers<4>(ctl, "weights", {"c1", "c2", "c3", "c4"});
   r.check_elements(ctl, "weights", c.weights, "c", false);
   (void)r.numbers_in<4>(ctl, "weights", {"c1", "c2", "c3", "c4"}, limits::kWeight);
-  c.eps_max = r.number(ctl, "slack_max");
-  r.non_negative(ctl, "slack_max", c.eps_max);
-  r.check_range(ctl, "slack_max", c.eps_max, limits::kWeight);
-  c.w_theta = r.number(ctl, "progress_weight");
-  r.non_negative(ctl, "progress_weight", c.w_theta);
-  r.check_range(ctl, "progress_weight", c.w_theta, limits::kWeight);
+  c.slack_max = r.number(ctl, "slack_max");
+  r.non_negative(ctl, "slack_max", c.slack_max);
+  r.check_range(ctl, "slack_max", c.slack_max, limits::kWeight);
+  c.progress_weight = r.number(ctl, "progress_weight");
+  r.non_negative(ctl, "progress_weight", c.progress_weight);
+  r.check_range(ctl, "progress_weight", c.progress_weight, limits::kWeight);
 }
 
 // Every value is checked on its own (the semantic check, then its plausible range), then across.

@@ -17,7 +17,7 @@ std::string arm_fingerprint(const ArmConfig& a) {
   fmt::format_to(out, "|{}|{}|{}|{}|{}|{}|{}", a.r_arm, a.z_min, a.z_max, a.delta_v, a.delta_z,
                  a.dt, a.horizon);
   for (double w : a.weights) fmt::format_to(out, "|{}", w);
-  fmt::format_to(out, "|{}|{}", a.eps_max, a.w_theta);
+  fmt::format_to(out, "|{}|{}", a.slack_max, a.progress_weight);
 
   return fmt::format("{:016x}", fnv1a(std::string_view(text.data(), text.size())));
 }

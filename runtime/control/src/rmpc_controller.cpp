@@ -57,18 +57,15 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
     : arm_(arm),
       trajectory_(std::move(trajectory)),
       solver_(std::move(package),
-              closed_loop_options().set("linear_solver", settings.linear_solver),
+              closed_loop_options().set("linear_solver",
+                                        std::string(ipopt_name(settings.linear_solver))),
               closed_loop_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()),
       layout_(layout_of(solver_.package())) {
   const auto& pkg = solver_.package();
-  if (!(settings_.solve_budget_ms > 0) || settings_.solve_budget_iterations < 1 ||
-      settings_.clear_samples < 1)
-    throw std::invalid_argument(
-        "RmpcController: the solve budget and clear samples must be positive");
-  if (settings_.inject_failure_every < 0 || settings_.inject_slow_every < 0)
-    throw std::invalid_argument("RmpcController: injected solver faults every k: k is negative");
+  if (const std::string problem = settings_.problem(); !problem.empty())
+    throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
   predictions_.reserve(kGuardCapacity * static_cast<std::size_t>(horizon_));
   // The budget also bounds Ipopt itself, so an overrun ends at it.

@@ -39,8 +39,8 @@ struct ArmConfig {
   double dt = 0.0;                  // sample time (s), in kSampleTime
   int horizon = 0;                  // N, in [1, kMaxHorizon]
   std::array<double, 4> weights{};  // c1..c4 (weights[0] is c1), each in kWeight
-  double eps_max = 0.0;             // slack bound, 0 <= eps_k <= eps_max, eps_max in kWeight
-  double w_theta = 0.0;             // progress weight w_theta, in kWeight
+  double slack_max = 0.0;           // eps_max, the slack bound 0 <= eps_k <= eps_max, in kWeight
+  double progress_weight = 0.0;     // w_theta, on (theta_{k+1} - theta_ref)^2, in kWeight
 
   // Radial displacement bound from the velocity disturbance over one sample (m).
   double delta_r() const { return delta_v * dt; }
@@ -60,8 +60,8 @@ struct ArmConfig {
     o.dt = dt;
     o.horizon = n;
     o.weights = weights;
-    o.slack_max = eps_max;
-    o.progress_weight = w_theta;
+    o.slack_max = slack_max;
+    o.progress_weight = progress_weight;
     return o;
   }
 };

@@ -40,6 +40,7 @@
 #include "rmpc/config/arm_config.h"
 #include "rmpc/control/controller.h"
 #include "rmpc/control/guard_settings.h"
+#include "rmpc/control/linear_solver.h"
 #include "rmpc/control/measurement_guard.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/predicted_disc.h"
@@ -70,8 +71,7 @@ struct RmpcSettings {
   double rejoin_tolerance = 0.03;  // back on the trajectory (rad, max over the joints)
   double stop_horizon = 1.0;       // an object this close in time to L1 stops the arm (s)
   double done_tolerance = 0.01;    // at the final state (rad)
-  // Ipopt's linear solver: the project's sparse LDL^T, or "mumps" (e.g. to compare).
-  std::string linear_solver = "rmpc_ldl";
+  LinearSolver linear_solver = LinearSolver::kRmpcLdl;  // Ipopt's
   // Every measurement checked, and unmeasured objects predicted (MeasurementGuard); none: the
   // measurements are taken as they come.
   std::optional<GuardSettings> guard;
@@ -79,14 +79,19 @@ struct RmpcSettings {
   // over its budget after running (FallbackCause::kInjected, kInjectedSlow).
   int inject_failure_every = 0;
   int inject_slow_every = 0;
+
+  // Empty when every field holds a value the controller can use, else what is wrong, naming
+  // the first field that is not (the guard's settings are MeasurementGuard's to check).
+  std::string problem() const;
 };
 
 class RmpcController final : public Controller {
  public:
   // package: the whole-arm-rmpc solver package for this arm (linked, or built at run time with
-  // rmpc::builder). Throws std::invalid_argument, naming the package and the block, if it lacks a
-  // block the controller reads or sets (w: u, x; p: x0, theta_ref, z_req, R_in, R_out, theta_lo,
-  // theta_hi) or one has another shape.
+  // rmpc::builder). Throws std::invalid_argument with settings.problem() when the settings are
+  // not valid, and naming the package and the block if it lacks a block the controller reads or
+  // sets (w: u, x; p: x0, theta_ref, z_req, R_in, R_out, theta_lo, theta_hi) or one has another
+  // shape.
   RmpcController(const config::ArmConfig& arm, NominalTrajectory trajectory,
                  solver::SolverPackage package, const RmpcSettings& settings = {});
 

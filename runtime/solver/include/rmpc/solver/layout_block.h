@@ -1,5 +1,5 @@
 // LayoutBlock: a named block of a solver package's w, g or p, as its generated header declares it
-// (<P>_W_U(k), <P>_P_X0 ...; rmpc/nlp/solver_package.h). Per stage (stride > 0) it repeats for
+// (<P>_W_U(k), <P>_P_X0 ...; rmpc/nlp/package_source.h). Per stage (stride > 0) it repeats for
 // k = 0 .. horizon - 1, its element i at offset + stride k + i; held once (stride 0), at
 // offset + i.
 #pragma once

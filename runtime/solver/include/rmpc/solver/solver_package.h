@@ -1,5 +1,5 @@
 // SolverPackage: the function table over one generated C solver package (see
-// rmpc/nlp/solver_package.h for what a package holds). Made from a package linked into the
+// rmpc/nlp/package_source.h for what a package holds). Made from a package linked into the
 // program with RMPC_SOLVER_PACKAGE(prefix), or from one loaded at run time (PackageLibrary).
 // The runtime never sees the expression graph: only these pointers.
 #pragma once

@@ -1,4 +1,4 @@
-#include "rmpc/nlp/solver_package.h"
+#include "rmpc/nlp/package_source.h"
 
 #include <fmt/format.h>
 
