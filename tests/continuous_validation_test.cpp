@@ -16,6 +16,7 @@
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "rmpc/sim/scenario.h"
 #include "rmpc/sim/simulator.h"
 #include "rmpc/validate/accuracy_sweep.h"

@@ -22,6 +22,7 @@
 #include "rmpc/report/html_report.h"
 #include "rmpc/report/report_json.h"
 #include "rmpc/report/report_run.h"
+#include "rmpc/sim/plan_csv.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_events_csv.h"
 #include "scratch_dir.h"

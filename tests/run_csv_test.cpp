@@ -17,8 +17,10 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/ssm_controller.h"
 #include "rmpc/sim/csv_columns.h"
+#include "rmpc/sim/plan_csv.h"
 #include "rmpc/sim/run_cell_ranges.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "rmpc/sim/simulator.h"
 #include "scratch_dir.h"
 

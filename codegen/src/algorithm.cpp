@@ -52,13 +52,9 @@ std::vector<int> sin_cos_partners(const TopologicalOrder& order,
   return partner;
 }
 
-}  // namespace
-
-// Everything below works on positions in the topological order, so each operand costs one hash
-// lookup (its position), done once; the passes themselves index plain vectors.
-Algorithm Algorithm::build(const std::vector<std::vector<Expr>>& inputs,
-                           const std::vector<std::vector<Expr>>& outputs, bool reuse_slots,
-                           const std::vector<std::string>& output_names) {
+// The inputs' symbols, each with the operand that reads it.
+std::unordered_map<const Node*, Operand> input_operands(
+    const std::vector<std::vector<Expr>>& inputs) {
   std::unordered_map<const Node*, Operand> input_of;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     for (std::size_t k = 0; k < inputs[i].size(); ++k) {
@@ -72,86 +68,131 @@ Algorithm Algorithm::build(const std::vector<std::vector<Expr>>& inputs,
         throw std::invalid_argument("symbol '" + s.name() + "' appears twice among the inputs");
     }
   }
+  return input_of;
+}
 
-  std::vector<Expr> roots;
-  for (const auto& out : outputs) roots.insert(roots.end(), out.begin(), out.end());
-  const TopologicalOrder order = TopologicalOrder::of(roots);
-  const std::size_t n = order.nodes.size();
+// The passes of Algorithm::build and what they share. Everything works on positions in the
+// topological order, so each operand costs one hash lookup (its position), done once; the
+// passes themselves index plain vectors.
+class Builder {
+ public:
+  explicit Builder(const TopologicalOrder& order)
+      : order_(order),
+        n_(order.nodes.size()),
+        is_leaf_(n_, 0),
+        leaf_(n_),
+        dep_pos_(n_, {-1, -1}),
+        write_begin_(n_ + 1, 0),
+        computed_at_(n_, -1) {}
 
   // Per node: a leaf operand (input or constant), or the positions of its operands.
-  Algorithm alg;
-  std::vector<char> is_leaf(n, 0);
-  std::vector<Operand> leaf(n);
-  std::vector<std::array<int, 2>> dep_pos(n, {-1, -1});
-  for (std::size_t p = 0; p < n; ++p) {
-    const Node* node = order.nodes[p].node();
+  void classify(const std::unordered_map<const Node*, Operand>& input_of,
+                const std::vector<std::vector<Expr>>& outputs,
+                const std::vector<std::string>& output_names);
+  // Where each node's outputs are written, in output order, as compressed lists per node:
+  // right after the node is computed, so that its slot can be released early.
+  void plan_writes(const std::vector<std::vector<Expr>>& outputs);
+  // Pass 1: the instructions, with value_of_ naming the node each one computes or outputs.
+  // Leaf outputs are written first.
+  void emit_instructions();
+  // Liveness: the nodes whose slot is released at each instruction, as compressed lists.
+  void plan_releases();
+  // Pass 2: operands and destination slots.
+  void assign_slots(bool reuse_slots);
+
+  Algorithm take() { return std::move(alg_); }
+
+ private:
+  void add_writes(std::size_t p);
+  void add_compute(std::size_t p);
+  Operand operand(int d) const {
+    const auto p = static_cast<std::size_t>(d);
+    if (is_leaf_[p]) return leaf_[p];
+    return Operand{Operand::Kind::kWork, slot_of_[p], 0};
+  }
+
+  const TopologicalOrder& order_;
+  const std::size_t n_;
+  Algorithm alg_;
+  std::vector<char> is_leaf_;
+  std::vector<Operand> leaf_;
+  std::vector<std::array<int, 2>> dep_pos_;
+  std::vector<int> write_begin_;
+  std::vector<std::pair<int, int>> write_list_;
+  std::vector<int> value_of_;
+  std::vector<int> computed_at_;  // node position -> its instruction
+  std::vector<int> release_begin_, release_list_;
+  std::vector<int> slot_of_;
+};
+
+void Builder::classify(const std::unordered_map<const Node*, Operand>& input_of,
+                       const std::vector<std::vector<Expr>>& outputs,
+                       const std::vector<std::string>& output_names) {
+  for (std::size_t p = 0; p < n_; ++p) {
+    const Node* node = order_.nodes[p].node();
     if (node->op() == Op::kConstant) {
-      is_leaf[p] = 1;
-      leaf[p] = {Operand::Kind::kConstant, static_cast<std::int32_t>(alg.constants.size()), 0};
-      alg.constants.push_back(node->value());
+      is_leaf_[p] = 1;
+      leaf_[p] = {Operand::Kind::kConstant, static_cast<std::int32_t>(alg_.constants.size()), 0};
+      alg_.constants.push_back(node->value());
     } else if (node->op() == Op::kSymbol) {
       auto it = input_of.find(node);
       if (it == input_of.end()) throw_free_symbol(node, outputs, output_names);
-      is_leaf[p] = 1;
-      leaf[p] = it->second;
+      is_leaf_[p] = 1;
+      leaf_[p] = it->second;
     } else {
       for (int a = 0; a < info(node->op()).arity; ++a)
-        dep_pos[p][static_cast<std::size_t>(a)] = order.position.at(node->dep(a));
+        dep_pos_[p][static_cast<std::size_t>(a)] = order_.position.at(node->dep(a));
     }
   }
+}
 
-  // Where each node's outputs are written, in output order, as compressed lists per node:
-  // right after the node is computed, so that its slot can be released early. Leaf outputs are
-  // written first.
-  std::vector<int> write_begin(n + 1, 0);
-  std::vector<std::pair<int, int>> write_list;
-  {
-    std::vector<int> pos_of_write;
-    for (const auto& out : outputs)
-      for (const Expr& e : out) {
-        const int p = order.at(e);
-        pos_of_write.push_back(p);
-        ++write_begin[static_cast<std::size_t>(p) + 1];
-      }
-    for (std::size_t p = 0; p < n; ++p) write_begin[p + 1] += write_begin[p];
-    std::vector<int> fill(write_begin.begin(), write_begin.end() - 1);
-    write_list.resize(pos_of_write.size());
-    std::size_t w = 0;
-    for (std::size_t j = 0; j < outputs.size(); ++j)
-      for (std::size_t k = 0; k < outputs[j].size(); ++k)
-        write_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(pos_of_write[w++])]++)] =
-            {static_cast<int>(j), static_cast<int>(k)};
-  }
-
-  // Pass 1: the instructions, with value_of naming the node each one computes or outputs.
-  std::vector<int> value_of;
-  std::vector<int> computed_at(n, -1);  // node position -> its instruction
-  auto add_writes = [&](std::size_t p) {
-    for (int q = write_begin[p]; q < write_begin[p + 1]; ++q) {
-      Instruction ins;
-      ins.kind = Instruction::Kind::kOutput;
-      ins.dest = write_list[static_cast<std::size_t>(q)].first;
-      ins.element = write_list[static_cast<std::size_t>(q)].second;
-      if (is_leaf[p]) ins.arg[0] = leaf[p];
-      alg.instructions.push_back(ins);
-      value_of.push_back(static_cast<int>(p));
+void Builder::plan_writes(const std::vector<std::vector<Expr>>& outputs) {
+  std::vector<int> pos_of_write;
+  for (const auto& out : outputs)
+    for (const Expr& e : out) {
+      const int p = order_.at(e);
+      pos_of_write.push_back(p);
+      ++write_begin_[static_cast<std::size_t>(p) + 1];
     }
-  };
-  alg.instructions.reserve(n + write_list.size());
-  value_of.reserve(n + write_list.size());
-  for (std::size_t p = 0; p < n; ++p)
-    if (is_leaf[p]) add_writes(p);
-  auto add_compute = [&](std::size_t p) {
+  for (std::size_t p = 0; p < n_; ++p) write_begin_[p + 1] += write_begin_[p];
+  std::vector<int> fill(write_begin_.begin(), write_begin_.end() - 1);
+  write_list_.resize(pos_of_write.size());
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < outputs.size(); ++j)
+    for (std::size_t k = 0; k < outputs[j].size(); ++k)
+      write_list_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pos_of_write[w++])]++)] = {
+          static_cast<int>(j), static_cast<int>(k)};
+}
+
+void Builder::add_writes(std::size_t p) {
+  for (int q = write_begin_[p]; q < write_begin_[p + 1]; ++q) {
     Instruction ins;
-    ins.op = order.nodes[p].op();
-    computed_at[p] = static_cast<int>(alg.instructions.size());
-    alg.instructions.push_back(ins);
-    value_of.push_back(static_cast<int>(p));
-    ++alg.n_operations;
-  };
-  const std::vector<int> partner = sin_cos_partners(order, dep_pos);
-  for (std::size_t p = 0; p < n; ++p) {
-    if (is_leaf[p] || computed_at[p] >= 0) continue;
+    ins.kind = Instruction::Kind::kOutput;
+    ins.dest = write_list_[static_cast<std::size_t>(q)].first;
+    ins.element = write_list_[static_cast<std::size_t>(q)].second;
+    if (is_leaf_[p]) ins.arg[0] = leaf_[p];
+    alg_.instructions.push_back(ins);
+    value_of_.push_back(static_cast<int>(p));
+  }
+}
+
+void Builder::add_compute(std::size_t p) {
+  Instruction ins;
+  ins.op = order_.nodes[p].op();
+  computed_at_[p] = static_cast<int>(alg_.instructions.size());
+  alg_.instructions.push_back(ins);
+  value_of_.push_back(static_cast<int>(p));
+  ++alg_.n_operations;
+}
+
+void Builder::emit_instructions() {
+  alg_.instructions.reserve(n_ + write_list_.size());
+  value_of_.reserve(n_ + write_list_.size());
+  for (std::size_t p = 0; p < n_; ++p)
+    if (is_leaf_[p]) add_writes(p);
+  const std::vector<int> partner = sin_cos_partners(order_, dep_pos_);
+  for (std::size_t p = 0; p < n_; ++p) {
+    if (is_leaf_[p] || computed_at_[p] >= 0) continue;
     add_compute(p);
     // The cosine of the same angle right after the sine (or the reverse), before either's
     // outputs: with no branch between them a C compiler computes both with one sincos call.
@@ -161,73 +202,85 @@ Algorithm Algorithm::build(const std::vector<std::vector<Expr>>& inputs,
     add_writes(p);
     if (q >= 0) add_writes(static_cast<std::size_t>(q));
   }
+}
 
-  // Liveness: the last instruction reading each computed node.
-  const std::size_t n_ins = alg.instructions.size();
-  std::vector<int> last_use(n, -1);
+void Builder::plan_releases() {
+  // The last instruction reading each computed node.
+  const std::size_t n_ins = alg_.instructions.size();
+  std::vector<int> last_use(n_, -1);
   for (std::size_t q = 0; q < n_ins; ++q) {
-    const auto p = static_cast<std::size_t>(value_of[q]);
-    if (alg.instructions[q].kind == Instruction::Kind::kOutput) {
-      if (!is_leaf[p]) last_use[p] = static_cast<int>(q);
+    const auto p = static_cast<std::size_t>(value_of_[q]);
+    if (alg_.instructions[q].kind == Instruction::Kind::kOutput) {
+      if (!is_leaf_[p]) last_use[p] = static_cast<int>(q);
       continue;
     }
-    for (int d : dep_pos[p])
-      if (d >= 0 && !is_leaf[static_cast<std::size_t>(d)])
+    for (int d : dep_pos_[p])
+      if (d >= 0 && !is_leaf_[static_cast<std::size_t>(d)])
         last_use[static_cast<std::size_t>(d)] = static_cast<int>(q);
   }
-  // Nodes whose slot is released at each instruction, as compressed lists.
-  std::vector<int> release_begin(n_ins + 1, 0), release_list;
-  for (std::size_t p = 0; p < n; ++p)
-    if (last_use[p] >= 0) ++release_begin[static_cast<std::size_t>(last_use[p]) + 1];
-  for (std::size_t q = 0; q < n_ins; ++q) release_begin[q + 1] += release_begin[q];
-  {
-    std::vector<int> fill(release_begin.begin(), release_begin.end() - 1);
-    release_list.resize(static_cast<std::size_t>(release_begin[n_ins]));
-    // By increasing instruction of the released node, so slots are freed in a fixed order.
-    for (std::size_t q = 0; q < n_ins; ++q) {
-      if (alg.instructions[q].kind != Instruction::Kind::kCompute) continue;
-      const auto p = static_cast<std::size_t>(value_of[q]);
-      if (last_use[p] >= 0)
-        release_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(last_use[p])]++)] =
-            static_cast<int>(p);
-    }
-  }
-
-  // Pass 2: operands and destination slots.
-  std::vector<int> slot_of(n, -1);
-  std::priority_queue<int, std::vector<int>, std::greater<>> free_slots;
-  auto operand = [&](int d) {
-    const auto p = static_cast<std::size_t>(d);
-    if (is_leaf[p]) return leaf[p];
-    return Operand{Operand::Kind::kWork, slot_of[p], 0};
-  };
+  release_begin_.assign(n_ins + 1, 0);
+  for (std::size_t p = 0; p < n_; ++p)
+    if (last_use[p] >= 0) ++release_begin_[static_cast<std::size_t>(last_use[p]) + 1];
+  for (std::size_t q = 0; q < n_ins; ++q) release_begin_[q + 1] += release_begin_[q];
+  std::vector<int> fill(release_begin_.begin(), release_begin_.end() - 1);
+  release_list_.resize(static_cast<std::size_t>(release_begin_[n_ins]));
+  // By increasing instruction of the released node, so slots are freed in a fixed order.
   for (std::size_t q = 0; q < n_ins; ++q) {
-    Instruction& ins = alg.instructions[q];
-    const int p = value_of[q];
+    if (alg_.instructions[q].kind != Instruction::Kind::kCompute) continue;
+    const auto p = static_cast<std::size_t>(value_of_[q]);
+    if (last_use[p] >= 0)
+      release_list_[static_cast<std::size_t>(fill[static_cast<std::size_t>(last_use[p])]++)] =
+          static_cast<int>(p);
+  }
+}
+
+void Builder::assign_slots(bool reuse_slots) {
+  slot_of_.assign(n_, -1);
+  std::priority_queue<int, std::vector<int>, std::greater<>> free_slots;
+  for (std::size_t q = 0; q < alg_.instructions.size(); ++q) {
+    Instruction& ins = alg_.instructions[q];
+    const int p = value_of_[q];
     if (ins.kind == Instruction::Kind::kOutput) {
       ins.arg[0] = operand(p);
     } else {
-      const auto& deps = dep_pos[static_cast<std::size_t>(p)];
+      const auto& deps = dep_pos_[static_cast<std::size_t>(p)];
       for (std::size_t a = 0; a < 2; ++a)
         if (deps[a] >= 0) ins.arg[a] = operand(deps[a]);
     }
     if (reuse_slots)
-      for (int r = release_begin[q]; r < release_begin[q + 1]; ++r)
+      for (int r = release_begin_[q]; r < release_begin_[q + 1]; ++r)
         free_slots.push(
-            slot_of[static_cast<std::size_t>(release_list[static_cast<std::size_t>(r)])]);
+            slot_of_[static_cast<std::size_t>(release_list_[static_cast<std::size_t>(r)])]);
     if (ins.kind == Instruction::Kind::kCompute) {
       int s;
       if (reuse_slots && !free_slots.empty()) {
         s = free_slots.top();
         free_slots.pop();
       } else {
-        s = alg.work_size++;
+        s = alg_.work_size++;
       }
-      slot_of[static_cast<std::size_t>(p)] = s;
+      slot_of_[static_cast<std::size_t>(p)] = s;
       ins.dest = s;
     }
   }
-  return alg;
+}
+
+}  // namespace
+
+Algorithm Algorithm::build(const std::vector<std::vector<Expr>>& inputs,
+                           const std::vector<std::vector<Expr>>& outputs, bool reuse_slots,
+                           const std::vector<std::string>& output_names) {
+  const std::unordered_map<const Node*, Operand> input_of = input_operands(inputs);
+  std::vector<Expr> roots;
+  for (const auto& out : outputs) roots.insert(roots.end(), out.begin(), out.end());
+  const TopologicalOrder order = TopologicalOrder::of(roots);
+  Builder b(order);
+  b.classify(input_of, outputs, output_names);
+  b.plan_writes(outputs);
+  b.emit_instructions();
+  b.plan_releases();
+  b.assign_slots(reuse_slots);
+  return b.take();
 }
 
 }  // namespace rmpc::codegen

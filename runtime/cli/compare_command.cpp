@@ -14,6 +14,7 @@
 #include "output_check.h"
 #include "rmpc/io/output_files.h"
 #include "rmpc/sim/batch_comparison.h"
+#include "rmpc/sim/plan_csv.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_events_csv.h"
 #include "rmpc/sim/summary_table.h"

@@ -23,6 +23,7 @@
 #include "rmpc/report/report_run.h"
 #include "rmpc/sim/controller_settings.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "rmpc/sim/scenario.h"
 #include "scenario_source.h"
 

@@ -16,6 +16,7 @@
 #include "output_check.h"
 #include "rmpc/io/output_files.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "rmpc/sim/scenario.h"
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "fuzz_driver.h"
+#include "rmpc/sim/plan_csv.h"
 #include "rmpc/sim/run_csv.h"
 #include "scratch_directory.h"
 

@@ -114,11 +114,9 @@ struct LoopOutput {
   bool hessian = false;  // takes sigma and lambda
 };
 
-std::string loop_definition(const LoopOutput& o, const Nlp& nlp, const StageTemplate& st,
-                            const codegen::CodeGenOptions& options, int* work_size) {
-  const int n = nlp.horizon;
+// Global position of each local nonzero of the stage output at each stage (-1: dropped).
+std::vector<std::vector<int>> global_positions(const LoopOutput& o, int n) {
   const auto local = o.stage->sparsity_out(0).triplets();
-  // Global position of each local nonzero at each stage.
   std::vector<std::vector<int>> idx(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     for (const auto& [r, c] : local) {
@@ -134,41 +132,54 @@ std::string loop_definition(const LoopOutput& o, const Nlp& nlp, const StageTemp
       }
       idx[static_cast<std::size_t>(k)].push_back(at);
     }
-  // The step between the interior stages; the tables hold idx - step * k.
-  long step = 0;
-  if (n >= 4)
-    for (std::size_t e = 0; e < local.size(); ++e)
-      if (idx[1][e] >= 0 && idx[2][e] >= 0) {
-        step = idx[2][e] - idx[1][e];
-        break;
-      }
+  return idx;
+}
+
+// The step between the interior stages' positions (0 below four stages).
+long interior_step(const std::vector<std::vector<int>>& idx) {
+  if (idx.size() < 4) return 0;
+  for (std::size_t e = 0; e < idx[1].size(); ++e)
+    if (idx[1][e] >= 0 && idx[2][e] >= 0) return idx[2][e] - idx[1][e];
+  return 0;
+}
+
+// The scatter table of each kind of stage (1: first, 2: last, 3: both, 0: interior): pairs of
+// the local nonzero and its global position less step * k. Throws if a kind's stages differ.
+std::map<int, std::vector<long>> scatter_tables(const LoopOutput& o,
+                                                const std::vector<std::vector<int>>& idx,
+                                                long step) {
+  const int n = static_cast<int>(idx.size());
   auto kind = [n](int k) { return (k == 0 ? 1 : 0) + (k == n - 1 ? 2 : 0); };
   std::map<int, std::vector<long>> tables;
   for (int k = 0; k < n; ++k) {
+    const std::vector<int>& at = idx[static_cast<std::size_t>(k)];
     std::vector<long> t;
-    for (std::size_t e = 0; e < local.size(); ++e)
-      if (idx[static_cast<std::size_t>(k)][e] >= 0) {
+    for (std::size_t e = 0; e < at.size(); ++e)
+      if (at[e] >= 0) {
         t.push_back(static_cast<long>(e));
-        t.push_back(idx[static_cast<std::size_t>(k)][e] - step * k);
+        t.push_back(at[e] - step * k);
       }
     auto [it, added] = tables.emplace(kind(k), t);
     if (!added && it->second != t)
       throw std::invalid_argument(fmt::format(
           "solver_package_loop: the nonzeros of {} do not repeat from stage to stage", o.name));
   }
-  const std::string& pre = options.prefix;
+  return tables;
+}
+
+// The C of the loop: the tables, then a function that zeroes the output and, stage by stage,
+// gathers the stage's parameters q, calls the stage function and adds its nonzeros.
+std::string loop_c(const LoopOutput& o, const Nlp& nlp, const StageTemplate& st,
+                   const std::string& pre, const std::map<int, std::vector<long>>& tables,
+                   long step, int nq, int loc) {
+  const int n = nlp.horizon;
   const std::string real = pre + "real_t";
-  const std::string fn = pre + o.name;
-  const int nq = static_cast<int>(st.q.size());
-  const int loc = o.stage->nnz_out(0);
-  const int stage_work = std::max(o.stage->work_size(), 1);
-  *work_size = nq + loc + stage_work;
   std::string c;
   for (const auto& [k, t] : tables)
     if (!t.empty())
       c += fmt::format("static const int {}loop_{}_{}[] = {{{}}};\n", pre, o.name, k,
                        fmt::join(t, ", "));
-  c += fmt::format("int {}(const {}** arg, {}** res, {}* w) {{\n", fn, real, real, real);
+  c += fmt::format("int {}(const {}** arg, {}** res, {}* w) {{\n", pre + o.name, real, real, real);
   c +=
       fmt::format("  const {0}* v = arg[0];\n  const {0}* p = arg[1];\n  {0}* r = res[0];\n", real);
   c += fmt::format("  {0}* q = w;\n  {0}* loc = w + {1};\n  {0}* sw = w + {2};\n", real, nq,
@@ -205,6 +216,17 @@ std::string loop_definition(const LoopOutput& o, const Nlp& nlp, const StageTemp
       fmt::format("    for (e = 0; e < n; ++e) r[{} * k + t[2 * e + 1]] += loc[t[2 * e]];\n", step);
   c += "  }\n  return 0;\n}\n";
   return c;
+}
+
+std::string loop_definition(const LoopOutput& o, const Nlp& nlp, const StageTemplate& st,
+                            const codegen::CodeGenOptions& options, int* work_size) {
+  const std::vector<std::vector<int>> idx = global_positions(o, nlp.horizon);
+  const long step = interior_step(idx);
+  const std::map<int, std::vector<long>> tables = scatter_tables(o, idx, step);
+  const int nq = static_cast<int>(st.q.size());
+  const int loc = o.stage->nnz_out(0);
+  *work_size = nq + loc + std::max(o.stage->work_size(), 1);
+  return loop_c(o, nlp, st, options.prefix, tables, step, nq, loc);
 }
 
 // A Function with the inputs of f and the output's sparsity, for the package's metadata.

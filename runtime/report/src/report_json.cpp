@@ -97,40 +97,31 @@ void write_events(JsonWriter& w, const std::vector<sim::RunEvent>& events) {
   w.end_object();
 }
 
-void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
-               const ReportOptions& options) {
-  const sim::RunResult& r = rr.run;
-  const std::size_t n = r.samples.size();
-  std::vector<model::ArmPoints<double>> points(n);
-  for (std::size_t k = 0; k < n; ++k) points[k] = model::arm_points(sc.arm.links, r.samples[k].x);
-  const model::TightenedSet xr =
-      model::tighten(sc.arm.feasible_set(), sc.arm.disturbance_set().in_arm_space(sc.arm.dt));
-
-  w.begin_object();
-  w.field("controller", r.controller);
-  w.field("file", rr.file.string());
-  w.field("plan_file", rr.plan_file.string());
-  w.field("events_file", rr.events_file.string());
-  write_events(w, r.events);
+// The samples' time series: time, mode, fallbacks, solves, state and input.
+void write_samples(JsonWriter& w, const std::vector<sim::Sample>& samples) {
   w.key("t");
-  w.array_of(r.samples, [](const sim::Sample& s) { return s.t; });
+  w.array_of(samples, [](const sim::Sample& s) { return s.t; });
   w.key("mode");
   w.begin_array();
-  for (const sim::Sample& s : r.samples) w.string(control::mode_name(s.mode));
+  for (const sim::Sample& s : samples) w.string(control::mode_name(s.mode));
   w.end_array();
   w.key("fallback");
-  w.array_of(r.samples, [](const sim::Sample& s) { return s.fallback ? 1.0 : 0.0; });
+  w.array_of(samples, [](const sim::Sample& s) { return s.fallback ? 1.0 : 0.0; });
   w.key("solve_ms");  // null where no optimisation ran
-  w.array_of(r.samples, [](const sim::Sample& s) { return s.solved ? s.solve_ms : std::nan(""); });
+  w.array_of(samples, [](const sim::Sample& s) { return s.solved ? s.solve_ms : std::nan(""); });
   w.key("iterations");
-  w.array_of(r.samples, [](const sim::Sample& s) { return s.iterations; });
+  w.array_of(samples, [](const sim::Sample& s) { return s.iterations; });
   for (const auto& [name, of_u] : {std::pair{"x", false}, std::pair{"u", true}}) {
     w.key(name);
     w.begin_array();
     for (Eigen::Index j = 0; j < 4; ++j)
-      w.array_of(r.samples, [&](const sim::Sample& s) { return (of_u ? s.u : s.x)[j]; });
+      w.array_of(samples, [&](const sim::Sample& s) { return (of_u ? s.u : s.x)[j]; });
     w.end_array();
   }
+}
+
+// P2, P3 and P4 at every sample, coordinate by coordinate.
+void write_arm_points(JsonWriter& w, const std::vector<model::ArmPoints<double>>& points) {
   for (const auto& [name, member] : {std::pair{"p2", &model::ArmPoints<double>::p2},
                                      std::pair{"p3", &model::ArmPoints<double>::p3},
                                      std::pair{"p4", &model::ArmPoints<double>::p4}}) {
@@ -140,27 +131,28 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
       w.array_of(points, [&](const model::ArmPoints<double>& p) { return (p.*member)[c]; });
     w.end_array();
   }
-  w.key("clearance");  // null where no object is present
-  w.array_of(r.samples, [](const sim::Sample& s) { return s.clearance; });
-  if (!rr.dense_file.empty()) {  // the validator's continuous trajectory
-    w.key("dense");
-    w.begin_object();
-    w.field("file", rr.dense_file.string());
-    w.key("t");
-    w.array_of(rr.dense_t, [](double v) { return v; });
-    w.key("p4z");
-    w.array_of(rr.dense_p4z, [](double v) { return v; });
-    w.key("clearance");
-    w.array_of(rr.dense_clearance, [](double v) { return v; });
-    w.end_object();
-  }
-  w.key("floor");
-  w.begin_array();
-  for (std::size_t k = 0; k < n; ++k)
-    w.number(tightened_floor(r, k, sc, points[k], xr, options.footprint_margin));
-  w.end_array();
+}
 
-  // Each object's closest approach: its clearance to the whole arm at every sample it is present.
+// The validator's continuous trajectory, when the run has one.
+void write_dense(JsonWriter& w, const ReportRun& rr) {
+  if (rr.dense_file.empty()) return;
+  w.key("dense");
+  w.begin_object();
+  w.field("file", rr.dense_file.string());
+  w.key("t");
+  w.array_of(rr.dense_t, [](double v) { return v; });
+  w.key("p4z");
+  w.array_of(rr.dense_p4z, [](double v) { return v; });
+  w.key("clearance");
+  w.array_of(rr.dense_clearance, [](double v) { return v; });
+  w.end_object();
+}
+
+// Each object's track, column by column, and its closest approach: its clearance to the whole
+// arm at every sample it is present (infinite when it never is).
+std::vector<Approach> write_objects(JsonWriter& w, const sim::RunResult& r, const sim::Scenario& sc,
+                                    const std::vector<model::ArmPoints<double>>& points) {
+  const std::size_t n = r.samples.size();
   const sim::ArmClearance arm(sc.arm.links, r.link_radius);
   std::vector<Approach> closest(r.object_count);
   w.key("objects");
@@ -192,11 +184,12 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
     }
   }
   w.end_array();
+  return closest;
+}
 
-  w.key("closest");  // by time
-  std::erase_if(closest, [](const Approach& a) { return std::isinf(a.clearance); });
-  std::sort(closest.begin(), closest.end(),
-            [](const Approach& a, const Approach& b) { return a.sample < b.sample; });
+// The closest approaches of the objects that were present, by time.
+void write_closest(JsonWriter& w, const sim::RunResult& r, const std::vector<Approach>& closest) {
+  w.key("closest");
   w.begin_array();
   for (const Approach& a : closest) {
     w.begin_object();
@@ -207,22 +200,30 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
     w.end_object();
   }
   w.end_array();
+}
 
-  w.key("instants");  // the samples of the side and top views
+// The samples of the side and top views: the options' instants, else the closest approaches.
+void write_instants(JsonWriter& w, const sim::RunResult& r, const std::vector<Approach>& closest,
+                    const ReportOptions& options) {
+  const std::size_t n = r.samples.size();
+  w.key("instants");
   w.begin_array();
   if (options.instants.empty())
     for (const Approach& a : closest) w.number(static_cast<double>(a.sample));
   for (double t : options.instants)
     w.number(std::clamp(std::round(t / r.dt), 0.0, static_cast<double>(n - 1)));
   w.end_array();
+}
 
-  w.key("plans");  // sample index and the planned P4 path ([x, y, z] per step)
+// The plans: sample index and the planned P4 path ([x, y, z] per step).
+void write_plans(JsonWriter& w, const std::vector<sim::PlanRecord>& plans) {
+  w.key("plans");
   w.begin_object();
   w.key("sample");
-  w.array_of(r.plans, [](const sim::PlanRecord& p) { return static_cast<double>(p.sample); });
+  w.array_of(plans, [](const sim::PlanRecord& p) { return static_cast<double>(p.sample); });
   w.key("p4");
   w.begin_array();
-  for (const sim::PlanRecord& p : r.plans) {
+  for (const sim::PlanRecord& p : plans) {
     w.begin_array();
     for (const Vector3d& q : p.p4) {
       w.begin_array();
@@ -233,6 +234,40 @@ void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
   }
   w.end_array();
   w.end_object();
+}
+
+void write_run(JsonWriter& w, const ReportRun& rr, const sim::Scenario& sc,
+               const ReportOptions& options) {
+  const sim::RunResult& r = rr.run;
+  const std::size_t n = r.samples.size();
+  std::vector<model::ArmPoints<double>> points(n);
+  for (std::size_t k = 0; k < n; ++k) points[k] = model::arm_points(sc.arm.links, r.samples[k].x);
+  const model::TightenedSet xr =
+      model::tighten(sc.arm.feasible_set(), sc.arm.disturbance_set().in_arm_space(sc.arm.dt));
+
+  w.begin_object();
+  w.field("controller", r.controller);
+  w.field("file", rr.file.string());
+  w.field("plan_file", rr.plan_file.string());
+  w.field("events_file", rr.events_file.string());
+  write_events(w, r.events);
+  write_samples(w, r.samples);
+  write_arm_points(w, points);
+  w.key("clearance");  // null where no object is present
+  w.array_of(r.samples, [](const sim::Sample& s) { return s.clearance; });
+  write_dense(w, rr);
+  w.key("floor");
+  w.begin_array();
+  for (std::size_t k = 0; k < n; ++k)
+    w.number(tightened_floor(r, k, sc, points[k], xr, options.footprint_margin));
+  w.end_array();
+  std::vector<Approach> closest = write_objects(w, r, sc, points);
+  std::erase_if(closest, [](const Approach& a) { return std::isinf(a.clearance); });
+  std::sort(closest.begin(), closest.end(),
+            [](const Approach& a, const Approach& b) { return a.sample < b.sample; });
+  write_closest(w, r, closest);
+  write_instants(w, r, closest, options);
+  write_plans(w, r.plans);
   write_summary(w, r.summary);
   w.end_object();
 }

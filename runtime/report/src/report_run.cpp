@@ -7,9 +7,11 @@
 
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/sim/csv_columns.h"
+#include "rmpc/sim/plan_csv.h"
 #include "rmpc/sim/run_cell_ranges.h"
 #include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_events_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "rmpc/sim/summary_statistics.h"
 
 namespace rmpc::report {

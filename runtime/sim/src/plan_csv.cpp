@@ -1,6 +1,6 @@
-// read_plan_csv: the RMPC's plans of a run (write_plan_csv in run_csv.cpp), read back as data a
-// program wrote: every plan at a sample of the run, in time order, steps 1..N with one N, one at
-// each sample whose solve the run used.
+// The RMPC's plans of a run (plan_csv.h), written, and read back as data a program wrote: every
+// plan at a sample of the run, in time order, steps 1..N with one N, one at each sample whose
+// solve the run used.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,7 +10,8 @@
 
 #include "csv_line_reader.h"
 #include "rmpc/config/plausible_range.h"
-#include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/plan_csv.h"
+#include "written_file.h"
 
 namespace rmpc::sim {
 namespace {
@@ -92,6 +93,21 @@ void read_plan_csv(const std::filesystem::path& path, RunResult& r) {
   }
   if (!r.plans.empty()) check_plan_length(in, r);
   check_plans_cover_solves(in, r);
+}
+
+void write_plan_csv(const std::filesystem::path& path, const RunResult& r) {
+  WrittenFile f = open_for_writing(path);
+  fmt::print(f.get(), "t,step,p4x,p4y,p4z\n");
+  for (const PlanRecord& plan : r.plans)
+    for (std::size_t j = 0; j < plan.p4.size(); ++j)
+      fmt::print(f.get(), "{},{},{},{},{}\n", r.samples.at(plan.sample).t, j + 1, plan.p4[j].x(),
+                 plan.p4[j].y(), plan.p4[j].z());
+  close_written(std::move(f), path);
+}
+
+std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv) {
+  std::filesystem::path p = run_csv;
+  return p.replace_extension(".plan.csv");
 }
 
 }  // namespace rmpc::sim

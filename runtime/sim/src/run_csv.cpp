@@ -4,12 +4,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -18,6 +15,7 @@
 #include "csv_line_reader.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/sim/run_cell_ranges.h"
+#include "written_file.h"
 
 namespace rmpc::sim {
 namespace {
@@ -48,23 +46,6 @@ constexpr std::array<std::string_view, 16> kMetaKeys = {"controller",
                                                         "predictions_checked"};
 constexpr std::int64_t kMaxCount = std::numeric_limits<int>::max();
 constexpr std::int64_t kMaxPredictions = std::numeric_limits<long>::max();
-
-using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
-
-File open_for_writing(const std::filesystem::path& path) {
-  errno = 0;
-  File f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f)
-    throw std::runtime_error(
-        fmt::format("{}: cannot open for writing: {}", path.string(), std::strerror(errno)));
-  return f;
-}
-
-void close_written(File f, const std::filesystem::path& path) {
-  const bool failed = std::ferror(f.get()) != 0;
-  if (std::fclose(f.release()) != 0 || failed)
-    throw std::runtime_error(fmt::format("{}: cannot write the file", path.string()));
-}
 
 std::string_view name_in(const CsvLineReader& in, std::string_view key, std::string_view value) {
   if (value.empty()) in.fail(fmt::format("key {}: empty", key));
@@ -310,24 +291,9 @@ void write_run_csv(std::FILE* out, const RunResult& r) {
 }
 
 void write_run_csv(const std::filesystem::path& path, const RunResult& r) {
-  File f = open_for_writing(path);
+  WrittenFile f = open_for_writing(path);
   write_run_csv(f.get(), r);
   close_written(std::move(f), path);
-}
-
-void write_plan_csv(const std::filesystem::path& path, const RunResult& r) {
-  File f = open_for_writing(path);
-  fmt::print(f.get(), "t,step,p4x,p4y,p4z\n");
-  for (const PlanRecord& plan : r.plans)
-    for (std::size_t j = 0; j < plan.p4.size(); ++j)
-      fmt::print(f.get(), "{},{},{},{},{}\n", r.samples.at(plan.sample).t, j + 1, plan.p4[j].x(),
-                 plan.p4[j].y(), plan.p4[j].z());
-  close_written(std::move(f), path);
-}
-
-std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv) {
-  std::filesystem::path p = run_csv;
-  return p.replace_extension(".plan.csv");
 }
 
 RunResult read_run_csv(const std::filesystem::path& path) {

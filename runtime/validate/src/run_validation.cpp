@@ -12,6 +12,7 @@
 
 #include "rmpc/sim/arm_clearance.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 #include "validation_text.h"
 
 namespace rmpc::validate {

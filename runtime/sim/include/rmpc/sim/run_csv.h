@@ -12,11 +12,10 @@
 // slowed, stopped), fallback and obj<i>_present are 0 or 1, clearance is inf when no object is
 // present; numbers are written in the shortest form that reads back exactly.
 //
-// The RMPC's plans go to a second file (write_plan_csv): t, step, p4x, p4y, p4z, one row per
-// planned step (1..N) of every sample that had a plan; the run's fault events to a third
-// (run_events_csv.h).
+// The RMPC's plans go to a second file (plan_csv.h), the run's fault events to a third
+// (run_events_csv.h), and run_matches.h checks a run against its scenario.
 //
-// Both are read back as data a program wrote (every line ended, every cell what the writer can
+// It is read back as data a program wrote (every line ended, every cell what the writer can
 // write, within config::limits), so a corrupted or cut file is refused, never read.
 #pragma once
 
@@ -26,7 +25,6 @@
 #include <string_view>
 
 #include "rmpc/sim/run_result.h"
-#include "rmpc/sim/scenario.h"
 
 namespace rmpc::sim {
 
@@ -42,9 +40,6 @@ std::string run_csv_name(std::string_view name);
 // run_csv_name's.
 void write_run_csv(std::FILE* out, const RunResult& r);
 void write_run_csv(const std::filesystem::path& path, const RunResult& r);
-void write_plan_csv(const std::filesystem::path& path, const RunResult& r);
-// Where the plans of a run written to `run_csv` go: run.csv -> run.plan.csv.
-std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 
 // Reads a run back: the first line's fields (the outcome into the summary, with its completion and
 // simulated times), samples and objects (not the rest of the summary, the collisions or plans),
@@ -59,21 +54,5 @@ std::filesystem::path plan_csv_path(const std::filesystem::path& run_csv);
 // than `samples` rows, or a last line without its line end (a truncated file); an outcome the
 // rows contradict (min_clearance is the least clearance, contacts exactly when it is <= 0).
 RunResult read_run_csv(const std::filesystem::path& path);
-
-// The scenario a run was made with: `scenario` itself, or with its drawn objects and sensor
-// errors drawn again from the run's seed (a run of rmpc simulate --seed S).
-Scenario scenario_of_run(const Scenario& scenario, const RunResult& run);
-// Throws std::invalid_argument saying what differs between a run and the scenario it is to be
-// read with: the scenario's name, the arm (by fingerprint), the sample time, the links' radius,
-// the number of objects, the seed of drawn objects; or that the run has no samples. The message
-// starts with "<run.file>: " for a run read from a file.
-void check_run_matches(const Scenario& scenario, const RunResult& run);
-
-// Reads the plans of a run read back by read_run_csv into r.plans (header t,step,p4x,p4y,p4z).
-// Throws std::runtime_error naming the file and line, as read_run_csv does, on a bad header, a
-// cell that is not a finite number in its range (P4 kCoordinate), a t that is not one of r's
-// samples or goes back in time, steps that do not count 1, 2, ... within a plan (at most
-// config::limits::kMaxHorizon), plans of different lengths (a file cut in a plan).
-void read_plan_csv(const std::filesystem::path& path, RunResult& r);
 
 }  // namespace rmpc::sim
