@@ -1,8 +1,8 @@
 # rmpc::allocator: gperftools' tcmalloc_minimal, linked PRIVATE by the executables that run the
-# solver (rmpc, solver_benchmark). Ipopt 3.11 allocates and frees its iterate vectors at every
-# iteration; at N = 20 they are 2-6 kB, above glibc's 1 kB thread cache, and glibc's bins cost
-# about 15% of a cold solve. tcmalloc serves them from its thread caches (solver_benchmark prints
-# which allocator it runs on). Libraries never impose it, and sanitizers bring their own.
+# solver (rmpc, solver_benchmark). Ipopt allocates and frees its iterate vectors at every
+# iteration, blocks of a few kB, above glibc's thread cache, so glibc's bins take a visible share
+# of a solve; tcmalloc serves them from its thread caches (docs/decisions.md, "tcmalloc";
+# solver_benchmark prints which allocator it runs on). Libraries never impose it, and sanitizers bring their own.
 option(RMPC_TCMALLOC "Link the solver executables with tcmalloc_minimal" ${PROJECT_IS_TOP_LEVEL})
 add_library(rmpc_allocator INTERFACE)
 add_library(rmpc::allocator ALIAS rmpc_allocator)

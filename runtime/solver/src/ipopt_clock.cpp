@@ -1,14 +1,13 @@
-// Ipopt's CPU clocks, read less often. Ipopt 3.11 times every task of every iteration (about 100
+// Ipopt's CPU clocks, read less often. Ipopt times every task of every iteration (about 100
 // TimedTask starts and ends per iteration, each reading Ipopt::CpuTime and Ipopt::SysTime), with
-// no option to turn it off, and both read getrusage: a system call of 1.1 to 1.4 us on this
-// virtual machine, 2.6 ms of a 6 ms solve of the reference problem. libipopt calls them through
-// its PLT, so these definitions in the program take their place (the linker keeps this file; see
-// CMakeLists.txt). They read getrusage once per kRefresh calls (about a third of an iteration)
-// and otherwise return the last reading. Counting calls, not time, because even the vDSO's
-// monotonic clock (30 ns) cost 4% of a cold solve at 200 reads per iteration. Ipopt's CPU time
-// then lags by less than an iteration, which its max_cpu_time check (once per iteration) and its
-// timing statistics, which nothing prints, can afford; the solver's own time limit is wall-clock
-// (NlpSolver::set_time_limit).
+// no option to turn it off, and both read getrusage, a system call: a sizeable share of a small
+// solve (docs/decisions.md, "Ipopt's CPU clocks"). libipopt calls them through its PLT, so these
+// definitions in the program take their place (the linker keeps this file; see CMakeLists.txt).
+// They read getrusage once per kRefresh calls (about a third of an iteration) and otherwise
+// return the last reading: counting calls, not time, because reading even a cheap clock at
+// this rate costs a visible share too. Ipopt's CPU time then lags by less than an iteration,
+// which its max_cpu_time check (once per iteration) and its timing statistics, which nothing
+// prints, can afford; the solver's own time limit is wall-clock (NlpSolver::set_time_limit).
 #include <sys/resource.h>
 
 #include <IpUtils.hpp>

@@ -83,14 +83,14 @@ IpoptOptions IpoptOptions::tuned() {
   // for MUMPS where it runs: the same pivots on these stage-structured systems, less time.
   // Ipopt refines a step against the full primal-dual system only when its residual asks for it
   // (residual_ratio_max), not once more every time: one linear solve per factorization instead
-  // of two, and the same iteration counts against MUMPS on the 200 reference instances.
+  // of two (docs/decisions.md, "Ipopt's tuned options").
   o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0).set("min_refinement_steps", 0);
   return o;
 }
 
-// Chosen on 200 receding-horizon sequences of 29 steps (5,800 warm solves): 1.16 iterations on
-// average, and one step needed more than a cold solve (27 against 15). Larger pushes or mu_init
-// (1e-6 .. 1e-4) doubled the average; smaller ones met steps of 100 and more iterations.
+// The defaults keep a warm solve of a problem that barely changes between steps to about one
+// iteration; larger pushes or mu_init cost more iterations, smaller ones meet steps that need
+// far more than a cold solve (docs/decisions.md, "Warm-start options").
 IpoptOptions IpoptOptions::warm_start(double push, double mu_init) {
   IpoptOptions o;
   o.set("warm_start_init_point", "yes")

@@ -19,8 +19,8 @@
 // Bounds and initial guess as paper-rmpc; so is the objective, but for the |u| weights of stage
 // k, c_i (1 + kRateWeightGrowth k): eq. (27)'s |u| terms cost a motion the same whenever it is
 // made, so a plan may put off lifting or pulling in to its last stages, and each new plan puts it
-// off again. Growing weights make the plan move now (on the paper's case the least clearance
-// went from 0.29 to 0.53 m, on the batch from 0.15 to 0.22 m, for the same completion times).
+// off again. Growing weights make the plan move now, which leaves more clearance for the same
+// completion times (docs/decisions.md, "Growing rate weights").
 #pragma once
 
 #include "rmpc/nlp/nlp.h"
