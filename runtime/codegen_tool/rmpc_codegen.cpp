@@ -20,8 +20,8 @@
 #include "rmpc/config/fnv1a.h"
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/nlp/formulation.h"
-#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/package_source.h"
+#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/version.h"
 
 namespace {

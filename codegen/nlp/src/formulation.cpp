@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/package_source.h"
+#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/whole_arm_rmpc.h"
 
 namespace rmpc::nlp {

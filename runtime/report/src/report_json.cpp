@@ -111,7 +111,8 @@ void write_samples(JsonWriter& w, const std::vector<sim::Sample>& samples) {
   w.array_of(samples, [](const sim::Sample& s) { return s.solved ? s.solve_ms : std::nan(""); });
   w.key("iterations");
   w.array_of(samples, [](const sim::Sample& s) { return s.iterations; });
-  for (const auto& [name, of_u] : {std::pair{"x", false}, std::pair{"u", true}}) {
+  for (const auto& [name, input] : {std::pair{"x", false}, std::pair{"u", true}}) {
+    const bool of_u = input;  // a copy: clang before 16 cannot capture a binding
     w.key(name);
     w.begin_array();
     for (Eigen::Index j = 0; j < 4; ++j)
@@ -122,9 +123,10 @@ void write_samples(JsonWriter& w, const std::vector<sim::Sample>& samples) {
 
 // P2, P3 and P4 at every sample, coordinate by coordinate.
 void write_arm_points(JsonWriter& w, const std::vector<model::ArmPoints<double>>& points) {
-  for (const auto& [name, member] : {std::pair{"p2", &model::ArmPoints<double>::p2},
-                                     std::pair{"p3", &model::ArmPoints<double>::p3},
-                                     std::pair{"p4", &model::ArmPoints<double>::p4}}) {
+  for (const auto& [name, point] : {std::pair{"p2", &model::ArmPoints<double>::p2},
+                                    std::pair{"p3", &model::ArmPoints<double>::p3},
+                                    std::pair{"p4", &model::ArmPoints<double>::p4}}) {
+    const auto member = point;  // captured below, as of_u is
     w.key(name);
     w.begin_array();
     for (Eigen::Index c = 0; c < 3; ++c)

@@ -19,9 +19,7 @@ struct TightenedSet {
   double delta_z = 0.0;
 
   // The floor at a stage where an object of the given height is predicted below the arm.
-  double floor_over(double object_height) const {
-    return std::max(floor, object_height + delta_z);
-  }
+  double floor_over(double object_height) const { return std::max(floor, object_height + delta_z); }
 };
 
 inline TightenedSet tighten(const FeasibleSet& x, const DisturbanceSetPrime& w) {

@@ -1,6 +1,7 @@
 // closed_loop_run: one closed-loop run of a scenario with a named controller ("rmpc" or "ssm"),
-// the controller made afresh with the scenario's settings (sim::rmpc_settings, its guard). Every command and every campaign run
-// goes through it, so a replay of a campaign's run gives its figures bit for bit.
+// the controller made afresh with the scenario's settings (sim::rmpc_settings, its guard). Every
+// command and every campaign run goes through it, so a replay of a campaign's run gives its figures
+// bit for bit.
 #pragma once
 
 #include <string_view>
