@@ -1,8 +1,8 @@
 // RmpcSettings::problem(): every field checked, the first one wrong named.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "rmpc/control/rmpc_controller.h"
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rmpc/config/arm_fingerprint.h"
+#include "rmpc/sim/run_csv.h"
 #include "rmpc/sim/run_matches.h"
 
 namespace rmpc::sim {
