@@ -59,6 +59,8 @@ std::vector<std::vector<double>> Function::operator()(
   }
   std::vector<std::vector<double>> out;
   std::vector<double*> res;
+  out.reserve(static_cast<std::size_t>(n_out()));
+  res.reserve(static_cast<std::size_t>(n_out()));
   for (int j = 0; j < n_out(); ++j) out.emplace_back(static_cast<std::size_t>(nnz_out(j)));
   for (auto& o : out) res.push_back(o.data());
   std::vector<double> w(static_cast<std::size_t>(work_size()));

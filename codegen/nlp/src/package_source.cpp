@@ -239,6 +239,7 @@ Function signature(const std::string& name, std::vector<Function::Input> inputs,
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-function-size): one short step per function of the package, in order
 codegen::CodeGenerator solver_package_loop(const Nlp& nlp, const StageTemplate& st,
                                            const std::string& basename,
                                            const codegen::CodeGenOptions& options) {

@@ -38,8 +38,9 @@ std::vector<LayoutBlock> load_blocks(const std::string& package, char vector, in
   for (int b = 0; b < count; ++b) {
     if (!names[b])
       throw std::invalid_argument(who + " block " + std::to_string(b) + " has no name");
-    LayoutBlock block{vector, std::string(names[b], strnlen(names[b], 256)), table[3 * b],
-                      table[3 * b + 1], table[3 * b + 2]};
+    const std::ptrdiff_t row = std::ptrdiff_t{3} * b;  // offset, stride, size
+    LayoutBlock block{vector, std::string(names[b], strnlen(names[b], 256)), table[row],
+                      table[row + 1], table[row + 2]};
     block.stages = block.stride > 0 ? horizon : 1;
     const long last = static_cast<long>(block.offset) +
                       static_cast<long>(block.stride) * (block.stages - 1) + block.size;
