@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "default_arm_n20.h"
 #include "default_arm_whole_n20.h"
+#include "limit_malloc.h"
 #include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/rmpc_controller.h"
@@ -28,8 +30,9 @@ rmpc::sim::Scenario paper() {
   return rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/paper.toml");
 }
 
-rmpc::sim::RunResult run_rmpc(const rmpc::sim::Scenario& sc,
-                              const std::string& linear_solver = "rmpc_ldl") {
+rmpc::sim::RunResult run_rmpc(
+    const rmpc::sim::Scenario& sc,
+    rmpc::control::LinearSolver linear_solver = rmpc::control::LinearSolver::kRmpcLdl) {
   rmpc::control::RmpcSettings settings;
   settings.link_radius = sc.link_radius;
   // The default, machine-independent iteration budget: the run does not depend on how loaded
@@ -106,7 +109,7 @@ TEST_CASE("the closed loop behaves the same with MUMPS as with the sparse LDL^T"
   const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
   sc.max_time = t_mid + 8.0;  // the crossing and the rejoin: every RMPC solve of the scenario
   const auto fast = run_rmpc(sc);
-  const auto mumps = run_rmpc(sc, "mumps");
+  const auto mumps = run_rmpc(sc, rmpc::control::LinearSolver::kMumps);
   REQUIRE(fast.summary.solves > 10);
   CHECK(mumps.summary.solves == fast.summary.solves);
   CHECK(mumps.summary.fallbacks == fast.summary.fallbacks);
@@ -195,6 +198,56 @@ TEST_CASE("an object too tall to fly over: the arm retracts inside its edge") {
   CHECK(r4_min < 3.5 - 0.3);
   // It never rose over the object's top: the floor raising is only for what it can clear.
   for (const auto& s : r.samples) CHECK(s.p4.z() < 4.4 + 0.3);
+}
+
+TEST_CASE("step() allocates nothing outside Ipopt once the RMPC has solved, guard or none") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
+  const rmpc::sim::Cylinder& object = sc.objects.front();
+  for (const bool guarded : {false, true}) {
+    CAPTURE(guarded);
+    rmpc::control::RmpcSettings settings;
+    settings.link_radius = sc.link_radius;
+    if (guarded) settings.guard.emplace();
+    rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                    RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+    rmpc::control::Measurement m;
+    m.x = c.trajectory().x(0.0);
+    m.objects.resize(1);
+    rmpc::control::ObjectMeasurement& o = m.objects.front();
+    o.velocity = object.v;
+    o.height = object.height;
+    o.radius = object.radius;
+    // The Euler loop by hand (the simulator records, so it allocates), up to the crossing: the
+    // first solves (cold, then warm) size Ipopt's and the controller's buffers.
+    auto sample = [&](int k) {
+      m.t = k * sc.arm.dt;
+      o.position = object.p0 + object.v * m.t;
+      const rmpc::control::Command cmd = c.step(m);
+      m.x += sc.arm.dt * cmd.u;
+      return cmd.solved;
+    };
+    int k = 0, solved = 0;
+    while (solved < 3 && k * sc.arm.dt < t_mid + 5.0) solved += sample(k++) ? 1 : 0;
+    REQUIRE(solved == 3);
+    long allocations = 0;
+    solved = 0;
+    {
+      const rmpc::testing::LimitMalloc guard({.max_allocations = -1, .ignore_ipopt = true});
+      for (const int end = k + 20; k < end; ++k) solved += sample(k) ? 1 : 0;
+      allocations = guard.allocations();
+    }
+    CHECK(solved > 0);
+    CHECK(allocations == 0);
+    // The same counter without ignore_ipopt sees the solves' own allocations.
+    long with_ipopt = 0;
+    {
+      const rmpc::testing::LimitMalloc all;
+      for (bool done = false; !done && k * sc.arm.dt < t_mid + 5.0;) done = sample(k++);
+      with_ipopt = all.allocations();
+    }
+    CHECK(with_ipopt > 0);
+  }
 }
 
 TEST_CASE("lift limit and retract radius from the joint bounds, by hand") {
@@ -374,4 +427,36 @@ TEST_CASE("a controller made for another problem is refused") {
       rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), no_iterations),
       Catch::Contains("budget"));
+  // Every field is checked, and the message names it.
+  const auto refused = [&](auto set, const char* field) {
+    rmpc::control::RmpcSettings s;
+    set(s);
+    CAPTURE(field);
+    CHECK_THROWS_WITH(
+        rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                      RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), s),
+        Catch::Contains(std::string("RmpcSettings::") + field));
+  };
+  using S = rmpc::control::RmpcSettings;
+  const double nan = std::nan("");
+  refused([](S& s) { s.link_radius = -0.1; }, "link_radius");
+  refused([&](S& s) { s.margin = nan; }, "margin");
+  refused([](S& s) { s.height_margin = -1.0; }, "height_margin");
+  refused([](S& s) { s.lift_reserve = -1.0; }, "lift_reserve");
+  refused([](S& s) { s.retract_speed = 0.0; }, "retract_speed");
+  refused([](S& s) { s.object_acceleration = -1.0; }, "object_acceleration");
+  refused([](S& s) { s.clear_samples = 0; }, "clear_samples");
+  refused([](S& s) { s.tracking_gain = 0.0; }, "tracking_gain");
+  refused([](S& s) { s.rejoin_window = 0.0; }, "rejoin_window");
+  refused([](S& s) { s.rejoin_speed = std::numeric_limits<double>::infinity(); }, "rejoin_speed");
+  refused([](S& s) { s.warm_start_age = -1; }, "warm_start_age");
+  refused([](S& s) { s.rejoin_tolerance = 0.0; }, "rejoin_tolerance");
+  refused([](S& s) { s.stop_horizon = -1.0; }, "stop_horizon");
+  refused([](S& s) { s.done_tolerance = 0.0; }, "done_tolerance");
+  refused([](S& s) { s.inject_failure_every = -1; }, "inject_failure_every");
+  refused([](S& s) { s.inject_slow_every = -1; }, "inject_slow_every");
+  refused([](S& s) { s.budget = static_cast<rmpc::control::SolveBudget>(7); }, "budget");
+  refused([](S& s) { s.linear_solver = static_cast<rmpc::control::LinearSolver>(7); },
+          "linear_solver");
+  CHECK(rmpc::control::RmpcSettings().problem().empty());
 }

@@ -57,19 +57,16 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
     : arm_(arm),
       trajectory_(std::move(trajectory)),
       solver_(std::move(package),
-              closed_loop_options().set("linear_solver", settings.linear_solver),
+              closed_loop_options().set("linear_solver",
+                                        std::string(ipopt_name(settings.linear_solver))),
               closed_loop_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()),
       layout_(layout_of(solver_.package())),
       tracker_(arm.delta_v, arm.dt, kGuardCapacity, settings.track_objects) {
   const auto& pkg = solver_.package();
-  if (!(settings_.solve_budget_ms > 0) || settings_.solve_budget_iterations < 1 ||
-      settings_.clear_samples < 1)
-    throw std::invalid_argument(
-        "RmpcController: the solve budget and clear samples must be positive");
-  if (settings_.inject_failure_every < 0 || settings_.inject_slow_every < 0)
-    throw std::invalid_argument("RmpcController: injected solver faults every k: k is negative");
+  if (const std::string problem = settings_.problem(); !problem.empty())
+    throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
   predictions_.reserve(kGuardCapacity * static_cast<std::size_t>(horizon_));
   // The budget also bounds Ipopt itself, so an overrun ends at it.
@@ -91,6 +88,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
+  plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());
 }
 
 RmpcController::Layout RmpcController::layout_of(const solver::SolverPackage& pkg) {
@@ -324,8 +322,10 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     plan_age_ = 0;
     since_solve_ = 0;
     cmd.u = clamp(plan_u_[0], m.x);
-    cmd.plan.reserve(static_cast<std::size_t>(n));
-    for (const Joints& x : plan_x_) cmd.plan.push_back(model::end_effector<double>(arm_.links, x));
+    for (int k = 0; k < n; ++k)
+      plan_ee_[static_cast<std::size_t>(k)] =
+          model::end_effector<double>(arm_.links, plan_x_[static_cast<std::size_t>(k)]);
+    cmd.plan = plan_ee_;
   } else {
     // The safe action: the previous plan's next input while it lasts, else a stop.
     cmd.fallback = true;
@@ -354,8 +354,9 @@ Command RmpcController::rmpc_command(const Measurement& m) {
 
 solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
   if (injected_failure) return {};
-  return warm ? solver_.solve(params_, solver::NlpSolver::shifted(previous_, solver_.package()))
-              : solver_.solve(params_);
+  if (!warm) return solver_.solve(params_);
+  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_);
+  return solver_.solve(params_, warm_start_);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {

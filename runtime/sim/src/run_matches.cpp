@@ -6,6 +6,7 @@
 
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/sim/run_csv.h"
+#include "rmpc/sim/run_matches.h"
 
 namespace rmpc::sim {
 namespace {

@@ -83,14 +83,14 @@ IpoptOptions IpoptOptions::tuned() {
   // for MUMPS where it runs: the same pivots on these stage-structured systems, less time.
   // Ipopt refines a step against the full primal-dual system only when its residual asks for it
   // (residual_ratio_max), not once more every time: one linear solve per factorization instead
-  // of two, and the same iteration counts against MUMPS on the 200 reference instances.
+  // of two (docs/decisions.md, "Ipopt's tuned options").
   o.set("linear_solver", kSparseLdl).set("mumps_pivot_order", 0).set("min_refinement_steps", 0);
   return o;
 }
 
-// Chosen on 200 receding-horizon sequences of 29 steps (5,800 warm solves): 1.16 iterations on
-// average, and one step needed more than a cold solve (27 against 15). Larger pushes or mu_init
-// (1e-6 .. 1e-4) doubled the average; smaller ones met steps of 100 and more iterations.
+// The defaults keep a warm solve of a problem that barely changes between steps to about one
+// iteration; larger pushes or mu_init cost more iterations, smaller ones meet steps that need
+// far more than a cold solve (docs/decisions.md, "Warm-start options").
 IpoptOptions IpoptOptions::warm_start(double push, double mu_init) {
   IpoptOptions o;
   o.set("warm_start_init_point", "yes")
@@ -333,20 +333,23 @@ const Solution& NlpSolver::solution() const {
 }
 
 Solution NlpSolver::shifted(const Solution& s, const SolverPackage& package) {
-  auto shift = [](const std::vector<double>& v, int stage) {
-    std::vector<double> out(v.size());
-    const auto st = static_cast<std::ptrdiff_t>(stage);
-    std::copy(v.begin() + st, v.end(), out.begin());
-    std::copy(v.end() - st, v.end(), out.end() - st);  // the last stage, repeated
-    return out;
-  };
   Solution out;
-  out.w = shift(s.w, package.stage_w());
-  out.z_l = shift(s.z_l, package.stage_w());
-  out.z_u = shift(s.z_u, package.stage_w());
-  out.lambda = shift(s.lambda, package.stage_g());
-  out.objective = s.objective;
+  shift(s, package, out);
   return out;
+}
+
+void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out) {
+  auto shift_vector = [](const std::vector<double>& v, int stage, std::vector<double>& to) {
+    to.resize(v.size());
+    const auto st = static_cast<std::ptrdiff_t>(stage);
+    std::copy(v.begin() + st, v.end(), to.begin());
+    std::copy(v.end() - st, v.end(), to.end() - st);  // the last stage, repeated
+  };
+  shift_vector(s.w, package.stage_w(), out.w);
+  shift_vector(s.z_l, package.stage_w(), out.z_l);
+  shift_vector(s.z_u, package.stage_w(), out.z_u);
+  shift_vector(s.lambda, package.stage_g(), out.lambda);
+  out.objective = s.objective;
 }
 
 }  // namespace rmpc::solver
