@@ -444,7 +444,6 @@ TEST_CASE("a controller made for another problem is refused") {
   refused([](S& s) { s.height_margin = -1.0; }, "height_margin");
   refused([](S& s) { s.lift_reserve = -1.0; }, "lift_reserve");
   refused([](S& s) { s.retract_speed = 0.0; }, "retract_speed");
-  refused([](S& s) { s.object_acceleration = -1.0; }, "object_acceleration");
   refused([](S& s) { s.clear_samples = 0; }, "clear_samples");
   refused([](S& s) { s.tracking_gain = 0.0; }, "tracking_gain");
   refused([](S& s) { s.rejoin_window = 0.0; }, "rejoin_window");

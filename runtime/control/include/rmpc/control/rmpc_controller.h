@@ -186,7 +186,7 @@ class RmpcController final : public Controller {
   solver::Solution warm_start_;  // previous_ shifted by a stage, for the next warm solve
   std::optional<MeasurementGuard> guard_;
   ObjectTracker tracker_;  // between the guard (if any) and decide()
-  ClockHolder holder_;  // assess()'s: the object nearest to hitting the plan, if any
+  ClockHolder holder_;     // assess()'s: the object nearest to hitting the plan, if any
   StationWatch watch_;
 };
 
