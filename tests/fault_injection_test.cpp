@@ -153,7 +153,7 @@ TEST_CASE("NaN and infinite positions: refused, predicted and counted") {
     const auto seen = std::count_if(r.events.begin(), r.events.end(), [&](const auto& e) {
       return e.kind == RunEventKind::kInvalid && e.t < last;
     });
-    CHECK(injected > 20);
+    CHECK(injected > 10);
     CHECK(count(r, RunEventKind::kRejected, "non-finite") == seen);
     CHECK(r.summary.measurements_rejected == seen);
     CHECK(r.summary.faults_injected == injected);

@@ -239,14 +239,24 @@ TEST_CASE("step() allocates nothing outside Ipopt once the RMPC has solved, guar
     }
     CHECK(solved > 0);
     CHECK(allocations == 0);
-    // The same counter without ignore_ipopt sees the solves' own allocations.
-    long with_ipopt = 0;
-    {
-      const rmpc::testing::LimitMalloc all;
-      for (bool done = false; !done && k * sc.arm.dt < t_mid + 5.0;) done = sample(k++);
-      with_ipopt = all.allocations();
-    }
-    CHECK(with_ipopt > 0);
+    // Without ignore_ipopt the counter sees the solves' own allocations: a fresh controller's
+    // samples up to its first solve count more with them than without.
+    const auto up_to_first_solve = [&](bool ignore_ipopt) {
+      rmpc::control::RmpcController fresh(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                          RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+      rmpc::control::Measurement f = m;
+      f.x = fresh.trajectory().x(0.0);
+      const rmpc::testing::LimitMalloc count({.max_allocations = -1, .ignore_ipopt = ignore_ipopt});
+      for (int j = 0; j * sc.arm.dt < t_mid + 5.0; ++j) {
+        f.t = j * sc.arm.dt;
+        f.objects.front().position = object.p0 + object.v * f.t;
+        const rmpc::control::Command cmd = fresh.step(f);
+        if (cmd.solved) break;
+        f.x += sc.arm.dt * cmd.u;
+      }
+      return count.allocations();
+    };
+    CHECK(up_to_first_solve(false) > up_to_first_solve(true));
   }
 }
 
