@@ -133,6 +133,7 @@ target_include_directories(motion_test PRIVATE support)  # file_text.h
 # misses over seeded batches of every motion model.
 rmpc_add_test(tracking_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc::sim)
 target_compile_definitions(tracking_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(tracking_test PRIVATE support)  # closed_loop.h
 
 # The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
 foreach(n 1 3 20)

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "closed_loop.h"
 #include "default_arm_whole_n20.h"
 #include "file_text.h"
 #include "rmpc/config/arm_config.h"
@@ -58,16 +59,7 @@ Scenario short_with(std::string_view objects) {
 }
 
 RunResult run(const std::string& controller, const Scenario& sc) {
-  rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
-  if (controller == "ssm") {
-    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), rmpc::sim::ssm_parameters(sc),
-                                     {}, sc.guard);
-    return rmpc::sim::Simulator(sc).run(ssm);
-  }
-  rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
-                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_),
-                                     rmpc::sim::rmpc_settings(sc));
-  return rmpc::sim::Simulator(sc).run(rmpc);
+  return rmpc_test::closed_loop(controller, sc);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "closed_loop.h"
 #include "default_arm_whole_n20.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/rmpc_controller.h"
@@ -26,16 +27,7 @@ const std::filesystem::path kScenarios =
     std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "scenarios";
 
 RunResult run(const std::string& controller, const Scenario& sc) {
-  rmpc::control::NominalTrajectory trajectory(sc.arm, sc.task);
-  if (controller == "ssm") {
-    rmpc::control::SsmController ssm(sc.arm, std::move(trajectory), rmpc::sim::ssm_parameters(sc),
-                                     {}, sc.guard);
-    return rmpc::sim::Simulator(sc).run(ssm);
-  }
-  rmpc::control::RmpcController rmpc(sc.arm, std::move(trajectory),
-                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_),
-                                     rmpc::sim::rmpc_settings(sc));
-  return rmpc::sim::Simulator(sc).run(rmpc);
+  return rmpc_test::closed_loop(controller, sc);
 }
 
 }  // namespace
