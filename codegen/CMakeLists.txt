@@ -20,6 +20,8 @@ add_library(rmpc_codegen
   src/op.cpp
   src/partials.cpp
   src/sparsity.cpp
+  src/stage_loop.cpp
+  src/substitute.cpp
   src/topological_order.cpp)
 add_library(rmpc::codegen ALIAS rmpc_codegen)
 target_include_directories(rmpc_codegen

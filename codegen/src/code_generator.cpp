@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "rmpc/io/output_files.h"
+#include "stage_loop_source.h"
 
 namespace rmpc::codegen {
 namespace {
@@ -301,6 +302,19 @@ void CodeGenerator::add_custom(const Function& signature, int work_size, std::st
                                 "' needs a work size >= 0 and a definition");
   add(signature);
   custom_.back() = {work_size, std::move(definition)};
+}
+
+void CodeGenerator::add_loop(const Function& signature, const StageLoop& loop) {
+  for (std::size_t k = 0; k < functions_.size(); ++k)
+    if (functions_[k].name() == loop.stage) {
+      StageLoopSource c =
+          stage_loop_source(signature, functions_[k], work_macro_value(custom_[k].work_size), loop,
+                            options_.prefix, real_type());
+      add_custom(signature, c.work_size, std::move(c.definition));
+      return;
+    }
+  throw std::invalid_argument("CodeGenerator: loop '" + signature.name() + "' calls '" +
+                              loop.stage + "', which is not in the package");
 }
 
 std::string CodeGenerator::data_type(Data::Kind kind) const {

@@ -3,6 +3,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "rmpc/codegen/substitute.h"
+
 namespace rmpc::codegen {
 
 Function::Function(std::string name, std::vector<Input> inputs, std::vector<Output> outputs)
@@ -90,6 +92,34 @@ void Function::eval(const double* const* arg, double* const* res, double* w) con
     const double b = info(ins.op).arity == 2 ? get(ins.arg[1]) : 0.0;
     w[ins.dest] = evaluate(ins.op, a, b);
   }
+}
+
+std::vector<std::vector<Expr>> Function::call(const std::vector<std::vector<Expr>>& args) const {
+  if (static_cast<int>(args.size()) != n_in())
+    throw std::invalid_argument("Function '" + name_ + "': called with " +
+                                std::to_string(args.size()) + " inputs, takes " +
+                                std::to_string(n_in()));
+  std::vector<Expr> from, to;
+  for (int i = 0; i < n_in(); ++i) {
+    const auto& a = args[static_cast<std::size_t>(i)];
+    if (static_cast<int>(a.size()) != nnz_in(i))
+      throw std::invalid_argument("Function '" + name_ + "': input '" + name_in(i) + "' has " +
+                                  std::to_string(nnz_in(i)) + " elements, called with " +
+                                  std::to_string(a.size()));
+    from.insert(from.end(), input(i).symbols.begin(), input(i).symbols.end());
+    to.insert(to.end(), a.begin(), a.end());
+  }
+  std::vector<Expr> all;
+  for (const Output& o : outputs_)
+    all.insert(all.end(), o.value.nonzeros().begin(), o.value.nonzeros().end());
+  const std::vector<Expr> done = substitute(all, from, to);
+  std::vector<std::vector<Expr>> out;
+  auto at = done.begin();
+  for (const Output& o : outputs_) {
+    out.emplace_back(at, at + o.value.nnz());
+    at += o.value.nnz();
+  }
+  return out;
 }
 
 }  // namespace rmpc::codegen

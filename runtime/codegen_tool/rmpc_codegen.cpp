@@ -21,7 +21,6 @@
 #include "rmpc/config/plausible_range.h"
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/package_source.h"
-#include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/version.h"
 
 namespace {
@@ -49,7 +48,7 @@ options:
                      whole-arm-rmpc: the closed loop's problem, which keeps every link clear
                      (per-stage disks about the base, raised floors for P3 and P4, an
                      interval for the base rotation); the default name gets "_whole"
-                     (default_arm_whole_n20); not with --loop
+                     (default_arm_whole_n20)
   --integrator M     the dynamics constraints: euler (default, the paper's eqs. 4-10) or rk4
                      (classical Runge-Kutta of x' = u; exact like Euler under the hold of u)
   --help             this text
@@ -134,8 +133,6 @@ Args parse(int argc, char** argv) {
   }
   if (a.config.empty()) throw UsageError("--config is required");
   if (a.out.empty()) throw UsageError("--out is required");
-  if (a.loop && a.formulation != rmpc::nlp::Formulation::kPaperRmpc)
-    throw UsageError("--loop is only available for paper-rmpc");
   return a;
 }
 
@@ -185,11 +182,9 @@ int main(int argc, char** argv) {
     doing = fmt::format("generating the {}-stage problem {}", n, name);
     rmpc::model::RmpcOptions options = arm.rmpc_options(n);
     options.integrator = args.integrator;
-    const auto package =
-        args.loop
-            ? rmpc::nlp::solver_package_loop(rmpc::nlp::paper_rmpc(options),
-                                             rmpc::nlp::paper_rmpc_stage(options), name, cg)
-            : rmpc::nlp::solver_package(rmpc::nlp::make_nlp(args.formulation, options), name, cg);
+    const rmpc::nlp::Nlp nlp = rmpc::nlp::make_nlp(args.formulation, options);
+    const auto package = args.loop ? rmpc::nlp::solver_package_loop(nlp, name, cg)
+                                   : rmpc::nlp::solver_package(nlp, name, cg);
     doing = fmt::format("writing {}", args.out.string());
     package.write(args.out);
     fmt::print("rmpc-codegen: wrote {0}.c and {0}.h to {1}\n", name, args.out.string());

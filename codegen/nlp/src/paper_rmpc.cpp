@@ -19,13 +19,10 @@ Nlp paper_rmpc(const model::RmpcOptions& o) {
   const int n = o.horizon;
 
   const auto x0 = codegen::symbols("x0", 4);
-  const Expr theta_ref = Expr::symbol("theta_ref");
-  const auto z_req = codegen::symbols("z_req", n);
-  const Expr r_eff = Expr::symbol("R_eff");
   nlp.p = codegen::to_std(x0);
-  nlp.p.push_back(theta_ref);
-  for (int k = 0; k < n; ++k) nlp.p.push_back(z_req[k]);
-  nlp.p.push_back(r_eff);
+  nlp.p.push_back(Expr::symbol("theta_ref"));
+  for (const Expr& z : codegen::symbols("z_req", n)) nlp.p.push_back(z);
+  nlp.p.push_back(Expr::symbol("R_eff"));
   nlp.p_layout = state_parameters();
   nlp.p_layout.push_back({"z_req", 5, 1, 1,
                           "z_req_k, the floor the end effector clears at the end of stage k "
@@ -40,54 +37,19 @@ Nlp paper_rmpc(const model::RmpcOptions& o) {
   nlp.g_layout.push_back(
       {"ceiling", 12, kPaperStageG, 1, "z - z_max <= 0 at P4 (end of stage k)", "m"});
 
-  RmpcStages stages(nlp, o, x0);
-  for (int k = 0; k < n; ++k) {
-    const RmpcStages::Stage st = stages.next(k, theta_ref);
-    const model::Vec3<Expr> p4 = model::end_effector<Expr>(o.links, st.x_next);
-    stages.constrain(model::reach_residual<Expr>(p4, r_eff), -kInf, 0.0);
-    stages.constrain(p4[2] + st.eps - z_req[k], 0.0, kInf);
-    stages.constrain(model::ceiling_residual<Expr>(p4, o.feasible.ceiling), -kInf, 0.0);
-  }
+  // Stage k: q = (theta_ref, z_req_k, R_eff).
+  const Expr q_theta_ref = Expr::symbol("theta_ref"), q_z_req = Expr::symbol("z_req"),
+             q_r_eff = Expr::symbol("R_eff");
+  RmpcStage stage(o, q_theta_ref, 0.0);
+  const model::Vec3<Expr> p4 = model::end_effector<Expr>(o.links, stage.x_next());
+  stage.constrain(model::reach_residual<Expr>(p4, q_r_eff), -kInf, 0.0);
+  stage.constrain(p4[2] + stage.eps() - q_z_req, 0.0, kInf);
+  stage.constrain(model::ceiling_residual<Expr>(p4, o.feasible.ceiling), -kInf, 0.0);
+  nlp.stage =
+      stage.stage(nlp.name, {q_theta_ref, q_z_req, q_r_eff}, {4, 5, 5 + n}, {0, 1, 0}, nlp.p);
+  instantiate_stages(nlp, rmpc_stage_variables);
   nlp.check();
   return nlp;
-}
-
-StageTemplate paper_rmpc_stage(const model::RmpcOptions& o) {
-  check_options("paper_rmpc", o);
-  // The equations of one stage of paper_rmpc(), in the same order.
-  StageTemplate t;
-  const auto x = codegen::symbols("x", 4);
-  const auto u = codegen::symbols("u", 4);
-  const auto s = codegen::symbols("s", 3);
-  const Expr eps = Expr::symbol("eps");
-  const auto xn = codegen::symbols("x_next", 4);
-  const Expr theta_ref = Expr::symbol("theta_ref");
-  const Expr z_req = Expr::symbol("z_req");
-  const Expr r_eff = Expr::symbol("R_eff");
-  t.x = codegen::to_std(x);
-  t.w = codegen::to_std(u);
-  for (int i = 0; i < 3; ++i) t.w.push_back(s[i]);
-  t.w.push_back(eps);
-  for (int i = 0; i < 4; ++i) t.w.push_back(xn[i]);
-  t.q = {theta_ref, z_req, r_eff};
-  const auto& c = o.weights;
-  t.f = c[0] * s[0] + c[1] * s[1] + c[2] * s[2] + c[3] * eps +
-        o.progress_weight * codegen::sqr(xn[3] - theta_ref);
-  const model::Joints<Expr> next = dynamics(o, model::Joints<Expr>(x), u);
-  for (int i = 0; i < 4; ++i) t.g.push_back(xn[i] - next[i]);
-  for (int i = 0; i < 3; ++i) {
-    t.g.push_back(u[i] - s[i]);
-    t.g.push_back(-u[i] - s[i]);
-  }
-  const model::Vec3<Expr> p4 = model::end_effector<Expr>(o.links, model::Joints<Expr>(xn));
-  t.g.push_back(model::reach_residual<Expr>(p4, r_eff));
-  t.g.push_back(p4[2] + eps - z_req);
-  t.g.push_back(model::ceiling_residual<Expr>(p4, o.feasible.ceiling));
-  t.x_in_w = 8;
-  t.x0_in_p = 0;
-  t.q_offset = {4, 5, 5 + o.horizon};
-  t.q_stride = {0, 1, 0};
-  return t;
 }
 
 }  // namespace rmpc::nlp

@@ -1,4 +1,4 @@
-// RmpcStages: what every RMPC formulation's stage holds, written once: the variables u_k (4),
+// What every RMPC formulation's stage holds, written once (RmpcStage): the variables u_k (4),
 // s_k (3), eps_k (1), x_{k+1} (4) with their bounds and initial guess, the objective term (eq. 27's
 // weighted |u| as epigraphs, the slack, the progress term on theta), and the first 10 constraints
 // (dynamics, then the |u| epigraphs). Each formulation adds its geometry after them.
@@ -27,7 +27,7 @@ inline void check_options(const std::string& name, const model::RmpcOptions& o) 
 }
 
 // An empty problem `name` at the options' horizon, with its stage sizes (check_options first),
-// the layout of a stage's variables and of its first 10 constraints (RmpcStages::next).
+// the layout of a stage's variables and of its first 10 constraints (RmpcStage).
 inline Nlp stage_problem(const std::string& name, const model::RmpcOptions& o, int stage_w,
                          int stage_g) {
   check_options(name, o);
@@ -59,66 +59,95 @@ inline std::vector<Block> state_parameters() {
       {"theta_ref", 4, 0, 1, "theta_ref, the base rotation the progress term tracks", "rad"}};
 }
 
-class RmpcStages {
+// Stage k's variables, named as their blocks of w: u{k} (4), s{k} (3), eps{k}, x{k+1} (4).
+inline std::vector<codegen::Expr> rmpc_stage_variables(int k) {
+  std::vector<codegen::Expr> w = codegen::to_std(codegen::symbols(fmt::format("u{}", k), 4));
+  for (const codegen::Expr& s : codegen::symbols(fmt::format("s{}", k), 3)) w.push_back(s);
+  w.push_back(codegen::Expr::symbol(fmt::format("eps{}", k)));
+  for (const codegen::Expr& x : codegen::symbols(fmt::format("x{}", k + 1), 4)) w.push_back(x);
+  return w;
+}
+
+// RmpcStage: one stage of an RMPC formulation, symbolic in the stage number k, the state x_k
+// entering it, its variables and its parameters. It starts with what every formulation's stage
+// holds: the objective term and the first 10 constraints; the formulation adds its geometry with
+// constrain(), then takes the Stage.
+class RmpcStage {
  public:
-  struct Stage {
-    model::Joints<codegen::Expr> x_next;
-    codegen::Expr eps;
-  };
-
-  // Starts the stages at the parameter x0 of `nlp` (whose p the caller has laid out).
-  RmpcStages(Nlp& nlp, const model::RmpcOptions& o, const model::Joints<codegen::Expr>& x0)
-      : nlp_(nlp), o_(o), x_(x0), x0_(x0) {
-    nlp_.f = 0.0;
-  }
-
-  // Stage k's variables, objective term and first 10 constraints; the next stage starts from
-  // its x_{k+1}. The |u| weights c1..c3 are scaled by rate_weight_scale.
-  Stage next(int k, const codegen::Expr& theta_ref, double rate_weight_scale = 1.0) {
+  // The |u| weights c1..c3 of stage k are scaled by 1 + rate_weight_growth k.
+  RmpcStage(const model::RmpcOptions& o, const codegen::Expr& theta_ref, double rate_weight_growth)
+      : o_(o) {
     using codegen::Expr;
-    const auto u = codegen::symbols(fmt::format("u{}", k), 4);
-    const auto s = codegen::symbols(fmt::format("s{}", k), 3);
-    const Expr eps = Expr::symbol(fmt::format("eps{}", k));
-    const auto xn = codegen::symbols(fmt::format("x{}", k + 1), 4);
-    for (int i = 0; i < 4; ++i)
-      bound(u[i], o_.feasible.rates[i].lower, o_.feasible.rates[i].upper, 0.0);
-    for (int i = 0; i < 3; ++i) bound(s[i], 0.0, kInf, 0.0);
-    bound(eps, 0.0, o_.slack_max, 0.0);
-    for (int i = 0; i < 4; ++i)
-      bound(xn[i], o_.feasible.joints[i].lower, o_.feasible.joints[i].upper, x0_[i]);
-
-    const auto& c = o_.weights;
-    const double w = rate_weight_scale;
-    nlp_.f += w * c[0] * s[0] + w * c[1] * s[1] + w * c[2] * s[2] + c[3] * eps +
-              o_.progress_weight * codegen::sqr(xn[3] - theta_ref);
-
-    const model::Joints<Expr> stepped = dynamics(o_, x_, u);
-    for (int i = 0; i < 4; ++i) constrain(xn[i] - stepped[i], 0.0, 0.0);
+    const Expr scale = 1.0 + rate_weight_growth * k_;
+    const auto& c = o.weights;
+    f_ = scale * c[0] * s_[0] + scale * c[1] * s_[1] + scale * c[2] * s_[2] + c[3] * eps_ +
+         o.progress_weight * codegen::sqr(x_next_[3] - theta_ref);
+    const model::Joints<Expr> stepped = dynamics(o, x_, u_);
+    for (int i = 0; i < 4; ++i) constrain(x_next_[i] - stepped[i], 0.0, 0.0);
     for (int i = 0; i < 3; ++i) {
-      constrain(u[i] - s[i], -kInf, 0.0);
-      constrain(-u[i] - s[i], -kInf, 0.0);
+      constrain(u_[i] - s_[i], -kInf, 0.0);
+      constrain(-u_[i] - s_[i], -kInf, 0.0);
     }
-    x_ = xn;
-    return {model::Joints<Expr>(xn), eps};
   }
+
+  // x_{k+1}, the state at the end of the stage, and eps_k, its slack.
+  const model::Joints<codegen::Expr>& x_next() const { return x_next_; }
+  const codegen::Expr& eps() const { return eps_; }
 
   void constrain(const codegen::Expr& e, double lo, double hi) {
-    nlp_.g.push_back(e);
-    nlp_.lbg.push_back(lo);
-    nlp_.ubg.push_back(hi);
+    g_.push_back(e);
+    lbg_.push_back(lo);
+    ubg_.push_back(hi);
+  }
+
+  // The Stage of the problem whose parameters start with x0 (4): q are the stage's parameter
+  // symbols (theta_ref among them), each at p[q_offset + q_stride k]. The state is the last 4
+  // variables; the initial guess is 0 but for x_{k+1} = x0.
+  Stage stage(const std::string& name, const std::vector<codegen::Expr>& q,
+              std::vector<int> q_offset, std::vector<int> q_stride,
+              const std::vector<codegen::Expr>& p) const {
+    using codegen::Expr;
+    std::vector<Expr> w = codegen::to_std(u_);
+    w.insert(w.end(), s_.begin(), s_.end());
+    w.push_back(eps_);
+    for (int i = 0; i < 4; ++i) w.push_back(x_next_[i]);
+    Stage st{codegen::Function(name + "_stage",
+                               {{"k", {k_}}, {"x", codegen::to_std(x_)}, {"w", w}, {"q", q}},
+                               {{"f", f_}, {"g", g_}}),
+             8,
+             0,
+             std::move(q_offset),
+             std::move(q_stride),
+             {},
+             {},
+             lbg_,
+             ubg_,
+             {}};
+    const auto bound = [&](double lo, double hi, const Expr& guess) {
+      st.lbw.push_back(lo);
+      st.ubw.push_back(hi);
+      st.w0.push_back(guess);
+    };
+    for (int i = 0; i < 4; ++i) bound(o_.feasible.rates[i].lower, o_.feasible.rates[i].upper, 0.0);
+    for (int i = 0; i < 3; ++i) bound(0.0, kInf, 0.0);
+    bound(0.0, o_.slack_max, 0.0);
+    for (int i = 0; i < 4; ++i)
+      bound(o_.feasible.joints[i].lower, o_.feasible.joints[i].upper,
+            p[static_cast<std::size_t>(i)]);
+    return st;
   }
 
  private:
-  void bound(const codegen::Expr& v, double lo, double hi, const codegen::Expr& guess) {
-    nlp_.w.push_back(v);
-    nlp_.lbw.push_back(lo);
-    nlp_.ubw.push_back(hi);
-    nlp_.w0.push_back(guess);
-  }
-
-  Nlp& nlp_;
   const model::RmpcOptions& o_;
-  model::Joints<codegen::Expr> x_, x0_;
+  codegen::Expr k_ = codegen::Expr::symbol("k");
+  model::Joints<codegen::Expr> x_ = codegen::symbols("x", 4);
+  model::Joints<codegen::Expr> u_ = codegen::symbols("u", 4);
+  codegen::ExprVector<> s_ = codegen::symbols("s", 3);
+  codegen::Expr eps_ = codegen::Expr::symbol("eps");
+  model::Joints<codegen::Expr> x_next_ = codegen::symbols("x_next", 4);
+  codegen::Expr f_;
+  std::vector<codegen::Expr> g_;
+  std::vector<double> lbg_, ubg_;
 };
 
 }  // namespace rmpc::nlp

@@ -20,16 +20,10 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   const int n = o.horizon;
 
   const auto x0 = codegen::symbols("x0", 4);
-  const Expr theta_ref = Expr::symbol("theta_ref");
-  const auto z_req = codegen::symbols("z_req", n);
-  const auto r_in = codegen::symbols("R_in", n);
-  const auto r_out = codegen::symbols("R_out", n);
-  const auto theta_lo = codegen::symbols("theta_lo", n);
-  const auto theta_hi = codegen::symbols("theta_hi", n);
   nlp.p = codegen::to_std(x0);
-  nlp.p.push_back(theta_ref);
-  for (const auto* block : {&z_req, &r_in, &r_out, &theta_lo, &theta_hi})
-    for (int k = 0; k < n; ++k) nlp.p.push_back((*block)[k]);
+  nlp.p.push_back(Expr::symbol("theta_ref"));
+  for (const char* block : {"z_req", "R_in", "R_out", "theta_lo", "theta_hi"})
+    for (const Expr& e : codegen::symbols(block, n)) nlp.p.push_back(e);
   nlp.p_layout = state_parameters();
   const auto stage_parameter = [&](const char* name, int block, const char* meaning,
                                    const char* unit) {
@@ -53,19 +47,24 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   stage_constraint("theta", 16, 2,
                    "theta_{k+1} - theta_hi_k <= 0, then theta_lo_k - theta_{k+1} <= 0", "rad");
 
-  RmpcStages stages(nlp, o, x0);
-  for (int k = 0; k < n; ++k) {
-    const RmpcStages::Stage st = stages.next(k, theta_ref, 1.0 + kRateWeightGrowth * k);
-    const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, st.x_next);
-    stages.constrain(model::reach_residual<Expr>(pts.p4, r_out[k]), -kInf, 0.0);
-    stages.constrain(horizontal_sq(pts.p3) - r_in[k] * r_in[k], -kInf, 0.0);
-    stages.constrain(horizontal_sq(pts.p2) - r_in[k] * r_in[k], -kInf, 0.0);
-    stages.constrain(pts.p4[2] + st.eps - z_req[k], 0.0, kInf);
-    stages.constrain(pts.p3[2] + st.eps - z_req[k], 0.0, kInf);
-    stages.constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
-    stages.constrain(st.x_next[3] - theta_hi[k], -kInf, 0.0);
-    stages.constrain(theta_lo[k] - st.x_next[3], -kInf, 0.0);
-  }
+  // Stage k: q = (theta_ref, z_req_k, R_in_k, R_out_k, theta_lo_k, theta_hi_k).
+  const Expr q_theta_ref = Expr::symbol("theta_ref"), z_req = Expr::symbol("z_req"),
+             r_in = Expr::symbol("R_in"), r_out = Expr::symbol("R_out"),
+             theta_lo = Expr::symbol("theta_lo"), theta_hi = Expr::symbol("theta_hi");
+  RmpcStage stage(o, q_theta_ref, kRateWeightGrowth);
+  const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, stage.x_next());
+  stage.constrain(model::reach_residual<Expr>(pts.p4, r_out), -kInf, 0.0);
+  stage.constrain(horizontal_sq(pts.p3) - r_in * r_in, -kInf, 0.0);
+  stage.constrain(horizontal_sq(pts.p2) - r_in * r_in, -kInf, 0.0);
+  stage.constrain(pts.p4[2] + stage.eps() - z_req, 0.0, kInf);
+  stage.constrain(pts.p3[2] + stage.eps() - z_req, 0.0, kInf);
+  stage.constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
+  stage.constrain(stage.x_next()[3] - theta_hi, -kInf, 0.0);
+  stage.constrain(theta_lo - stage.x_next()[3], -kInf, 0.0);
+  nlp.stage =
+      stage.stage(nlp.name, {q_theta_ref, z_req, r_in, r_out, theta_lo, theta_hi},
+                  {4, 5, 5 + n, 5 + 2 * n, 5 + 3 * n, 5 + 4 * n}, {0, 1, 1, 1, 1, 1}, nlp.p);
+  instantiate_stages(nlp, rmpc_stage_variables);
   nlp.check();
   return nlp;
 }

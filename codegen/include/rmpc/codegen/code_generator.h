@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rmpc/codegen/function.h"
+#include "rmpc/codegen/stage_loop.h"
 
 namespace rmpc::codegen {
 
@@ -36,6 +37,11 @@ class CodeGenerator {
   // definition the C text emitted in place of the function's body (file-scope static const
   // tables may precede the definition of <prefix><name>). Same checks as add().
   void add_custom(const Function& signature, int work_size, std::string definition);
+  // A loop over the stages of a function (StageLoop): signature gives the name, inputs, one
+  // output and its sparsity (its own body is ignored); loop.stage names a function added before.
+  // Throws std::invalid_argument when that function is missing or the description does not fit
+  // it and the signature; same checks as add() otherwise.
+  void add_loop(const Function& signature, const StageLoop& loop);
 
   // Constant data beside the functions (bounds, layouts): a const array <prefix><name> with its
   // size as the macro <PREFIX><NAME>_SIZE, or a macro <PREFIX><NAME>. Names must be C

@@ -54,6 +54,10 @@ class Function {
   // arg[i] points to nnz_in(i) values, res[j] to nnz_out(j) (or is null to skip the output),
   // w to work_size() values.
   void eval(const double* const* arg, double* const* res, double* w) const;
+  // Symbolic call: the nonzeros of each output with input i's symbols replaced by args[i]
+  // (nnz_in(i) expressions), as if the outputs had been built on args directly. Throws
+  // std::invalid_argument on a wrong number of inputs or a wrong size, naming the function.
+  std::vector<std::vector<Expr>> call(const std::vector<std::vector<Expr>>& args) const;
 
  private:
   std::string name_;

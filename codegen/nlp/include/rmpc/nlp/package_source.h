@@ -33,13 +33,12 @@ codegen::CodeGenerator solver_package(const Nlp& nlp, const std::string& basenam
                                       const codegen::CodeGenOptions& options);
 
 // The horizon-loop form of the same package: the same functions, inputs, outputs, sparsity and
-// data, but f, grad_f, g, jac_g and hess_l are C loops over the horizon that call functions of
-// one stage (loop_stage_f, _grad_f, _g, _jac_g, _hess_l, of x, w, q, sigma and
-// lambda of the stage) and scatter their nonzeros with tables whose size does not depend on the
-// horizon; w0 stays straight-line. Throws std::invalid_argument when stage does not fit nlp's
-// stage structure.
-codegen::CodeGenerator solver_package_loop(const Nlp& nlp, const StageTemplate& stage,
-                                           const std::string& basename,
+// data, but f, grad_f, g, jac_g and hess_l are loops over the horizon (CodeGenerator::add_loop)
+// that call the derivatives of nlp.stage (loop_stage_f, _grad_f, _g, _jac_g, _hess_l, of k, x,
+// w, q, and sigma and lambda of the stage) and scatter their nonzeros with tables whose size does
+// not depend on the horizon; w0 stays straight-line. Throws std::invalid_argument when nlp has no
+// stage or the stages' nonzeros do not repeat.
+codegen::CodeGenerator solver_package_loop(const Nlp& nlp, const std::string& basename,
                                            const codegen::CodeGenOptions& options);
 
 }  // namespace rmpc::nlp

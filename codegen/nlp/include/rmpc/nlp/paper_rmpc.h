@@ -21,11 +21,8 @@ model::Joints<codegen::Expr> dynamics(const model::RmpcOptions& options,
                                       const model::Joints<codegen::Expr>& x,
                                       const model::Joints<codegen::Expr>& u);
 
-// Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
+// Its stage (Nlp::stage) has x = x_k, w = (u_k, s_k, eps_k, x_{k+1}), q = (theta_ref, z_req_k,
+// R_eff). Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
 Nlp paper_rmpc(const model::RmpcOptions& options);
-
-// The stage of paper_rmpc(options), for the horizon-loop package: x = x_k, w = (u_k, s_k, eps_k,
-// x_{k+1}), q = (theta_ref, z_req_k, R_eff).
-StageTemplate paper_rmpc_stage(const model::RmpcOptions& options);
 
 }  // namespace rmpc::nlp
