@@ -135,23 +135,38 @@ rmpc_add_test(tracking_test LIBS rmpc::default_arm_whole_n20 rmpc::control rmpc:
 target_compile_definitions(tracking_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(tracking_test PRIVATE support)  # closed_loop.h
 
-# The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20.
+# The horizon-loop form (rmpc-codegen --loop) against the straight-line form, N = 1, 3 and 20,
+# for both formulations (whole-arm-rmpc's packages are <name>_whole_n<N>).
 foreach(n 1 3 20)
-  set(forms loop_arm_n${n})
-  if(NOT n EQUAL 20)  # N = 20's straight-line form is the checked-in package
-    list(APPEND forms arm_n${n})
-  endif()
-  foreach(pkg ${forms})
-    set(loop)
-    if(pkg MATCHES "^loop_")
-      set(loop LOOP)
+  foreach(formulation paper-rmpc whole-arm-rmpc)
+    set(whole)
+    if(formulation STREQUAL "whole-arm-rmpc")
+      set(whole _whole)
     endif()
-    rmpc_add_solver_package(${pkg} CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
-                            HORIZON ${n} ${loop})
+    set(forms loop_arm${whole}_n${n})
+    if(NOT n EQUAL 20)  # N = 20's straight-line forms are the checked-in packages
+      list(APPEND forms arm${whole}_n${n})
+    endif()
+    foreach(pkg ${forms})
+      set(loop)
+      if(pkg MATCHES "^loop_")
+        set(loop LOOP)
+      endif()
+      rmpc_add_solver_package(${pkg} CONFIG ${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml
+                              HORIZON ${n} FORMULATION ${formulation} ${loop})
+    endforeach()
   endforeach()
 endforeach()
-rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 arm_n1 arm_n3 loop_arm_n1 loop_arm_n3
-              loop_arm_n20 rmpc::solver)
+rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 rmpc::default_arm_whole_n20 arm_n1
+              arm_n3 loop_arm_n1 loop_arm_n3 loop_arm_n20 arm_whole_n1 arm_whole_n3
+              loop_arm_whole_n1 loop_arm_whole_n3 loop_arm_whole_n20 rmpc::solver)
+
+# A 2-stage loop package against tests/golden/loop_arm_n2.c, byte for byte (the command that
+# regenerates it is in cmake/CheckGolden.cmake).
+add_test(NAME loop_golden_test
+         COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:rmpc-codegen>
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/golden
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckGolden.cmake)
 
 # The rmpc command line: usage, bad arguments and input named, a small seeded batch end to end
 # (its solver package built at run time into the build tree's cache).

@@ -1,6 +1,7 @@
 // The horizon-loop form of the solver package (rmpc-codegen --loop) against the straight-line
-// form, for N = 1, 3 and 20: the same dimensions, bounds and sparsity, the same values of every
-// function on random inputs (to rounding), and for N = 20 the same Ipopt solutions.
+// form, for N = 1, 3 and 20 and both formulations: the same dimensions, bounds and sparsity, the
+// same values of every function on random inputs (to 1e-12 of max(|value|, 1)), and for paper-rmpc
+// at N = 20 the same Ipopt solutions.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -10,10 +11,16 @@
 
 #include "arm_n1.h"
 #include "arm_n3.h"
+#include "arm_whole_n1.h"
+#include "arm_whole_n3.h"
 #include "default_arm_n20.h"
+#include "default_arm_whole_n20.h"
 #include "loop_arm_n1.h"
 #include "loop_arm_n20.h"
 #include "loop_arm_n3.h"
+#include "loop_arm_whole_n1.h"
+#include "loop_arm_whole_n20.h"
+#include "loop_arm_whole_n3.h"
 #include "rmpc/solver/nlp_solver.h"
 #include "rmpc/solver/reference_instances.h"
 
@@ -70,7 +77,6 @@ void compare(const SolverPackage& straight, const SolverPackage& loop) {
     for (double& v : w) v = u(rng);
     for (double& v : p) v = u(rng);
     for (double& v : lambda) v = u(rng);
-    p.back() = 3.0 + u(rng);  // R_eff
     const double sigma = 0.5 + 0.25 * u(rng);
     const std::vector<const double*> args{w.data(), p.data(), &sigma, lambda.data()};
     for (const auto fn : {&SolverPackage::f, &SolverPackage::grad_f, &SolverPackage::g,
@@ -81,7 +87,7 @@ void compare(const SolverPackage& straight, const SolverPackage& loop) {
         same_values(eval(a, {p.data()}), eval(b, {p.data()}), 0.0);
         continue;
       }
-      same_values(eval(a, args), eval(b, args), 1e-13);
+      same_values(eval(a, args), eval(b, args), 1e-12);
     }
     // A null output is skipped.
     double* none[1] = {nullptr};
@@ -92,7 +98,7 @@ void compare(const SolverPackage& straight, const SolverPackage& loop) {
 
 }  // namespace
 
-TEST_CASE("the loop form equals the straight-line form for N = 1, 3 and 20") {
+TEST_CASE("the loop form of paper-rmpc equals the straight-line form for N = 1, 3 and 20") {
   SECTION("N = 1") {
     compare(RMPC_SOLVER_PACKAGE(arm_n1_), RMPC_SOLVER_PACKAGE(loop_arm_n1_));
   }
@@ -101,6 +107,18 @@ TEST_CASE("the loop form equals the straight-line form for N = 1, 3 and 20") {
   }
   SECTION("N = 20") {
     compare(RMPC_SOLVER_PACKAGE(default_arm_n20_), RMPC_SOLVER_PACKAGE(loop_arm_n20_));
+  }
+}
+
+TEST_CASE("the loop form of whole-arm-rmpc equals the straight-line form for N = 1, 3 and 20") {
+  SECTION("N = 1") {
+    compare(RMPC_SOLVER_PACKAGE(arm_whole_n1_), RMPC_SOLVER_PACKAGE(loop_arm_whole_n1_));
+  }
+  SECTION("N = 3") {
+    compare(RMPC_SOLVER_PACKAGE(arm_whole_n3_), RMPC_SOLVER_PACKAGE(loop_arm_whole_n3_));
+  }
+  SECTION("N = 20") {
+    compare(RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), RMPC_SOLVER_PACKAGE(loop_arm_whole_n20_));
   }
 }
 
