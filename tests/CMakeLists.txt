@@ -9,6 +9,7 @@ target_link_libraries(rmpc_catch_main PUBLIC Catch2::Catch2 PRIVATE rmpc::compil
 rmpc_add_test(expr_test LIBS rmpc::codegen rmpc::test_support rmpc::limit_malloc)
 rmpc_add_test(differentiation_test LIBS rmpc::codegen rmpc::test_support)
 rmpc_add_test(function_test LIBS rmpc::codegen rmpc::test_support)
+rmpc_add_test(stage_function_test LIBS rmpc::codegen)
 rmpc_add_test(output_files_test LIBS rmpc::io)
 rmpc_add_test(arm_config_test LIBS rmpc::config)
 target_compile_definitions(arm_config_test PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
