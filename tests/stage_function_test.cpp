@@ -69,8 +69,9 @@ TEST_CASE("add_loop emits the stage loop from its tables, after the stage functi
   gen.add(square_stage());
   gen.add_loop(sum_signature(), sum_loop());
   const std::string c = gen.source();
-  // The gather table: k (arg -1) at every stage, then v[k].
-  CHECK_THAT(c, Contains("static const int p_sum_gather[] = {-1, 0, -1, 0, 0, 0, 0, 0, 0, 1};"));
+  // The gather table: runs of k (arg -1) at every stage, then of v[k].
+  CHECK_THAT(c,
+             Contains("static const int p_sum_gather[] = {1, -1, 0, -1, 0, 0, 1, 0, 0, 0, 0, 1};"));
   CHECK_THAT(c, Contains("static const int p_sum_starts[] = {0, 1};"));
   CHECK_THAT(c, Contains("static const int p_sum_scatter_0[] = {0, 0};"));
   CHECK_THAT(c, Contains("for (k = 0; k < 3; ++k) {"));

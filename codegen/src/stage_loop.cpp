@@ -87,10 +87,22 @@ StageLoopSource stage_loop_source(const Function& signature, const Function& sta
 
   const std::map<int, std::vector<int>> tables = scatter_tables(signature, loop, step);
 
+  // Runs of elements whose sources are consecutive at every stage: (length, first.arg,
+  // first.offset, rest.arg, rest.offset, rest.stride).
   std::vector<int> gather, starts;
-  for (const StageLoop::Element& el : loop.gather)
-    gather.insert(gather.end(),
-                  {el.first.arg, el.first.offset, el.rest.arg, el.rest.offset, el.rest.stride});
+  const StageLoop::Element* prev = nullptr;
+  for (const StageLoop::Element& el : loop.gather) {
+    const auto next = [](const StageLoop::Source& a, const StageLoop::Source& b) {
+      return a.arg == b.arg && a.arg != StageLoop::kStageIndex && b.offset == a.offset + 1 &&
+             a.stride == b.stride;
+    };
+    if (prev && next(prev->first, el.first) && next(prev->rest, el.rest))
+      ++gather[gather.size() - 6];
+    else
+      gather.insert(gather.end(), {1, el.first.arg, el.first.offset, el.rest.arg, el.rest.offset,
+                                   el.rest.stride});
+    prev = &el;
+  }
   int n_in = 0;
   for (int i = 0; i < stage.n_in(); ++i) {
     starts.push_back(n_in);
@@ -113,8 +125,9 @@ StageLoopSource stage_loop_source(const Function& signature, const Function& sta
   c += fmt::format(fmt::runtime(kStageLoopFunction), fmt::arg("fn", fn),
                    fmt::arg("stage", prefix + stage.name()), fmt::arg("real", real),
                    fmt::arg("n_in", n_in), fmt::arg("n_out", stage.nnz_out(0)),
-                   fmt::arg("n_args", stage.n_in()), fmt::arg("nnz", signature.nnz_out(0)),
-                   fmt::arg("stages", n), fmt::arg("last", n - 1), fmt::arg("step", step),
+                   fmt::arg("n_args", stage.n_in()), fmt::arg("n_runs", gather.size() / 6),
+                   fmt::arg("nnz", signature.nnz_out(0)), fmt::arg("stages", n),
+                   fmt::arg("last", n - 1), fmt::arg("step", step),
                    fmt::arg("scatter", fmt::join(scatter, ", ")),
                    fmt::arg("scatter_n", fmt::join(scatter_n, ", ")));
   return {c, n_in + stage.nnz_out(0) + std::max(stage_work_size, 1)};

@@ -4,11 +4,12 @@
 //   real    the package's real type          n_in    elements of the stage function's inputs
 //   n_out   nonzeros of its output           n_args  its inputs
 //   nnz     nonzeros of the global output    stages  the number of stages; last = stages - 1
+//   n_runs  runs of <fn>_gather
 //   step    how far the nonzeros of one interior stage are from the previous one's
-// The tables <fn>_gather (per input element: first stage's arg and offset, then arg, offset and
-// stride; arg -1 is k), <fn>_starts (where each input starts) and <fn>_scatter[kind] (pairs of a
-// stage nonzero and its global nonzero less step k, for kind 0 interior, 1 first, 2 last, 3 both)
-// precede it.
+// The tables <fn>_gather (per run of stage input elements read from consecutive elements: its
+// length, the first stage's arg and offset, then arg, offset and stride; arg -1 is k), <fn>_starts
+// (where each input starts) and <fn>_scatter[kind] (pairs of a stage nonzero and its global nonzero
+// less step k, for kind 0 interior, 1 first, 2 last, 3 both) precede it.
 #pragma once
 
 namespace rmpc::codegen {
@@ -25,7 +26,7 @@ int {fn}(const {real}** arg, {real}** res, {real}* w) {{
   {real}* r = res[0];
   const {real}* sarg[{n_args}];
   {real}* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < {n_args}; ++e) sarg[e] = in + {fn}_starts[e];
   sres[0] = out;
@@ -33,11 +34,11 @@ int {fn}(const {real}** arg, {real}** res, {real}* w) {{
   for (k = 0; k < {stages}; ++k) {{
     const int kind = (k == 0) + 2 * (k == {last});
     const int* t = {fn}_scatter[kind];
-    for (e = 0; e < {n_in}; ++e) {{
-      const int* s = {fn}_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? ({real})k : arg[a] ? arg[a][at] : ({real})0;
+    for (e = 0, i = 0; e < {n_runs}; ++e) {{
+      const int* s = {fn}_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? ({real})k : arg[a] ? arg[a][at + j] : ({real})0;
     }}
     if ({stage}(sarg, sres, sw)) return 1;
     for (e = 0; e < {fn}_scatter_n[kind]; ++e) r[{step} * k + t[2 * e + 1]] += out[t[2 * e]];

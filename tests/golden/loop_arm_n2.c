@@ -564,7 +564,7 @@ const int* loop_arm_n2_loop_stage_hess_l_sparsity_out(int i) {
   }
 }
 
-static const int loop_arm_n2_f_gather[] = {-1, 0, -1, 0, 0, 1, 0, 0, -4, 12, 1, 1, 0, -3, 12, 1, 2, 0, -2, 12, 1, 3, 0, -1, 12, 0, 0, 0, 0, 12, 0, 1, 0, 1, 12, 0, 2, 0, 2, 12, 0, 3, 0, 3, 12, 0, 4, 0, 4, 12, 0, 5, 0, 5, 12, 0, 6, 0, 6, 12, 0, 7, 0, 7, 12, 0, 8, 0, 8, 12, 0, 9, 0, 9, 12, 0, 10, 0, 10, 12, 0, 11, 0, 11, 12, 1, 4, 1, 4, 0, 1, 5, 1, 5, 1, 1, 7, 1, 7, 0};
+static const int loop_arm_n2_f_gather[] = {1, -1, 0, -1, 0, 0, 4, 1, 0, 0, -4, 12, 12, 0, 0, 0, 0, 12, 1, 1, 4, 1, 4, 0, 1, 1, 5, 1, 5, 1, 1, 1, 7, 1, 7, 0};
 static const int loop_arm_n2_f_starts[] = {0, 1, 5, 17};
 static const int loop_arm_n2_f_scatter_1[] = {0, 0};
 static const int loop_arm_n2_f_scatter_2[] = {0, 0};
@@ -577,7 +577,7 @@ int loop_arm_n2_f(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, loop
   loop_arm_n2_real_t* r = res[0];
   const loop_arm_n2_real_t* sarg[4];
   loop_arm_n2_real_t* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < 4; ++e) sarg[e] = in + loop_arm_n2_f_starts[e];
   sres[0] = out;
@@ -585,11 +585,11 @@ int loop_arm_n2_f(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, loop
   for (k = 0; k < 2; ++k) {
     const int kind = (k == 0) + 2 * (k == 1);
     const int* t = loop_arm_n2_f_scatter[kind];
-    for (e = 0; e < 20; ++e) {
-      const int* s = loop_arm_n2_f_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at] : (loop_arm_n2_real_t)0;
+    for (e = 0, i = 0; e < 6; ++e) {
+      const int* s = loop_arm_n2_f_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at + j] : (loop_arm_n2_real_t)0;
     }
     if (loop_arm_n2_loop_stage_f(sarg, sres, sw)) return 1;
     for (e = 0; e < loop_arm_n2_f_scatter_n[kind]; ++e) r[0 * k + t[2 * e + 1]] += out[t[2 * e]];
@@ -627,7 +627,7 @@ const int* loop_arm_n2_f_sparsity_out(int i) {
   }
 }
 
-static const int loop_arm_n2_grad_f_gather[] = {-1, 0, -1, 0, 0, 1, 0, 0, -4, 12, 1, 1, 0, -3, 12, 1, 2, 0, -2, 12, 1, 3, 0, -1, 12, 0, 0, 0, 0, 12, 0, 1, 0, 1, 12, 0, 2, 0, 2, 12, 0, 3, 0, 3, 12, 0, 4, 0, 4, 12, 0, 5, 0, 5, 12, 0, 6, 0, 6, 12, 0, 7, 0, 7, 12, 0, 8, 0, 8, 12, 0, 9, 0, 9, 12, 0, 10, 0, 10, 12, 0, 11, 0, 11, 12, 1, 4, 1, 4, 0, 1, 5, 1, 5, 1, 1, 7, 1, 7, 0};
+static const int loop_arm_n2_grad_f_gather[] = {1, -1, 0, -1, 0, 0, 4, 1, 0, 0, -4, 12, 12, 0, 0, 0, 0, 12, 1, 1, 4, 1, 4, 0, 1, 1, 5, 1, 5, 1, 1, 1, 7, 1, 7, 0};
 static const int loop_arm_n2_grad_f_starts[] = {0, 1, 5, 17};
 static const int loop_arm_n2_grad_f_scatter_1[] = {4, 0, 5, 1, 6, 2, 7, 3, 8, 4, 9, 5, 10, 6, 11, 7, 12, 8, 13, 9, 14, 10, 15, 11};
 static const int loop_arm_n2_grad_f_scatter_2[] = {0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15, 8, 16, 9, 17, 10, 18, 11, 19, 12, 20, 13, 21, 14, 22, 15, 23};
@@ -640,7 +640,7 @@ int loop_arm_n2_grad_f(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res,
   loop_arm_n2_real_t* r = res[0];
   const loop_arm_n2_real_t* sarg[4];
   loop_arm_n2_real_t* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < 4; ++e) sarg[e] = in + loop_arm_n2_grad_f_starts[e];
   sres[0] = out;
@@ -648,11 +648,11 @@ int loop_arm_n2_grad_f(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res,
   for (k = 0; k < 2; ++k) {
     const int kind = (k == 0) + 2 * (k == 1);
     const int* t = loop_arm_n2_grad_f_scatter[kind];
-    for (e = 0; e < 20; ++e) {
-      const int* s = loop_arm_n2_grad_f_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at] : (loop_arm_n2_real_t)0;
+    for (e = 0, i = 0; e < 6; ++e) {
+      const int* s = loop_arm_n2_grad_f_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at + j] : (loop_arm_n2_real_t)0;
     }
     if (loop_arm_n2_loop_stage_grad_f(sarg, sres, sw)) return 1;
     for (e = 0; e < loop_arm_n2_grad_f_scatter_n[kind]; ++e) r[0 * k + t[2 * e + 1]] += out[t[2 * e]];
@@ -690,7 +690,7 @@ const int* loop_arm_n2_grad_f_sparsity_out(int i) {
   }
 }
 
-static const int loop_arm_n2_g_gather[] = {-1, 0, -1, 0, 0, 1, 0, 0, -4, 12, 1, 1, 0, -3, 12, 1, 2, 0, -2, 12, 1, 3, 0, -1, 12, 0, 0, 0, 0, 12, 0, 1, 0, 1, 12, 0, 2, 0, 2, 12, 0, 3, 0, 3, 12, 0, 4, 0, 4, 12, 0, 5, 0, 5, 12, 0, 6, 0, 6, 12, 0, 7, 0, 7, 12, 0, 8, 0, 8, 12, 0, 9, 0, 9, 12, 0, 10, 0, 10, 12, 0, 11, 0, 11, 12, 1, 4, 1, 4, 0, 1, 5, 1, 5, 1, 1, 7, 1, 7, 0};
+static const int loop_arm_n2_g_gather[] = {1, -1, 0, -1, 0, 0, 4, 1, 0, 0, -4, 12, 12, 0, 0, 0, 0, 12, 1, 1, 4, 1, 4, 0, 1, 1, 5, 1, 5, 1, 1, 1, 7, 1, 7, 0};
 static const int loop_arm_n2_g_starts[] = {0, 1, 5, 17};
 static const int loop_arm_n2_g_scatter_1[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12};
 static const int loop_arm_n2_g_scatter_2[] = {0, 13, 1, 14, 2, 15, 3, 16, 4, 17, 5, 18, 6, 19, 7, 20, 8, 21, 9, 22, 10, 23, 11, 24, 12, 25};
@@ -703,7 +703,7 @@ int loop_arm_n2_g(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, loop
   loop_arm_n2_real_t* r = res[0];
   const loop_arm_n2_real_t* sarg[4];
   loop_arm_n2_real_t* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < 4; ++e) sarg[e] = in + loop_arm_n2_g_starts[e];
   sres[0] = out;
@@ -711,11 +711,11 @@ int loop_arm_n2_g(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, loop
   for (k = 0; k < 2; ++k) {
     const int kind = (k == 0) + 2 * (k == 1);
     const int* t = loop_arm_n2_g_scatter[kind];
-    for (e = 0; e < 20; ++e) {
-      const int* s = loop_arm_n2_g_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at] : (loop_arm_n2_real_t)0;
+    for (e = 0, i = 0; e < 6; ++e) {
+      const int* s = loop_arm_n2_g_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at + j] : (loop_arm_n2_real_t)0;
     }
     if (loop_arm_n2_loop_stage_g(sarg, sres, sw)) return 1;
     for (e = 0; e < loop_arm_n2_g_scatter_n[kind]; ++e) r[0 * k + t[2 * e + 1]] += out[t[2 * e]];
@@ -753,7 +753,7 @@ const int* loop_arm_n2_g_sparsity_out(int i) {
   }
 }
 
-static const int loop_arm_n2_jac_g_gather[] = {-1, 0, -1, 0, 0, 1, 0, 0, -4, 12, 1, 1, 0, -3, 12, 1, 2, 0, -2, 12, 1, 3, 0, -1, 12, 0, 0, 0, 0, 12, 0, 1, 0, 1, 12, 0, 2, 0, 2, 12, 0, 3, 0, 3, 12, 0, 4, 0, 4, 12, 0, 5, 0, 5, 12, 0, 6, 0, 6, 12, 0, 7, 0, 7, 12, 0, 8, 0, 8, 12, 0, 9, 0, 9, 12, 0, 10, 0, 10, 12, 0, 11, 0, 11, 12, 1, 4, 1, 4, 0, 1, 5, 1, 5, 1, 1, 7, 1, 7, 0};
+static const int loop_arm_n2_jac_g_gather[] = {1, -1, 0, -1, 0, 0, 4, 1, 0, 0, -4, 12, 12, 0, 0, 0, 0, 12, 1, 1, 4, 1, 4, 0, 1, 1, 5, 1, 5, 1, 1, 1, 7, 1, 7, 0};
 static const int loop_arm_n2_jac_g_starts[] = {0, 1, 5, 17};
 static const int loop_arm_n2_jac_g_scatter_1[] = {4, 0, 5, 1, 6, 2, 7, 3, 8, 4, 9, 5, 10, 6, 11, 7, 12, 8, 13, 9, 14, 10, 15, 11, 16, 12, 17, 13, 18, 14, 19, 15, 20, 16, 21, 17, 22, 18, 23, 19, 24, 20, 25, 22, 26, 23, 27, 24, 28, 25, 29, 27, 30, 28, 31, 29, 32, 30, 33, 32, 34, 33};
 static const int loop_arm_n2_jac_g_scatter_2[] = {0, 21, 1, 26, 2, 31, 3, 34, 4, 35, 5, 36, 6, 37, 7, 38, 8, 39, 9, 40, 10, 41, 11, 42, 12, 43, 13, 44, 14, 45, 15, 46, 16, 47, 17, 48, 18, 49, 19, 50, 20, 51, 21, 52, 22, 53, 23, 54, 24, 55, 25, 56, 26, 57, 27, 58, 28, 59, 29, 60, 30, 61, 31, 62, 32, 63, 33, 64, 34, 65};
@@ -766,7 +766,7 @@ int loop_arm_n2_jac_g(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, 
   loop_arm_n2_real_t* r = res[0];
   const loop_arm_n2_real_t* sarg[4];
   loop_arm_n2_real_t* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < 4; ++e) sarg[e] = in + loop_arm_n2_jac_g_starts[e];
   sres[0] = out;
@@ -774,11 +774,11 @@ int loop_arm_n2_jac_g(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, 
   for (k = 0; k < 2; ++k) {
     const int kind = (k == 0) + 2 * (k == 1);
     const int* t = loop_arm_n2_jac_g_scatter[kind];
-    for (e = 0; e < 20; ++e) {
-      const int* s = loop_arm_n2_jac_g_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at] : (loop_arm_n2_real_t)0;
+    for (e = 0, i = 0; e < 6; ++e) {
+      const int* s = loop_arm_n2_jac_g_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at + j] : (loop_arm_n2_real_t)0;
     }
     if (loop_arm_n2_loop_stage_jac_g(sarg, sres, sw)) return 1;
     for (e = 0; e < loop_arm_n2_jac_g_scatter_n[kind]; ++e) r[0 * k + t[2 * e + 1]] += out[t[2 * e]];
@@ -816,7 +816,7 @@ const int* loop_arm_n2_jac_g_sparsity_out(int i) {
   }
 }
 
-static const int loop_arm_n2_hess_l_gather[] = {-1, 0, -1, 0, 0, 1, 0, 0, -4, 12, 1, 1, 0, -3, 12, 1, 2, 0, -2, 12, 1, 3, 0, -1, 12, 0, 0, 0, 0, 12, 0, 1, 0, 1, 12, 0, 2, 0, 2, 12, 0, 3, 0, 3, 12, 0, 4, 0, 4, 12, 0, 5, 0, 5, 12, 0, 6, 0, 6, 12, 0, 7, 0, 7, 12, 0, 8, 0, 8, 12, 0, 9, 0, 9, 12, 0, 10, 0, 10, 12, 0, 11, 0, 11, 12, 1, 4, 1, 4, 0, 1, 5, 1, 5, 1, 1, 7, 1, 7, 0, 2, 0, 2, 0, 0, 3, 0, 3, 0, 13, 3, 1, 3, 1, 13, 3, 2, 3, 2, 13, 3, 3, 3, 3, 13, 3, 4, 3, 4, 13, 3, 5, 3, 5, 13, 3, 6, 3, 6, 13, 3, 7, 3, 7, 13, 3, 8, 3, 8, 13, 3, 9, 3, 9, 13, 3, 10, 3, 10, 13, 3, 11, 3, 11, 13, 3, 12, 3, 12, 13};
+static const int loop_arm_n2_hess_l_gather[] = {1, -1, 0, -1, 0, 0, 4, 1, 0, 0, -4, 12, 12, 0, 0, 0, 0, 12, 1, 1, 4, 1, 4, 0, 1, 1, 5, 1, 5, 1, 1, 1, 7, 1, 7, 0, 1, 2, 0, 2, 0, 0, 13, 3, 0, 3, 0, 13};
 static const int loop_arm_n2_hess_l_starts[] = {0, 1, 5, 17, 20, 21};
 static const int loop_arm_n2_hess_l_scatter_1[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9};
 static const int loop_arm_n2_hess_l_scatter_2[] = {0, 10, 1, 11, 2, 12, 3, 13, 4, 14, 5, 15, 6, 16, 7, 17, 8, 18, 9, 19};
@@ -829,7 +829,7 @@ int loop_arm_n2_hess_l(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res,
   loop_arm_n2_real_t* r = res[0];
   const loop_arm_n2_real_t* sarg[6];
   loop_arm_n2_real_t* sres[1];
-  int k, e;
+  int k, e, i, j;
   if (!r) return 0;
   for (e = 0; e < 6; ++e) sarg[e] = in + loop_arm_n2_hess_l_starts[e];
   sres[0] = out;
@@ -837,11 +837,11 @@ int loop_arm_n2_hess_l(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res,
   for (k = 0; k < 2; ++k) {
     const int kind = (k == 0) + 2 * (k == 1);
     const int* t = loop_arm_n2_hess_l_scatter[kind];
-    for (e = 0; e < 34; ++e) {
-      const int* s = loop_arm_n2_hess_l_gather + 5 * e;
-      const int a = k == 0 ? s[0] : s[2];
-      const int at = k == 0 ? s[1] : s[3] + s[4] * k;
-      in[e] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at] : (loop_arm_n2_real_t)0;
+    for (e = 0, i = 0; e < 8; ++e) {
+      const int* s = loop_arm_n2_hess_l_gather + 6 * e;
+      const int a = k == 0 ? s[1] : s[3];
+      const int at = k == 0 ? s[2] : s[4] + s[5] * k;
+      for (j = 0; j < s[0]; ++j, ++i) in[i] = a < 0 ? (loop_arm_n2_real_t)k : arg[a] ? arg[a][at + j] : (loop_arm_n2_real_t)0;
     }
     if (loop_arm_n2_loop_stage_hess_l(sarg, sres, sw)) return 1;
     for (e = 0; e < loop_arm_n2_hess_l_scatter_n[kind]; ++e) r[0 * k + t[2 * e + 1]] += out[t[2 * e]];
