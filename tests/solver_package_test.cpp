@@ -9,6 +9,7 @@
 #include "default_arm_n20.h"
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
+#include "rmpc/nlp/package_source.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/whole_arm_rmpc.h"
 #include "rmpc/solver/reference_instances.h"
@@ -154,6 +155,38 @@ TEST_CASE("a formulation's layout covers w, g and p once; one that does not is r
   broken = rmpc::nlp::paper_rmpc(arm.rmpc_options(3));
   broken.g_layout[0].unit.clear();
   CHECK_THROWS_WITH(broken.check(), Catch::Contains("block 'dynamics' needs"));
+}
+
+TEST_CASE(
+    "a formulation's problem is its stage instantiated; a stage that does not fit is refused") {
+  using rmpc::codegen::Expr;
+  const auto arm = rmpc::config::load_arm_config(RMPC_SOURCE_DIR "/examples/arms/default-arm.toml");
+  for (const auto& nlp : {rmpc::nlp::paper_rmpc(arm.rmpc_options(6)),
+                          rmpc::nlp::whole_arm_rmpc(arm.rmpc_options(6))}) {
+    INFO(nlp.name);
+    REQUIRE(nlp.stage);
+    const auto& st = *nlp.stage;
+    const int k = 4, sw = nlp.stage_w, sg = nlp.stage_g;
+    const auto w_at = [&](int i) { return nlp.w[static_cast<std::size_t>(i)]; };
+    std::vector<Expr> x, w, q;
+    for (int i = 0; i < 4; ++i) x.push_back(w_at(sw * (k - 1) + st.x_in_w + i));
+    for (int i = 0; i < sw; ++i) w.push_back(w_at(sw * k + i));
+    for (std::size_t i = 0; i < st.q_offset.size(); ++i)
+      q.push_back(nlp.p[static_cast<std::size_t>(st.q_offset[i] + st.q_stride[i] * k)]);
+    const auto out = st.equations.call({{Expr(k)}, x, w, q});
+    REQUIRE(static_cast<int>(out[1].size()) == sg);
+    for (int i = 0; i < sg; ++i)
+      CHECK(out[1][static_cast<std::size_t>(i)].is(nlp.g[static_cast<std::size_t>(sg * k + i)]));
+  }
+  auto broken = rmpc::nlp::whole_arm_rmpc(arm.rmpc_options(3));
+  broken.stage->q_offset.back() = broken.n_p() - 1;  // theta_hi_2 past the end of p
+  CHECK_THROWS_WITH(broken.check(), Catch::Contains("stage: stage parameter 5 is outside p"));
+  broken = rmpc::nlp::paper_rmpc(arm.rmpc_options(3));
+  broken.stage->lbg.pop_back();
+  CHECK_THROWS_WITH(broken.check(), Catch::Contains("bounds and initial guess"));
+  broken.stage.reset();
+  CHECK_THROWS_WITH(rmpc::nlp::solver_package_loop(broken, "pkg", {}),
+                    Catch::Contains("'paper_rmpc' is not made of stages"));
 }
 
 TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x0") {
