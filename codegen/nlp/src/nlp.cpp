@@ -71,14 +71,14 @@ void instantiate_stages(Nlp& nlp,
   const Stage& st = *nlp.stage;
   const int nx = st.equations.nnz_in(1);
   const auto p_at = [&](int i) { return nlp.p[static_cast<std::size_t>(i)]; };
-  std::vector<codegen::Expr> x;
-  for (int i = 0; i < nx; ++i) x.push_back(p_at(st.x0_in_p + i));
+  std::vector<codegen::Expr> x(nlp.p.begin() + st.x0_in_p, nlp.p.begin() + st.x0_in_p + nx);
   for (int k = 0; k < nlp.horizon; ++k) {
     const std::vector<codegen::Expr> w = variables(k);
     if (static_cast<int>(w.size()) != nlp.stage_w)
       throw std::logic_error("Nlp '" + nlp.name + "': stage " + std::to_string(k) + " has " +
                              std::to_string(w.size()) + " variables");
     std::vector<codegen::Expr> q;
+    q.reserve(st.q_offset.size());
     for (std::size_t i = 0; i < st.q_offset.size(); ++i)
       q.push_back(p_at(st.q_offset[i] + st.q_stride[i] * k));
     const auto out = st.equations.call({{codegen::Expr(k)}, x, w, q});

@@ -136,6 +136,54 @@ Function signature(const std::string& name, std::vector<Function::Input> inputs,
                               sp, std::vector<Expr>(static_cast<std::size_t>(sp.nnz()), 0.0))}});
 }
 
+// The stage functions loop_stage_f, _grad_f, _g, _jac_g, _hess_l of the stage's (k, x, w, q), and
+// sigma and lambda for the Hessian; their variables are v = (x, w).
+std::vector<Function> stage_functions(const Function& eq) {
+  const std::vector<Expr>&x = eq.input(1).symbols, &w = eq.input(2).symbols;
+  std::vector<Expr> v = x;
+  v.insert(v.end(), w.begin(), w.end());
+  const Expr f = eq.output(0).value.nonzeros()[0];
+  const std::vector<Expr>& g = eq.output(1).value.nonzeros();
+  const Expr sigma = Expr::symbol("sigma");
+  const auto lambda = codegen::to_std(codegen::symbols("lambda", eq.nnz_out(1)));
+  std::vector<Function::Input> in{
+      {"k", eq.input(0).symbols}, {"x", x}, {"w", w}, {"q", eq.input(3).symbols}};
+  std::vector<Function> fs{Function("loop_stage_f", in, {{"f", f}}),
+                           Function("loop_stage_grad_f", in, {{"grad_f", codegen::gradient(f, v)}}),
+                           Function("loop_stage_g", in, {{"g", g}}),
+                           Function("loop_stage_jac_g", in, {{"jac_g", codegen::jacobian(g, v)}})};
+  in.push_back({"sigma", {sigma}});
+  in.push_back({"lambda", lambda});
+  fs.emplace_back("loop_stage_hess_l", in,
+                  std::vector<Function::Output>{
+                      {"hess_l", codegen::lagrangian_hessian(f, g, v, sigma, lambda)}});
+  return fs;
+}
+
+// Where each element of a stage function's inputs comes from: k, x (p at k = 0, the previous
+// stage's w after), w, q, and for the Hessian sigma and lambda, inputs 2 and 3 of hess_l.
+std::vector<codegen::StageLoop::Element> stage_gather(const Nlp& nlp, bool hessian) {
+  using codegen::StageLoop;
+  const Stage& st = *nlp.stage;
+  const int sw = nlp.stage_w, sg = nlp.stage_g;
+  const StageLoop::Source k{StageLoop::kStageIndex, 0, 0};
+  std::vector<StageLoop::Element> gather{{k, k}};
+  gather.reserve(static_cast<std::size_t>(1 + st.equations.nnz_in(1) + sw) + st.q_offset.size() +
+                 static_cast<std::size_t>(1 + sg));
+  for (int i = 0; i < st.equations.nnz_in(1); ++i)
+    gather.push_back({{1, st.x0_in_p + i, 0}, {0, st.x_in_w - sw + i, sw}});
+  for (int i = 0; i < sw; ++i) gather.push_back({{0, i, sw}, {0, i, sw}});
+  for (std::size_t i = 0; i < st.q_offset.size(); ++i) {
+    const StageLoop::Source s{1, st.q_offset[i], st.q_stride[i]};
+    gather.push_back({s, s});
+  }
+  if (hessian) {
+    gather.push_back({{2, 0, 0}, {2, 0, 0}});
+    for (int i = 0; i < sg; ++i) gather.push_back({{3, i, sg}, {3, i, sg}});
+  }
+  return gather;
+}
+
 }  // namespace
 
 codegen::CodeGenerator solver_package_loop(const Nlp& nlp, const std::string& basename,
@@ -145,95 +193,55 @@ codegen::CodeGenerator solver_package_loop(const Nlp& nlp, const std::string& ba
     throw std::invalid_argument("solver_package_loop: problem '" + nlp.name +
                                 "' is not made of stages");
   const Stage& st = *nlp.stage;
-  const Function& eq = st.equations;
   const int n = nlp.horizon, sw = nlp.stage_w, sg = nlp.stage_g;
-  const int nx = eq.nnz_in(1);
-
-  // The stage functions: of (k, x, w, q), and sigma and lambda for the Hessian; their variables
-  // are v = (x, w).
-  const std::vector<Expr> k = eq.input(0).symbols, x = eq.input(1).symbols,
-                          ws = eq.input(2).symbols, q = eq.input(3).symbols;
-  std::vector<Expr> v = x;
-  v.insert(v.end(), ws.begin(), ws.end());
-  const Expr f = eq.output(0).value.nonzeros()[0];
-  const std::vector<Expr>& g = eq.output(1).value.nonzeros();
-  const Expr s_sigma = Expr::symbol("sigma");
-  const auto s_lambda = codegen::to_std(codegen::symbols("lambda", sg));
-  std::vector<Function::Input> in{{"k", k}, {"x", x}, {"w", ws}, {"q", q}};
+  const int nx = st.equations.nnz_in(1);
   codegen::CodeGenerator cg(basename, options);
-  cg.add(Function("loop_stage_f", in, {{"f", f}}));
-  cg.add(Function("loop_stage_grad_f", in, {{"grad_f", codegen::gradient(f, v)}}));
-  cg.add(Function("loop_stage_g", in, {{"g", g}}));
-  cg.add(Function("loop_stage_jac_g", in, {{"jac_g", codegen::jacobian(g, v)}}));
-  in.push_back({"sigma", {s_sigma}});
-  in.push_back({"lambda", s_lambda});
-  cg.add(Function("loop_stage_hess_l", in,
-                  {{"hess_l", codegen::lagrangian_hessian(f, g, v, s_sigma, s_lambda)}}));
+  const std::vector<Function> stage = stage_functions(st.equations);
+  for (const Function& f : stage) cg.add(f);
 
-  // Where each stage input comes from: k, x (p at k = 0, the previous stage's w after), w, q,
-  // then sigma and lambda, inputs 2 and 3 of hess_l.
-  using Source = codegen::StageLoop::Source;
-  std::vector<codegen::StageLoop::Element> gather{
-      {{codegen::StageLoop::kStageIndex, 0, 0}, {codegen::StageLoop::kStageIndex, 0, 0}}};
-  for (int i = 0; i < nx; ++i)
-    gather.push_back({{1, st.x0_in_p + i, 0}, {0, st.x_in_w - sw + i, sw}});
-  for (int i = 0; i < sw; ++i) gather.push_back({{0, i, sw}, {0, i, sw}});
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const Source s{1, st.q_offset[i], st.q_stride[i]};
-    gather.push_back({s, s});
-  }
-  std::vector<codegen::StageLoop::Element> gather_hess = gather;
-  gather_hess.push_back({{2, 0, 0}, {2, 0, 0}});
-  for (int i = 0; i < sg; ++i) gather_hess.push_back({{3, i, sg}, {3, i, sg}});
-
-  // The global outputs, for their sparsity.
+  // The global outputs, for their sparsity, and where a stage's nonzeros land in them.
   const Expr sigma = Expr::symbol("sigma");
   const auto lambda = codegen::to_std(codegen::symbols("lambda", nlp.n_g()));
   const codegen::Sparsity sp_jac = codegen::jacobian(nlp.g, nlp.w).sparsity();
   const codegen::Sparsity sp_hess =
       codegen::lagrangian_hessian(nlp.f, nlp.g, nlp.w, sigma, lambda).sparsity();
+  auto var = [&](int k, int i) {  // the global variable of the stage variable v[i]
+    if (i < nx) return k == 0 ? -1 : sw * (k - 1) + st.x_in_w + i;
+    return sw * k + i - nx;
+  };
+  const std::vector<std::pair<codegen::Sparsity, Place>> outputs{
+      {codegen::Sparsity::dense(1),
+       [](int, int, int) {
+         return std::pair{0, 0};
+       }},
+      {codegen::Sparsity::dense(nlp.n_w()),
+       [&](int k, int r, int) {
+         return std::pair{var(k, r), 0};
+       }},
+      {codegen::Sparsity::dense(nlp.n_g()),
+       [&](int k, int r, int) {
+         return std::pair{sg * k + r, 0};
+       }},
+      {sp_jac,
+       [&](int k, int r, int c) {
+         return std::pair{sg * k + r, var(k, c)};
+       }},
+      {sp_hess, [&](int k, int r, int c) {
+         return std::pair{var(k, r), var(k, c)};
+       }}};
   const Function::Input w_in{"w", nlp.w}, p_in{"p", nlp.p};
-  auto var = [&](int kk, int i) {  // the global variable of the stage variable v[i]
-    if (i < nx) return kk == 0 ? -1 : sw * (kk - 1) + st.x_in_w + i;
-    return sw * kk + i - nx;
-  };
-  struct Loop {
-    const char* name;
-    codegen::Sparsity global;
-    Place place;
-  };
-  const std::vector<Loop> loops{{"f", codegen::Sparsity::dense(1),
-                                 [](int, int, int) {
-                                   return std::pair{0, 0};
-                                 }},
-                                {"grad_f", codegen::Sparsity::dense(nlp.n_w()),
-                                 [&](int kk, int r, int) {
-                                   return std::pair{var(kk, r), 0};
-                                 }},
-                                {"g", codegen::Sparsity::dense(nlp.n_g()),
-                                 [&](int kk, int r, int) {
-                                   return std::pair{sg * kk + r, 0};
-                                 }},
-                                {"jac_g", sp_jac,
-                                 [&](int kk, int r, int c) {
-                                   return std::pair{sg * kk + r, var(kk, c)};
-                                 }},
-                                {"hess_l", sp_hess, [&](int kk, int r, int c) {
-                                   return std::pair{var(kk, r), var(kk, c)};
-                                 }}};
-  for (const Loop& l : loops) {
-    const bool hessian = std::string(l.name) == "hess_l";
-    const std::string stage = std::string("loop_stage_") + l.name;
-    const auto it = std::find_if(cg.functions().begin(), cg.functions().end(),
-                                 [&](const Function& fn) { return fn.name() == stage; });
-    codegen::StageLoop loop{stage, n, hessian ? gather_hess : gather,
-                            scatter(*it, l.name, l.global, l.place, hessian, n)};
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string name = kPackageFunctions[i];  // f, grad_f, g, jac_g, hess_l
+    const bool hessian = name == "hess_l";
+    const auto& [global, place] = outputs[i];
     std::vector<Function::Input> inputs{w_in, p_in};
     if (hessian) {
       inputs.push_back({"sigma", {sigma}});
       inputs.push_back({"lambda", lambda});
     }
-    cg.add_loop(signature(l.name, inputs, l.global), loop);
+    cg.add_loop(signature(name, inputs, global),
+                {stage[i].name(), n, stage_gather(nlp, hessian),
+                 scatter(stage[i], name, global, place, hessian, n)});
   }
   cg.add(Function("w0", {p_in}, {{"w0", nlp.w0}}));
   add_data(cg, nlp);
