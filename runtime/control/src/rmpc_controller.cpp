@@ -25,15 +25,24 @@ solver::IpoptOptions closed_loop_options() {
   return solver::IpoptOptions::tuned().set("tol", 1e-4);
 }
 
-// The receding horizon's warm start: from the previous plan shifted by a stage, pushed off its
-// bounds and at a barrier parameter large enough that a changed constraint set (an object coming
-// or going, a floor rising) does not stall the interior point method near the old active set.
-// Chosen on the paper's case and 12 seeds of random.toml against (1e-4, 1e-3) with tol 1e-6:
-// iterations per solve median 14 -> 11, p99 77 -> 40 and max 140 -> 69 on the paper's case
-// (random: 12 -> 10, 70 -> 48, 185 -> 64), with the same completion times and clearances.
-solver::IpoptOptions closed_loop_warm_start() {
-  return solver::IpoptOptions::warm_start(1e-2, 1e-2);
+// The receding horizon's warm starts (docs/decisions.md, "The closed loop's warm starts"): from
+// the previous plan shifted, at mu_init 1e-5, the barrier parameter a solve at tol 1e-4 ends at
+// (tol / 10), so a start at the solution needs no barrier steps. A problem whose constraints or
+// initial state moved since is started pushed 1e-2 off its bounds, so that a constraint that
+// came or tightened does not stall the interior point method near the old active set; one that
+// did not is started at the shifted plan itself.
+solver::IpoptOptions moved_warm_start() {
+  return solver::IpoptOptions::warm_start(1e-2, 1e-5);
 }
+solver::IpoptOptions near_warm_start() {
+  return solver::IpoptOptions::warm_start(1e-6, 1e-5);
+}
+
+// A progress reference that turned further than this since the last solve (rad) moves the whole
+// plan's base rotation: the shifted plan is a worse start than the cold one.
+constexpr double kFarTurn = 0.5;
+// Parameters and states that differ by no more than this are the same (rad or m).
+constexpr double kSame = 1e-9;
 
 // Phases in which the task only moves the arm from one place to another: the RMPC carries them
 // on (by tracking theta); picking and placing wait for the way to clear.
@@ -59,12 +68,13 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       solver_(std::move(package),
               closed_loop_options().set("linear_solver",
                                         std::string(ipopt_name(settings.linear_solver))),
-              closed_loop_warm_start()),
+              moved_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()),
       layout_(layout_of(solver_.package())),
       tracker_(arm.delta_v, arm.dt, kGuardCapacity, settings.track_objects) {
   const auto& pkg = solver_.package();
+  near_set_ = solver_.add_warm_options(near_warm_start());
   if (const std::string problem = settings_.problem(); !problem.empty())
     throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
@@ -293,7 +303,8 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   }
   // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
   // short rejoin, so that coming back into the RMPC does not cost a cold solve.
-  const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;
+  const bool warm =
+      since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age && since_solve_ < n;
   ++solves_;
   const auto every = [&](int k) { return k > 0 && solves_ % k == 0; };
   const bool injected_failure = every(settings_.inject_failure_every);
@@ -308,6 +319,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
                          : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations);
   if (s.success && !over) {
     previous_ = solver_.solution();
+    previous_params_ = params_;
     const auto& w = previous_.w;
     auto joints = [&](const solver::LayoutBlock& b, int k) {
       return Joints(
@@ -352,11 +364,35 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   return cmd;
 }
 
+RmpcController::Start RmpcController::start_for() const {
+  const Layout& l = layout_;
+  const auto& was = previous_params_;
+  auto at = [](const std::vector<double>& v, int i) { return v[static_cast<std::size_t>(i)]; };
+  if (std::abs(at(params_, l.theta_ref.at(0)) - at(was, l.theta_ref.at(0))) > kFarTurn)
+    return Start::kCold;
+  // The shifted plan starts at x_since; stage k's constraints were stage k + since's, and the
+  // stages past the old horizon repeat its last.
+  const int since = since_solve_;
+  for (int i = 0; i < 4; ++i)
+    if (std::abs(at(params_, l.x0.at(0, i)) - at(previous_.w, l.x.at(since - 1, i))) > kSame)
+      return Start::kMoved;
+  for (const solver::LayoutBlock* b : {&l.z_req, &l.r_in, &l.r_out, &l.theta_lo, &l.theta_hi})
+    for (int k = 0; k < horizon_; ++k)
+      if (std::abs(at(params_, b->at(k)) - at(was, b->at(std::min(k + since, horizon_ - 1)))) >
+          kSame)
+        return Start::kMoved;
+  return Start::kNear;
+}
+
 solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
   if (injected_failure) return {};
-  if (!warm) return solver_.solve(params_);
-  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_);
-  return solver_.solve(params_, warm_start_);
+  const Start start = warm ? start_for() : Start::kCold;
+  if (start == Start::kCold) return solver_.solve(params_);
+  // The stages past the old horizon hold still (u = 0), so their dynamics hold too.
+  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, since_solve_);
+  for (int k = horizon_ - since_solve_; k < horizon_; ++k)
+    for (int i = 0; i < 4; ++i) warm_start_.w[static_cast<std::size_t>(layout_.u.at(k, i))] = 0.0;
+  return solver_.solve(params_, warm_start_, start == Start::kNear ? near_set_ : moved_set_);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {

@@ -186,16 +186,25 @@ struct NlpSolver::Impl {
   Impl(SolverPackage p, const IpoptOptions& o, const IpoptOptions& warm_extra)
       : package(std::move(p)),
         options(o),
-        warm_options(warm_extra),
         cold(make_app(options, nullptr)),
-        warm(make_app(options, &warm_options)),
-        tnlp(new PackageTnlp(package)) {}
+        tnlp(new PackageTnlp(package)) {
+    add_warm(warm_extra);
+  }
   SolverPackage package;
-  IpoptOptions options, warm_options;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> cold, warm;
+  IpoptOptions options;
+  std::vector<IpoptOptions> warm_options;  // one per warm-start option set
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> cold;
+  std::vector<Ipopt::SmartPtr<Ipopt::IpoptApplication>> warm;
   // MUMPS, made when the sparse LDL^T first fails in a way Ipopt cannot recover from.
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold, mumps_warm;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> mumps_cold;
+  std::vector<Ipopt::SmartPtr<Ipopt::IpoptApplication>> mumps_warm;
   Ipopt::SmartPtr<PackageTnlp> tnlp;
+  int add_warm(const IpoptOptions& extra) {
+    warm.push_back(make_app(options, &extra));
+    warm_options.push_back(extra);
+    mumps_warm.emplace_back();
+    return static_cast<int>(warm.size()) - 1;
+  }
   double time_limit_ms = 0.0;
   int iteration_limit = 0;
   int iterations_used = 0;  // by the public solve() call under way
@@ -213,7 +222,8 @@ struct NlpSolver::Impl {
   // Applications that have run OptimizeTNLP on tnlp since their options last changed.
   std::vector<const Ipopt::IpoptApplication*> optimized;
 
-  SolveSummary run(const std::vector<double>& p, const Solution* start);
+  // A cold solve without start, else a warm one with warm-start option set `set`.
+  SolveSummary run(const std::vector<double>& p, const Solution* start, int set);
   SolveSummary optimize(Ipopt::IpoptApplication& app, const Solution* start);
 };
 
@@ -231,10 +241,17 @@ void NlpSolver::set_options(const IpoptOptions& options) {
   for (const auto& [name, value] : options.entries())
     std::visit([&, n = name](const auto& v) { impl_->options.set(n, v); }, value);
   apply(*impl_->cold, options);
-  apply(*impl_->warm, options);
-  apply(*impl_->warm, impl_->warm_options);
-  impl_->mumps_cold = impl_->mumps_warm = nullptr;  // remade with the new options if needed
-  impl_->optimized.clear();                         // rebuild the algorithms with the new options
+  for (std::size_t i = 0; i < impl_->warm.size(); ++i) {
+    apply(*impl_->warm[i], options);
+    apply(*impl_->warm[i], impl_->warm_options[i]);
+    impl_->mumps_warm[i] = nullptr;  // remade with the new options if needed
+  }
+  impl_->mumps_cold = nullptr;
+  impl_->optimized.clear();  // rebuild the algorithms with the new options
+}
+
+int NlpSolver::add_warm_options(const IpoptOptions& warm_options) {
+  return impl_->add_warm(warm_options);
 }
 
 void NlpSolver::set_iteration_limit(int iterations) {
@@ -247,7 +264,7 @@ void NlpSolver::set_time_limit(double ms) {
   impl_->time_limit_ms = ms;
 }
 
-SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start) {
+SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* start, int set) {
   if (static_cast<int>(p.size()) != package.n_p())
     throw std::invalid_argument("NlpSolver: package '" + package.name() + "' takes " +
                                 std::to_string(package.n_p()) + " parameters, got " +
@@ -257,7 +274,8 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
                 start->z_l.size() != start->w.size() || start->z_u.size() != start->w.size()))
     throw std::invalid_argument("NlpSolver: warm start does not match package '" + package.name() +
                                 "'");
-  Ipopt::IpoptApplication& app = start ? *warm : *cold;
+  const auto k = static_cast<std::size_t>(set);
+  Ipopt::IpoptApplication& app = start ? *warm[k] : *cold;
   tnlp->set_parameters(p.data());
 
   SolveSummary s = optimize(app, start);
@@ -265,11 +283,11 @@ SolveSummary NlpSolver::Impl::run(const std::vector<double>& p, const Solution* 
       !linear_solver_failure(static_cast<Ipopt::ApplicationReturnStatus>(s.status)))
     return s;
   // The sparse LDL^T met a system it could not handle: solve again with MUMPS.
-  auto& fallback = start ? mumps_warm : mumps_cold;
+  auto& fallback = start ? mumps_warm[k] : mumps_cold;
   if (!Ipopt::IsValid(fallback)) {
     IpoptOptions o = options;
     o.set("linear_solver", "mumps");
-    fallback = make_app(o, start ? &warm_options : nullptr);
+    fallback = make_app(o, start ? &warm_options[k] : nullptr);
   }
   SolveSummary m = optimize(*fallback, start);
   add_costs(m, s);
@@ -314,15 +332,18 @@ SolveSummary NlpSolver::Impl::optimize(Ipopt::IpoptApplication& app, const Solut
 
 SolveSummary NlpSolver::solve(const std::vector<double>& p) {
   impl_->start_clock();
-  return impl_->run(p, nullptr);
+  return impl_->run(p, nullptr, 0);
 }
 
-SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& start) {
+SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& start, int set) {
+  if (set < 0 || set >= static_cast<int>(impl_->warm.size()))
+    throw std::invalid_argument("NlpSolver: no warm-start option set " + std::to_string(set) +
+                                " (there are " + std::to_string(impl_->warm.size()) + ")");
   impl_->start_clock();
-  SolveSummary warm = impl_->run(p, &start);
+  SolveSummary warm = impl_->run(p, &start, set);
   warm.warm_started = true;
   if (warm.success || warm.status == Ipopt::User_Requested_Stop) return warm;  // or out of budget
-  SolveSummary cold = impl_->run(p, nullptr);
+  SolveSummary cold = impl_->run(p, nullptr, 0);
   cold.warm_started = cold.fell_back = true;
   add_costs(cold, warm);
   return cold;
@@ -338,12 +359,18 @@ Solution NlpSolver::shifted(const Solution& s, const SolverPackage& package) {
   return out;
 }
 
-void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out) {
-  auto shift_vector = [](const std::vector<double>& v, int stage, std::vector<double>& to) {
+void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out,
+                      int stages) {
+  if (stages < 1 || stages >= package.horizon())
+    throw std::invalid_argument("NlpSolver::shift: " + std::to_string(stages) +
+                                " stages, not within 1 .. " +
+                                std::to_string(package.horizon() - 1));
+  auto shift_vector = [stages](const std::vector<double>& v, int stage, std::vector<double>& to) {
     to.resize(v.size());
     const auto st = static_cast<std::ptrdiff_t>(stage);
-    std::copy(v.begin() + st, v.end(), to.begin());
-    std::copy(v.end() - st, v.end(), to.end() - st);  // the last stage, repeated
+    const auto by = st * stages;
+    auto end = std::copy(v.begin() + by, v.end(), to.begin());
+    for (int i = 0; i < stages; ++i) end = std::copy(v.end() - st, v.end(), end);
   };
   shift_vector(s.w, package.stage_w(), out.w);
   shift_vector(s.z_l, package.stage_w(), out.z_l);

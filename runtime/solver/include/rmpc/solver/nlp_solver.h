@@ -70,17 +70,24 @@ class NlpSolver {
 
   // p has n_p() values (throws std::invalid_argument otherwise).
   SolveSummary solve(const std::vector<double>& p);
-  // Warm solve; if it fails (e.g. at the warm options' iteration cap) a cold solve follows, and
-  // the summary adds up both.
-  SolveSummary solve(const std::vector<double>& p, const Solution& start);
+  // Another set of warm-start options, on top of the options as the constructor's are: for a
+  // caller that knows how far each problem is from the one its start solved. Returns the set's
+  // number for solve(p, start, set); the constructor's is set 0. Throws as the constructor.
+  int add_warm_options(const IpoptOptions& warm_options);
+  // Warm solve with warm-start option set `set`; if it fails (e.g. at the warm options'
+  // iteration cap) a cold solve follows, and the summary adds up both. Throws
+  // std::invalid_argument for a set add_warm_options did not return.
+  SolveSummary solve(const std::vector<double>& p, const Solution& start, int set = 0);
   const Solution& solution() const;
 
   // The previous solution moved one stage earlier, its last stage repeated: the receding
   // horizon's warm start.
   static Solution shifted(const Solution& s, const SolverPackage& package);
-  // The same into `out`, reusing its buffers: no allocation once they have the sizes. `out` must
-  // not be `s`.
-  static void shift(const Solution& s, const SolverPackage& package, Solution& out);
+  // The same into `out`, moved `stages` stages earlier (1 .. horizon - 1; std::invalid_argument
+  // otherwise), the last stage repeated in each stage left empty, reusing out's buffers: no
+  // allocation once they have the sizes. `out` must not be `s`.
+  static void shift(const Solution& s, const SolverPackage& package, Solution& out,
+                    int stages = 1);
 
  private:
   struct Impl;
