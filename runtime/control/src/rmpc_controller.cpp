@@ -38,8 +38,12 @@ solver::IpoptOptions near_warm_start() {
   return solver::IpoptOptions::warm_start(1e-6, 1e-5);
 }
 
-// A progress reference that turned further than this since the last solve (rad) moves the whole
-// plan's base rotation: the shifted plan is a worse start than the cold one.
+// After a turn of the progress reference by more than kFarTurn (rad) since the last solve, the
+// whole plan's base rotation moves and the old multipliers mislead: the shifted plan's primal
+// alone, with Ipopt's own multipliers, at a barrier parameter between the cold and the warm ones.
+solver::IpoptOptions turned_start() {
+  return solver::IpoptOptions().set("warm_start_init_point", "no").set("mu_init", 1e-2);
+}
 constexpr double kFarTurn = 0.5;
 // Parameters and states that differ by no more than this are the same (rad or m).
 constexpr double kSame = 1e-9;
@@ -75,6 +79,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       tracker_(arm.delta_v, arm.dt, kGuardCapacity, settings.track_objects) {
   const auto& pkg = solver_.package();
   near_set_ = solver_.add_warm_options(near_warm_start());
+  turned_set_ = solver_.add_warm_options(turned_start());
   if (const std::string problem = settings_.problem(); !problem.empty())
     throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
@@ -369,7 +374,7 @@ RmpcController::Start RmpcController::start_for() const {
   const auto& was = previous_params_;
   auto at = [](const std::vector<double>& v, int i) { return v[static_cast<std::size_t>(i)]; };
   if (std::abs(at(params_, l.theta_ref.at(0)) - at(was, l.theta_ref.at(0))) > kFarTurn)
-    return Start::kCold;
+    return Start::kTurned;
   // The shifted plan starts at x_since; stage k's constraints were stage k + since's, and the
   // stages past the old horizon repeat its last.
   const int since = since_solve_;
@@ -392,7 +397,10 @@ solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
   solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, since_solve_);
   for (int k = horizon_ - since_solve_; k < horizon_; ++k)
     for (int i = 0; i < 4; ++i) warm_start_.w[static_cast<std::size_t>(layout_.u.at(k, i))] = 0.0;
-  return solver_.solve(params_, warm_start_, start == Start::kNear ? near_set_ : moved_set_);
+  const int set = start == Start::kNear    ? near_set_
+                  : start == Start::kMoved ? moved_set_
+                                           : turned_set_;
+  return solver_.solve(params_, warm_start_, set);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {

@@ -359,8 +359,7 @@ Solution NlpSolver::shifted(const Solution& s, const SolverPackage& package) {
   return out;
 }
 
-void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out,
-                      int stages) {
+void NlpSolver::shift(const Solution& s, const SolverPackage& package, Solution& out, int stages) {
   if (stages < 1 || stages >= package.horizon())
     throw std::invalid_argument("NlpSolver::shift: " + std::to_string(stages) +
                                 " stages, not within 1 .. " +

@@ -146,10 +146,11 @@ class RmpcController final : public Controller {
   Command decide(const Measurement& m);
   // The solve of this sample, or none (an injected failure: a default, failed summary).
   solver::SolveSummary solve(bool warm, bool inject_failure);
-  // How this sample's problem is started: cold, or warm from the last solution shifted, with
-  // the options for a problem that moved since (its constraints, where the arm is) or for one
-  // that did not.
-  enum class Start { kCold, kMoved, kNear };
+  // How this sample's problem is started: cold; from the last solution's primal shifted, after
+  // a far turn of the progress reference; or warm from the last solution shifted, primal and
+  // dual, with the options for a problem that moved since (its constraints, where the arm is)
+  // or for one that did not.
+  enum class Start { kCold, kTurned, kMoved, kNear };
   Start start_for() const;
   double rejoin_point(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
@@ -188,9 +189,9 @@ class RmpcController final : public Controller {
   int since_solve_ = -1;                       // samples since the last good solve (-1: none)
   long solves_ = 0;                            // solves asked for, for the injected faults
   solver::Solution previous_;
-  std::vector<double> previous_params_;  // the parameters previous_ solved
-  solver::Solution warm_start_;          // previous_ shifted, for the next warm solve
-  int moved_set_ = 0, near_set_ = 0;     // solver_'s warm-start option sets
+  std::vector<double> previous_params_;                // the parameters previous_ solved
+  solver::Solution warm_start_;                        // previous_ shifted, for the next warm solve
+  int moved_set_ = 0, near_set_ = 0, turned_set_ = 0;  // solver_'s warm-start option sets
   std::optional<MeasurementGuard> guard_;
   ObjectTracker tracker_;  // between the guard (if any) and decide()
   ClockHolder holder_;     // assess()'s: the object nearest to hitting the plan, if any

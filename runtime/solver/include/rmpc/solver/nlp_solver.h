@@ -86,8 +86,7 @@ class NlpSolver {
   // The same into `out`, moved `stages` stages earlier (1 .. horizon - 1; std::invalid_argument
   // otherwise), the last stage repeated in each stage left empty, reusing out's buffers: no
   // allocation once they have the sizes. `out` must not be `s`.
-  static void shift(const Solution& s, const SolverPackage& package, Solution& out,
-                    int stages = 1);
+  static void shift(const Solution& s, const SolverPackage& package, Solution& out, int stages = 1);
 
  private:
   struct Impl;
