@@ -198,9 +198,8 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     // Fly over it or retract from it, whichever asks less of the arm from where it is now (the
     // lift to clear its top, or the pull inside its inner edge); flying only where P3 can lift
     // high enough, and never when the arm is inside the edge already (it then passes in front
-    // of the object). Decided per object at each sample, for all the stages alike. Against
-    // "fly whenever it can, unless inside": no fallback instead of 1 and 14 on the two batches,
-    // p99 iterations 19 instead of 35 to 66, for ratios 0.01 higher (README).
+    // of the object). Decided per object at each sample, for all the stages alike
+    // (docs/decisions.md, "Fly over or retract: whichever asks less").
     const double edge_now =
         std::max(retract_radius_, predicted(o, o.age + dt).norm() - grown(o, o.age + dt));
     const double retract_need = std::max(0.0, std::max(in_now, out_now) - edge_now);
@@ -428,42 +427,36 @@ Command RmpcController::sample(const Measurement& m) {
     done_ = true;
     return Command{};
   }
-  if (!guard_) {
-    Command cmd = decide(tracker_.update(m));
-    cmd.predictions = predictions_;
-    return cmd;
-  }
-  const Measurement& checked = guard_->filter(m);
   Command cmd;
-  if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
+  const Measurement& checked = guard_ ? guard_->filter(m) : m;
+  if (const StopCause cause = guard_ ? guard_->stop() : StopCause::kNone;
+      cause != StopCause::kNone) {
     predictions_.clear();
     holder_ = ClockHolder{};
     if (since_solve_ >= 0) ++since_solve_;
-    state_ = State::kStopped;
-    stop_cause_ = cause;
-    have_plan_ = false;
-    cmd.mode = Mode::kStopped;
-    cmd.stop_cause = cause;
+    cmd = stop(cause);
   } else {
     cmd = decide(tracker_.update(checked));
   }
-  cmd.guard_events = guard_->events();
+  if (guard_) cmd.guard_events = guard_->events();
   cmd.predictions = predictions_;
+  return cmd;
+}
+
+Command RmpcController::stop(StopCause cause) {
+  state_ = State::kStopped;
+  stop_cause_ = cause;
+  have_plan_ = false;
+  Command cmd;
+  cmd.mode = Mode::kStopped;
+  cmd.stop_cause = cause;
   return cmd;
 }
 
 Command RmpcController::decide(const Measurement& m) {
   if (since_solve_ >= 0) ++since_solve_;
   const Threat threat = assess(m);
-  if (threat.stop) {
-    state_ = State::kStopped;
-    stop_cause_ = StopCause::kObjectAtBase;
-    have_plan_ = false;
-    Command cmd;
-    cmd.mode = Mode::kStopped;
-    cmd.stop_cause = stop_cause_;
-    return cmd;
-  }
+  if (threat.stop) return stop(StopCause::kObjectAtBase);
   if (threat.any) {
     if (state_ != State::kRmpc) {
       if (state_ != State::kRejoin) s_switch_ = s_;

@@ -144,6 +144,8 @@ class RmpcController final : public Controller {
   Command sample(const Measurement& m);
   // One sample on the measurement the guard (if any) let through.
   Command decide(const Measurement& m);
+  // Enters State::kStopped for `cause`: the protective stop's command.
+  Command stop(StopCause cause);
   // The solve of this sample, or none (an injected failure: a default, failed summary).
   solver::SolveSummary solve(bool warm, bool inject_failure);
   // How this sample's problem is started: cold; from the last solution's primal shifted, after
