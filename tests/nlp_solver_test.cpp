@@ -138,6 +138,49 @@ TEST_CASE("the shifted warm start moves every stage one earlier and repeats the 
   CHECK(t.lambda[247] == 247);
 }
 
+TEST_CASE("a shift by several stages repeats the last stage in each one left empty") {
+  const SolverPackage pkg = RMPC_SOLVER_PACKAGE(default_arm_n20_);
+  Solution s;
+  for (int i = 0; i < pkg.n_w(); ++i) {
+    s.w.push_back(i);
+    s.z_l.push_back(-i);
+    s.z_u.push_back(2 * i);
+  }
+  for (int j = 0; j < pkg.n_g(); ++j) s.lambda.push_back(j);
+  Solution t;
+  NlpSolver::shift(s, pkg, t, 3);
+  CHECK(t.w[0] == 36);
+  CHECK(t.w[203] == 239);
+  for (int stage = 17; stage < 20; ++stage) {
+    CHECK(t.w[static_cast<std::size_t>(12 * stage)] == 228);
+    CHECK(t.lambda[static_cast<std::size_t>(13 * stage + 12)] == 259);
+  }
+  CHECK(t.z_u[1] == 2 * 37);
+  CHECK_THROWS_WITH(NlpSolver::shift(s, pkg, t, 0), Catch::Contains("not within 1 .. 19"));
+  CHECK_THROWS_WITH(NlpSolver::shift(s, pkg, t, 20), Catch::Contains("20 stages"));
+}
+
+TEST_CASE("each warm-start option set solves with its own options") {
+  NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned(),
+                   IpoptOptions::warm_start(1e-2, 1e-1));
+  const int near = solver.add_warm_options(IpoptOptions::warm_start());
+  CHECK(near == 1);
+  const auto p = rmpc::solver::reference_instance(0);
+  REQUIRE(solver.solve(p).success);
+  const Solution at = solver.solution();
+  // From the solution itself: the defaults' small push and mu_init need about no iteration, the
+  // large ones walk the barrier parameter down again.
+  const auto pushed = solver.solve(p, at, 0);
+  const auto close = solver.solve(p, at, near);
+  REQUIRE(pushed.success);
+  REQUIRE(close.success);
+  CHECK(close.iterations < pushed.iterations);
+  CHECK(close.objective == Approx(pushed.objective).epsilon(1e-6));
+  CHECK_THROWS_WITH(solver.solve(p, at, 2), Catch::Contains("no warm-start option set 2"));
+  CHECK_THROWS_WITH(solver.add_warm_options(IpoptOptions().set("mu_init", "low")),
+                    Catch::Contains("mu_init"));
+}
+
 TEST_CASE("misuse of the solver is reported") {
   CHECK_THROWS_WITH(
       NlpSolver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions().set("no_such_option", 1)),

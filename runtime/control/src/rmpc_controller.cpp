@@ -101,6 +101,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   for (auto* stage : {&z_req_, &r_in_, &r_out_, &theta_lo_, &theta_hi_})
     stage->assign(static_cast<std::size_t>(horizon_), 0.0);
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
+  previous_params_.assign(params_.size(), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());

@@ -203,6 +203,9 @@ struct NlpSolver::Impl {
     warm.push_back(make_app(options, &extra));
     warm_options.push_back(extra);
     mumps_warm.emplace_back();
+    // Room for every application, the MUMPS ones too: a solve's first use of one allocates
+    // nothing outside Ipopt.
+    optimized.reserve(2 * (1 + warm.size()));
     return static_cast<int>(warm.size()) - 1;
   }
   double time_limit_ms = 0.0;
