@@ -1,7 +1,9 @@
 // closed_loop_benchmark: the RMPC's solves in the closed loop, as rmpc simulate makes them (the
-// solver package built or loaded from the cache for the scenario's arm): wall milliseconds and
-// Ipopt iterations per solve, median, p99 (nearest rank) and max, on the paper's case and on a
-// seeded batch of random.toml, in one run, beside the targets (median <= 0.5 ms, p99 <= 3 ms).
+// solver package built or loaded from the cache for the scenario's arm): wall and thread-CPU
+// milliseconds and Ipopt iterations per solve, median, p99 (nearest rank) and max, on the paper's
+// case and on a seeded batch of random.toml, in one run, beside the targets (median <= 0.5 ms,
+// p99 <= 3 ms). On a loaded machine the wall times include the time the solve waited for a core;
+// the CPU times and the iterations do not.
 //
 // Usage: closed_loop_benchmark [SEEDS]   (default 20 seeds of random.toml, from seed 1)
 #include <fmt/format.h>
@@ -20,7 +22,7 @@
 namespace {
 
 struct Solves {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   std::vector<double> iterations;
   int runs = 0, collisions = 0, fallbacks = 0;
 };
@@ -31,6 +33,7 @@ void add_run(const rmpc::sim::Scenario& sc, const rmpc::solver::SolverPackage& p
   for (const auto& s : r.samples)
     if (s.solved) {
       out.ms.push_back(s.solve_ms);
+      out.cpu_ms.push_back(s.solve_cpu_ms);
       out.iterations.push_back(s.iterations);
     }
   ++out.runs;
@@ -38,22 +41,27 @@ void add_run(const rmpc::sim::Scenario& sc, const rmpc::solver::SolverPackage& p
   out.fallbacks += r.summary.fallbacks;
 }
 
+// "median / p99 / max", each time marked where it misses its target.
+std::string times(std::vector<double> v) {
+  using rmpc::sim::median;
+  using rmpc::sim::nearest_rank;
+  std::sort(v.begin(), v.end());
+  const double med = median(v), p99 = nearest_rank(v, 0.99);
+  return fmt::format("{:.2f}{} / {:.2f}{} / {:.2f}", med, med <= 0.5 ? "" : " (over)", p99,
+                     p99 <= 3.0 ? "" : " (over)", v.back());
+}
+
 void print_row(const char* name, Solves s) {
   using rmpc::sim::median;
   using rmpc::sim::nearest_rank;
   if (s.ms.empty()) {
-    fmt::print("| {} | {} | 0 | - | - | - | - | - | - | {} | {} |\n", name, s.runs, s.collisions,
-               s.fallbacks);
+    fmt::print("| {} | {} | 0 | - | - | - | {} | {} |\n", name, s.runs, s.collisions, s.fallbacks);
     return;
   }
-  std::sort(s.ms.begin(), s.ms.end());
   std::sort(s.iterations.begin(), s.iterations.end());
-  const double med = median(s.ms), p99 = nearest_rank(s.ms, 0.99);
-  fmt::print(
-      "| {} | {} | {} | {:.2f}{} | {:.2f}{} | {:.2f} | {:.0f} | {:.0f} | {:.0f} | {} | {} |\n",
-      name, s.runs, s.ms.size(), med, med <= 0.5 ? "" : " (over)", p99, p99 <= 3.0 ? "" : " (over)",
-      s.ms.back(), median(s.iterations), nearest_rank(s.iterations, 0.99), s.iterations.back(),
-      s.collisions, s.fallbacks);
+  fmt::print("| {} | {} | {} | {} | {} | {:.0f} / {:.0f} / {:.0f} | {} | {} |\n", name, s.runs,
+             s.ms.size(), times(s.ms), times(s.cpu_ms), median(s.iterations),
+             nearest_rank(s.iterations, 0.99), s.iterations.back(), s.collisions, s.fallbacks);
 }
 
 }  // namespace
@@ -77,10 +85,9 @@ int main(int argc, char** argv) {
     add_run(rmpc::sim::reseeded(random, static_cast<std::uint64_t>(1 + i)), pkg, on_random);
 
   fmt::print(
-      "The RMPC's solves in the closed loop (wall ms and Ipopt iterations per solve; targets: "
-      "median <= 0.5 ms, p99 <= 3 ms)\n\n| scenario | runs | solves | ms median | ms p99 | ms "
-      "max | iterations median | p99 | max | collisions (moving) | fallbacks |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "The RMPC's solves in the closed loop (median / p99 / max per solve; targets: median <= 0.5 "
+      "ms, p99 <= 3 ms)\n\n| scenario | runs | solves | wall ms | CPU ms | Ipopt iterations | "
+      "collisions (moving) | fallbacks |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
   print_row("paper.toml", on_paper);
   print_row(fmt::format("random.toml, seeds 1..{}", seeds).c_str(), on_random);
   return 0;

@@ -317,6 +317,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   const solver::SolveSummary s = solve(warm, injected_failure);
   cmd.solved = !injected_failure;
   cmd.solve_ms = s.wall_ms;
+  cmd.solve_cpu_ms = s.cpu_ms;
   cmd.iterations = s.iterations;
   const bool over = injected_slow ||
                     (settings_.budget == SolveBudget::kWallClock

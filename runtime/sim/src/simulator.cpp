@@ -253,6 +253,7 @@ RunResult Simulator::run(control::Controller& controller, const model::Joints<do
     sample.stop_cause = cmd.stop_cause;
     sample.solved = cmd.solved;
     sample.solve_ms = cmd.solve_ms;
+    sample.solve_cpu_ms = cmd.solve_cpu_ms;
     sample.iterations = cmd.iterations;
     sample.p4 = model::end_effector(s.arm.links, x);
     if (!cmd.plan.empty()) r.plans.push_back(PlanRecord{k, {cmd.plan.begin(), cmd.plan.end()}});

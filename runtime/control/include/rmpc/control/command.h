@@ -54,6 +54,7 @@ struct Command {
   StopCause stop_cause = StopCause::kNone;     // why, when the arm is made to stand still
   bool solved = false;                         // an optimisation ran this sample
   double solve_ms = 0.0;
+  double solve_cpu_ms = 0.0;  // the solve's thread CPU time: its cost without the machine's load
   int iterations = 0;
   // The planned end-effector path over the horizon when the RMPC solved this sample (for the
   // report); valid until the controller's next step.

@@ -29,6 +29,7 @@ struct Sample {
   control::StopCause stop_cause = control::StopCause::kNone;     // why, when stopped
   bool solved = false;
   double solve_ms = 0.0;
+  double solve_cpu_ms = 0.0;  // not in the run file
   int iterations = 0;
   Eigen::Vector3d p4 = Eigen::Vector3d::Zero();
   double clearance = 0.0;  // (m), +inf when no object is present
