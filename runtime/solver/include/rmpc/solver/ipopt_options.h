@@ -34,7 +34,7 @@ class IpoptOptions {
   // What a warm start adds on top, for the receding horizon: start from the given primal-dual
   // point, pushed only `push` off the bounds, at the barrier parameter mu_init. The defaults
   // suit a problem that barely changes between steps (the benchmark's); a closed loop whose
-  // constraints come and go wants larger ones (RmpcController: 1e-2 and 1e-2).
+  // constraints come and go picks them per solve (RmpcController).
   static IpoptOptions warm_start(double push = 1e-9, double mu_init = 1e-7);
 
  private:
