@@ -306,15 +306,11 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     p(l.theta_lo, k) = theta_lo_[uk];
     p(l.theta_hi, k) = theta_hi_[uk];
   }
-  // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
-  // short rejoin, so that coming back into the RMPC does not cost a cold solve.
-  const bool warm =
-      since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age && since_solve_ < n;
   ++solves_;
   const auto every = [&](int k) { return k > 0 && solves_ % k == 0; };
   const bool injected_failure = every(settings_.inject_failure_every);
   const bool injected_slow = !injected_failure && every(settings_.inject_slow_every);
-  const solver::SolveSummary s = solve(warm, injected_failure);
+  const solver::SolveSummary s = solve(injected_failure);
   cmd.solved = !injected_failure;
   cmd.solve_ms = s.wall_ms;
   cmd.solve_cpu_ms = s.cpu_ms;
@@ -371,6 +367,10 @@ Command RmpcController::rmpc_command(const Measurement& m) {
 }
 
 RmpcController::Start RmpcController::start_for() const {
+  // Warm-started from the last solution while it is recent: also across a short rejoin, so that
+  // coming back into the RMPC does not cost a cold solve.
+  if (since_solve_ < 1 || since_solve_ > settings_.warm_start_age || since_solve_ >= horizon_)
+    return Start::kCold;
   const Layout& l = layout_;
   const auto& was = previous_params_;
   auto at = [](const std::vector<double>& v, int i) { return v[static_cast<std::size_t>(i)]; };
@@ -390,9 +390,9 @@ RmpcController::Start RmpcController::start_for() const {
   return Start::kNear;
 }
 
-solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
+solver::SolveSummary RmpcController::solve(bool injected_failure) {
   if (injected_failure) return {};
-  const Start start = warm ? start_for() : Start::kCold;
+  const Start start = start_for();
   if (start == Start::kCold) return solver_.solve(params_);
   // The stages past the old horizon hold still (u = 0), so their dynamics hold too.
   solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, since_solve_);

@@ -147,7 +147,7 @@ class RmpcController final : public Controller {
   // Enters State::kStopped for `cause`: the protective stop's command.
   Command stop(StopCause cause);
   // The solve of this sample, or none (an injected failure: a default, failed summary).
-  solver::SolveSummary solve(bool warm, bool inject_failure);
+  solver::SolveSummary solve(bool inject_failure);
   // How this sample's problem is started: cold; from the last solution's primal shifted, after
   // a far turn of the progress reference; or warm from the last solution shifted, primal and
   // dual, with the options for a problem that moved since (its constraints, where the arm is)
