@@ -25,15 +25,28 @@ solver::IpoptOptions closed_loop_options() {
   return solver::IpoptOptions::tuned().set("tol", 1e-4);
 }
 
-// The receding horizon's warm start: from the previous plan shifted by a stage, pushed off its
-// bounds and at a barrier parameter large enough that a changed constraint set (an object coming
-// or going, a floor rising) does not stall the interior point method near the old active set.
-// Chosen on the paper's case and 12 seeds of random.toml against (1e-4, 1e-3) with tol 1e-6:
-// iterations per solve median 14 -> 11, p99 77 -> 40 and max 140 -> 69 on the paper's case
-// (random: 12 -> 10, 70 -> 48, 185 -> 64), with the same completion times and clearances.
-solver::IpoptOptions closed_loop_warm_start() {
-  return solver::IpoptOptions::warm_start(1e-2, 1e-2);
+// The receding horizon's warm starts (docs/decisions.md, "The closed loop's warm starts"): from
+// the previous plan shifted, at mu_init 1e-5, the barrier parameter a solve at tol 1e-4 ends at
+// (tol / 10), so a start at the solution needs no barrier steps. A problem whose constraints or
+// initial state moved since is started pushed 1e-2 off its bounds, so that a constraint that
+// came or tightened does not stall the interior point method near the old active set; one that
+// did not is started at the shifted plan itself.
+solver::IpoptOptions moved_warm_start() {
+  return solver::IpoptOptions::warm_start(1e-2, 1e-5);
 }
+solver::IpoptOptions near_warm_start() {
+  return solver::IpoptOptions::warm_start(1e-6, 1e-5);
+}
+
+// After a turn of the progress reference by more than kFarTurn (rad) since the last solve, the
+// whole plan's base rotation moves and the old multipliers mislead: the shifted plan's primal
+// alone, with Ipopt's own multipliers, at a barrier parameter between the cold and the warm ones.
+solver::IpoptOptions turned_start() {
+  return solver::IpoptOptions().set("warm_start_init_point", "no").set("mu_init", 1e-2);
+}
+constexpr double kFarTurn = 0.5;
+// Parameters and states that differ by no more than this are the same (rad or m).
+constexpr double kSame = 1e-9;
 
 // Phases in which the task only moves the arm from one place to another: the RMPC carries them
 // on (by tracking theta); picking and placing wait for the way to clear.
@@ -59,12 +72,14 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
       solver_(std::move(package),
               closed_loop_options().set("linear_solver",
                                         std::string(ipopt_name(settings.linear_solver))),
-              closed_loop_warm_start()),
+              moved_warm_start()),
       settings_(settings),
       horizon_(solver_.package().horizon()),
       layout_(layout_of(solver_.package())),
       tracker_(arm.delta_v, arm.dt, kGuardCapacity, settings.track_objects) {
   const auto& pkg = solver_.package();
+  near_set_ = solver_.add_warm_options(near_warm_start());
+  turned_set_ = solver_.add_warm_options(turned_start());
   if (const std::string problem = settings_.problem(); !problem.empty())
     throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
@@ -86,6 +101,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   for (auto* stage : {&z_req_, &r_in_, &r_out_, &theta_lo_, &theta_hi_})
     stage->assign(static_cast<std::size_t>(horizon_), 0.0);
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
+  previous_params_.assign(params_.size(), 0.0);
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());
@@ -183,9 +199,8 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     // Fly over it or retract from it, whichever asks less of the arm from where it is now (the
     // lift to clear its top, or the pull inside its inner edge); flying only where P3 can lift
     // high enough, and never when the arm is inside the edge already (it then passes in front
-    // of the object). Decided per object at each sample, for all the stages alike. Against
-    // "fly whenever it can, unless inside": no fallback instead of 1 and 14 on the two batches,
-    // p99 iterations 19 instead of 35 to 66, for ratios 0.01 higher (README).
+    // of the object). Decided per object at each sample, for all the stages alike
+    // (docs/decisions.md, "Fly over or retract: whichever asks less").
     const double edge_now =
         std::max(retract_radius_, predicted(o, o.age + dt).norm() - grown(o, o.age + dt));
     const double retract_need = std::max(0.0, std::max(in_now, out_now) - edge_now);
@@ -291,16 +306,14 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     p(l.theta_lo, k) = theta_lo_[uk];
     p(l.theta_hi, k) = theta_hi_[uk];
   }
-  // Warm-started from the last solution, shifted by a stage, while it is recent: also across a
-  // short rejoin, so that coming back into the RMPC does not cost a cold solve.
-  const bool warm = since_solve_ >= 1 && since_solve_ <= settings_.warm_start_age;
   ++solves_;
   const auto every = [&](int k) { return k > 0 && solves_ % k == 0; };
   const bool injected_failure = every(settings_.inject_failure_every);
   const bool injected_slow = !injected_failure && every(settings_.inject_slow_every);
-  const solver::SolveSummary s = solve(warm, injected_failure);
+  const solver::SolveSummary s = solve(injected_failure);
   cmd.solved = !injected_failure;
   cmd.solve_ms = s.wall_ms;
+  cmd.solve_cpu_ms = s.cpu_ms;
   cmd.iterations = s.iterations;
   const bool over = injected_slow ||
                     (settings_.budget == SolveBudget::kWallClock
@@ -308,6 +321,7 @@ Command RmpcController::rmpc_command(const Measurement& m) {
                          : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations);
   if (s.success && !over) {
     previous_ = solver_.solution();
+    previous_params_ = params_;
     const auto& w = previous_.w;
     auto joints = [&](const solver::LayoutBlock& b, int k) {
       return Joints(
@@ -352,11 +366,42 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   return cmd;
 }
 
-solver::SolveSummary RmpcController::solve(bool warm, bool injected_failure) {
+RmpcController::Start RmpcController::start_for() const {
+  // Warm-started from the last solution while it is recent: also across a short rejoin, so that
+  // coming back into the RMPC does not cost a cold solve.
+  if (since_solve_ < 1 || since_solve_ > settings_.warm_start_age || since_solve_ >= horizon_)
+    return Start::kCold;
+  const Layout& l = layout_;
+  const auto& was = previous_params_;
+  auto at = [](const std::vector<double>& v, int i) { return v[static_cast<std::size_t>(i)]; };
+  if (std::abs(at(params_, l.theta_ref.at(0)) - at(was, l.theta_ref.at(0))) > kFarTurn)
+    return Start::kTurned;
+  // The shifted plan starts at x_since; stage k's constraints were stage k + since's, and the
+  // stages past the old horizon repeat its last.
+  const int since = since_solve_;
+  for (int i = 0; i < 4; ++i)
+    if (std::abs(at(params_, l.x0.at(0, i)) - at(previous_.w, l.x.at(since - 1, i))) > kSame)
+      return Start::kMoved;
+  for (const solver::LayoutBlock* b : {&l.z_req, &l.r_in, &l.r_out, &l.theta_lo, &l.theta_hi})
+    for (int k = 0; k < horizon_; ++k)
+      if (std::abs(at(params_, b->at(k)) - at(was, b->at(std::min(k + since, horizon_ - 1)))) >
+          kSame)
+        return Start::kMoved;
+  return Start::kNear;
+}
+
+solver::SolveSummary RmpcController::solve(bool injected_failure) {
   if (injected_failure) return {};
-  if (!warm) return solver_.solve(params_);
-  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_);
-  return solver_.solve(params_, warm_start_);
+  const Start start = start_for();
+  if (start == Start::kCold) return solver_.solve(params_);
+  // The stages past the old horizon hold still (u = 0), so their dynamics hold too.
+  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, since_solve_);
+  for (int k = horizon_ - since_solve_; k < horizon_; ++k)
+    for (int i = 0; i < 4; ++i) warm_start_.w[static_cast<std::size_t>(layout_.u.at(k, i))] = 0.0;
+  const int set = start == Start::kNear    ? near_set_
+                  : start == Start::kMoved ? moved_set_
+                                           : turned_set_;
+  return solver_.solve(params_, warm_start_, set);
 }
 
 double RmpcController::rejoin_point(const Joints& x) const {
@@ -384,42 +429,36 @@ Command RmpcController::sample(const Measurement& m) {
     done_ = true;
     return Command{};
   }
-  if (!guard_) {
-    Command cmd = decide(tracker_.update(m));
-    cmd.predictions = predictions_;
-    return cmd;
-  }
-  const Measurement& checked = guard_->filter(m);
   Command cmd;
-  if (const StopCause cause = guard_->stop(); cause != StopCause::kNone) {
+  const Measurement& checked = guard_ ? guard_->filter(m) : m;
+  if (const StopCause cause = guard_ ? guard_->stop() : StopCause::kNone;
+      cause != StopCause::kNone) {
     predictions_.clear();
     holder_ = ClockHolder{};
     if (since_solve_ >= 0) ++since_solve_;
-    state_ = State::kStopped;
-    stop_cause_ = cause;
-    have_plan_ = false;
-    cmd.mode = Mode::kStopped;
-    cmd.stop_cause = cause;
+    cmd = stop(cause);
   } else {
     cmd = decide(tracker_.update(checked));
   }
-  cmd.guard_events = guard_->events();
+  if (guard_) cmd.guard_events = guard_->events();
   cmd.predictions = predictions_;
+  return cmd;
+}
+
+Command RmpcController::stop(StopCause cause) {
+  state_ = State::kStopped;
+  stop_cause_ = cause;
+  have_plan_ = false;
+  Command cmd;
+  cmd.mode = Mode::kStopped;
+  cmd.stop_cause = cause;
   return cmd;
 }
 
 Command RmpcController::decide(const Measurement& m) {
   if (since_solve_ >= 0) ++since_solve_;
   const Threat threat = assess(m);
-  if (threat.stop) {
-    state_ = State::kStopped;
-    stop_cause_ = StopCause::kObjectAtBase;
-    have_plan_ = false;
-    Command cmd;
-    cmd.mode = Mode::kStopped;
-    cmd.stop_cause = stop_cause_;
-    return cmd;
-  }
+  if (threat.stop) return stop(StopCause::kObjectAtBase);
   if (threat.any) {
     if (state_ != State::kRmpc) {
       if (state_ != State::kRejoin) s_switch_ = s_;
