@@ -222,16 +222,24 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
       const bool ready = fly ? in_now - moved <= edge && low_now + moved >= z_over
                              : std::max(in_now, out_now) - moved <= edge;
-      // Until it can be ready, the arm must not turn into the object's sector (where the arm's
-      // plane passes within `grow` of its axis): from outside it theta stays on its side, and
-      // from inside it (the sector grows with the prediction's age) theta turns no deeper.
+      // Until it can be ready, the arm's plane stays out of the object's sector (where the plane
+      // passes within `grow` of its axis) on the side it is on: from outside it theta turns no
+      // nearer than the sector's edge; where the sector comes over the arm's bearing (an object
+      // walking into the plane, the sector growing with the prediction's age), theta turns away
+      // to the edge, as far as the base's rate bound allows by this stage.
       const double phi = std::atan2(p.y(), p.x());
       const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
       const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
+      const double turn_away = [&] {
+        const model::Interval& rate = arm_.rate_bounds.theta;
+        return ahead_angle >= 0.0 ? std::max(ahead_angle - half, rate.lower * i * dt)
+                                  : std::min(ahead_angle + half, rate.upper * i * dt);
+      }();
+      const model::Interval& bearing = arm_.joint_bounds.theta;
       if (!ready && ahead_angle >= 0.0)
-        theta_hi_[k] = std::min(theta_hi_[k], theta_now + std::max(0.0, ahead_angle - half));
+        theta_hi_[k] = std::min(theta_hi_[k], std::max(bearing.lower, theta_now + turn_away));
       else if (!ready)
-        theta_lo_[k] = std::max(theta_lo_[k], theta_now + std::min(0.0, ahead_angle + half));
+        theta_lo_[k] = std::max(theta_lo_[k], std::min(bearing.upper, theta_now + turn_away));
 
       // Where the plan puts the arm's plane over it (either side of the base, within reach),
       // the disks and floors hold; no more retraction is asked for than the arm can make.
