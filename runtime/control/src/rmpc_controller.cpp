@@ -192,6 +192,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     const double fly_need = std::max({0.0, in_now - edge_now, z_over - low_now});
     const bool fly = z_over <= lift_limit_ - settings_.lift_reserve && retract_need > kTuckedIn &&
                      fly_need <= retract_need;
+    bool escape = false;  // in the object's sector at the first stage, and not ready for it
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
@@ -222,24 +223,28 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
       const bool ready = fly ? in_now - moved <= edge && low_now + moved >= z_over
                              : std::max(in_now, out_now) - moved <= edge;
-      // Until it can be ready, the arm's plane stays out of the object's sector (where the plane
-      // passes within `grow` of its axis) on the side it is on: from outside it theta turns no
-      // nearer than the sector's edge; where the sector comes over the arm's bearing (an object
-      // walking into the plane, the sector growing with the prediction's age), theta turns away
-      // to the edge, as far as the base's rate bound allows by this stage.
+      // Until it can be ready, the arm must not turn into the object's sector (where the arm's
+      // plane passes within `grow` of its axis): from outside it theta stays on its side, and
+      // where the sector grows over the arm's bearing at a later stage theta turns no deeper.
+      // With the arm inside the sector at the first stage already (the object in its plane, as
+      // when it walks out from the base along the arm), no stage's retraction or lift can be
+      // relied on: theta turns away, to the sector's edge as far as the base's rate allows.
       const double phi = std::atan2(p.y(), p.x());
       const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
       const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
-      const double turn_away = [&] {
-        const model::Interval& rate = arm_.rate_bounds.theta;
-        return ahead_angle >= 0.0 ? std::max(ahead_angle - half, rate.lower * i * dt)
-                                  : std::min(ahead_angle + half, rate.upper * i * dt);
-      }();
+      const bool inside = std::abs(ahead_angle) < half;
+      if (i == 1) escape = !ready && inside;
+      const model::Interval& rate = arm_.rate_bounds.theta;
       const model::Interval& bearing = arm_.joint_bounds.theta;
-      if (!ready && ahead_angle >= 0.0)
-        theta_hi_[k] = std::min(theta_hi_[k], std::max(bearing.lower, theta_now + turn_away));
-      else if (!ready)
-        theta_lo_[k] = std::max(theta_lo_[k], std::min(bearing.upper, theta_now + turn_away));
+      if (!ready && ahead_angle >= 0.0) {
+        const double turn = escape && inside ? std::max(ahead_angle - half, rate.lower * i * dt)
+                                             : std::max(0.0, ahead_angle - half);
+        theta_hi_[k] = std::min(theta_hi_[k], std::max(bearing.lower, theta_now + turn));
+      } else if (!ready) {
+        const double turn = escape && inside ? std::min(ahead_angle + half, rate.upper * i * dt)
+                                             : std::min(0.0, ahead_angle + half);
+        theta_lo_[k] = std::max(theta_lo_[k], std::min(bearing.upper, theta_now + turn));
+      }
 
       // Where the plan puts the arm's plane over it (either side of the base, within reach),
       // the disks and floors hold; no more retraction is asked for than the arm can make.
