@@ -1,7 +1,8 @@
 // Object tracking in the closed loop: beside people standing 0.5 m from the pick and the place
-// the task finishes with both controllers, and over seeded batches of every motion model
+// the task finishes with both controllers; over seeded batches of every motion model
 // (examples/scenarios/motion-*.toml) the tracked predictions hold the truth: zero prediction
-// misses.
+// misses; and a person walking out from the base along the extended arm, its track narrow, does
+// not touch the moving arm.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -25,6 +26,7 @@ using rmpc::sim::Scenario;
 
 const std::filesystem::path kScenarios =
     std::filesystem::path(RMPC_SOURCE_DIR) / "examples" / "scenarios";
+const std::filesystem::path kTestData = std::filesystem::path(RMPC_SOURCE_DIR) / "tests" / "data";
 
 RunResult run(const std::string& controller, const Scenario& sc) {
   return rmpc_test::closed_loop(controller, sc);
@@ -61,4 +63,17 @@ TEST_CASE("every motion model, seeded: the tracked predictions hold the truth") 
         CHECK(r.summary.predictions_checked > 0);
       }
   }
+}
+
+TEST_CASE("a person walking out from the base along the extended arm: no contact while it moves") {
+  // After the protective stop it causes, the object is in the arm's plane with its velocity
+  // pinned by its track; the arm can neither retract nor lift over it in time and must turn away.
+  const Scenario sc = rmpc::sim::load_scenario(kTestData / "late-walker-along-the-arm.toml");
+  REQUIRE(sc.track_objects);
+  const RunResult r = run("rmpc", sc);
+  CHECK(r.summary.task_done);
+  CHECK(r.summary.stops_at_base >= 1);  // the situation: it walked through the base region
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.min_clearance > 0.0);
+  CHECK(r.summary.prediction_misses == 0);
 }
