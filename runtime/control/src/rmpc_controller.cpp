@@ -192,7 +192,9 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     const double fly_need = std::max({0.0, in_now - edge_now, z_over - low_now});
     const bool fly = z_over <= lift_limit_ - settings_.lift_reserve && retract_need > kTuckedIn &&
                      fly_need <= retract_need;
-    bool escape = false;  // in the object's sector at the first stage, and not ready for it
+    // The way theta turns out of the object's sector (-1 down, +1 up), when the arm is inside it
+    // at the first stage and not ready for it; 0 otherwise.
+    int escape = 0;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
@@ -228,23 +230,27 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       // where the sector grows over the arm's bearing at a later stage theta turns no deeper.
       // With the arm inside the sector at the first stage already (the object in its plane, as
       // when it walks out from the base along the arm), no stage's retraction or lift can be
-      // relied on: theta turns away, to the sector's edge as far as the base's rate allows.
+      // relied on: theta turns away from the side the object is on at that stage, to the
+      // sector's edge as far as the base's rate allows, at every stage inside the sector.
       const double phi = std::atan2(p.y(), p.x());
       const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
       const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
       const bool inside = std::abs(ahead_angle) < half;
-      if (i == 1) escape = !ready && inside;
+      if (i == 1 && !ready && inside) escape = ahead_angle >= 0.0 ? -1 : 1;
       const model::Interval& rate = arm_.rate_bounds.theta;
       const model::Interval& bearing = arm_.joint_bounds.theta;
-      if (!ready && ahead_angle >= 0.0) {
-        const double turn = escape && inside ? std::max(ahead_angle - half, rate.lower * i * dt)
-                                             : std::max(0.0, ahead_angle - half);
-        theta_hi_[k] = std::min(theta_hi_[k], std::max(bearing.lower, theta_now + turn));
-      } else if (!ready) {
-        const double turn = escape && inside ? std::min(ahead_angle + half, rate.upper * i * dt)
-                                             : std::min(0.0, ahead_angle + half);
-        theta_lo_[k] = std::max(theta_lo_[k], std::min(bearing.upper, theta_now + turn));
-      }
+      if (!ready && inside && escape < 0)
+        theta_hi_[k] = std::min(
+            theta_hi_[k],
+            std::max(bearing.lower, theta_now + std::max(ahead_angle - half, rate.lower * i * dt)));
+      else if (!ready && inside && escape > 0)
+        theta_lo_[k] = std::max(
+            theta_lo_[k],
+            std::min(bearing.upper, theta_now + std::min(ahead_angle + half, rate.upper * i * dt)));
+      else if (!ready && ahead_angle >= 0.0)
+        theta_hi_[k] = std::min(theta_hi_[k], theta_now + std::max(0.0, ahead_angle - half));
+      else if (!ready)
+        theta_lo_[k] = std::max(theta_lo_[k], theta_now + std::min(0.0, ahead_angle + half));
 
       // Where the plan puts the arm's plane over it (either side of the base, within reach),
       // the disks and floors hold; no more retraction is asked for than the arm can make.
