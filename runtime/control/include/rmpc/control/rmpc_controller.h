@@ -16,7 +16,8 @@
 //    arm than lifting over it (it then passes in front of the object): the whole arm stays
 //    inside that edge;
 // and until the arm can have retracted or lifted for an object, its base rotation stays out of
-// the object's sector. The reach also shrinks by delta_r. It solves warm-started and applies the
+// the object's sector, or, with the arm in it from the first stage, turns out of it as fast as the
+// base can. The reach also shrinks by delta_r. It solves warm-started and applies the
 // first input. The paper's cost has no progress term; the reference problem's theta tracking keeps
 // the task moving: theta_ref is the nominal plan's base rotation one horizon ahead, and the
 // phase clock runs through the transit phases, and through descending and lifting as far as the
