@@ -19,7 +19,7 @@ TEST_CASE("the report's assets are found beside an installed program, else in th
        {"node_modules/three/build/three.module.min.js",
         "node_modules/three/examples/jsm/controls/OrbitControls.js",
         "node_modules/uplot/dist/uPlot.iife.min.js", "node_modules/uplot/dist/uPlot.min.css",
-        "src/report.js", "src/campaign.js", "src/report.css"}) {
+        "src/dom.js", "src/report.js", "src/campaign.js", "src/report.css"}) {
     fs::create_directories((installed / asset).parent_path());
     fs::copy_file(fs::path(RMPC_REPORT_DIR) / asset, installed / asset,
                   fs::copy_options::overwrite_existing);

@@ -10,24 +10,6 @@
     '#17becf', '#bcbd22', '#5a3fd6'];
   const charts = [];
 
-  function el(tag, attrs = {}, ...children) {
-    const e = document.createElement(tag);
-    for (const [k, v] of Object.entries(attrs)) {
-      if (k === 'class') e.className = v;
-      else if (k === 'text') e.textContent = v;
-      else e.setAttribute(k, v);
-    }
-    for (const c of children) e.append(c);
-    return e;
-  }
-
-  function section(title, note) {
-    const s = el('section', {}, el('h2', { text: title }));
-    if (note) s.append(el('p', { class: 'note', text: note }));
-    document.body.append(s);
-    return s;
-  }
-
   const fmt = (v, digits) => (v === null || v === undefined || Number.isNaN(v) ? '—' : v.toFixed(digits));
 
   // ---- The campaign ---------------------------------------------------------------------------

@@ -18,24 +18,6 @@ const tMax = Math.max(...data.runs.map((r) => r.t[r.t.length - 1] + dt));
 const charts = [];
 const replayListeners = [];
 
-function el(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
-
-function section(title, note, id) {
-  const s = el('section', id ? { id } : {}, el('h2', { text: title }));
-  if (note) s.append(el('p', { class: 'note', text: note }));
-  document.body.append(s);
-  return s;
-}
-
 function fmt(v, digits, unit) {
   if (v === null || v === undefined || Number.isNaN(v)) return '—';
   return `${v.toFixed(digits)}${unit ? ' ' + unit : ''}`;

@@ -8,7 +8,7 @@ set(RMPC_REPORT_DIR "${PROJECT_SOURCE_DIR}/report" CACHE PATH "The report's fron
 foreach(asset node_modules/three/build/three.module.min.js
               node_modules/three/examples/jsm/controls/OrbitControls.js
               node_modules/uplot/dist/uPlot.iife.min.js node_modules/uplot/dist/uPlot.min.css
-              src/report.js src/campaign.js src/report.css)
+              src/dom.js src/report.js src/campaign.js src/report.css)
   if(NOT EXISTS "${RMPC_REPORT_DIR}/${asset}")
     message(FATAL_ERROR "${RMPC_REPORT_DIR}/${asset} is missing: install the report's libraries "
                         "with `bash tools/install-deps.sh` (or `npm ci --prefix ${RMPC_REPORT_DIR}`)")

@@ -58,16 +58,17 @@ std::string html_escape(std::string_view s) {
 std::string campaign_html_report(const ReportAssets& a, std::string_view title,
                                  std::string_view json) {
   std::string html;
-  html.reserve(json.size() + a.uplot.size() + a.campaign_js.size() + 65536);
+  html.reserve(json.size() + a.uplot.size() + a.dom_js.size() + a.campaign_js.size() + 65536);
   fmt::format_to(std::back_inserter(html),
                  "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
                  "<title>{}</title>\n<style>\n{}\n{}\n</style>\n<script>\n{}\n</script>\n"
                  "</head>\n<body>\n"
                  "<script id=\"rmpc-data\" type=\"application/json\">{}</script>\n"
-                 "<script>\n{}\n</script>\n</body>\n</html>\n",
+                 "<script>\n{}\n</script>\n<script>\n{}\n</script>\n</body>\n</html>\n",
                  html_escape(title), inline_text(a.uplot_css, "style"),
                  inline_text(a.report_css, "style"), inline_text(a.uplot, "script"),
-                 inline_text(json, "script"), inline_text(a.campaign_js, "script"));
+                 inline_text(json, "script"), inline_text(a.dom_js, "script"),
+                 inline_text(a.campaign_js, "script"));
   return html;
 }
 
@@ -82,11 +83,12 @@ std::string html_report(const ReportAssets& a, std::string_view title, std::stri
                  "  \"three/addons/controls/OrbitControls.js\": "
                  "\"data:text/javascript;base64,{}\"\n}}}}\n</script>\n</head>\n<body>\n"
                  "<script id=\"rmpc-data\" type=\"application/json\">{}</script>\n"
+                 "<script>\n{}\n</script>\n"
                  "<script type=\"module\">\n{}\n</script>\n</body>\n</html>\n",
                  html_escape(title), inline_text(a.uplot_css, "style"),
                  inline_text(a.report_css, "style"), inline_text(a.uplot, "script"),
                  base64(a.three_module), base64(a.orbit_controls), inline_text(json, "script"),
-                 inline_text(a.report_js, "script"));
+                 inline_text(a.dom_js, "script"), inline_text(a.report_js, "script"));
   return html;
 }
 

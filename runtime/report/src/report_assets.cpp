@@ -40,6 +40,7 @@ ReportAssets ReportAssets::load(const std::filesystem::path& dir) {
   a.orbit_controls = read_asset(dir, "node_modules/three/examples/jsm/controls/OrbitControls.js");
   a.uplot = read_asset(dir, "node_modules/uplot/dist/uPlot.iife.min.js");
   a.uplot_css = read_asset(dir, "node_modules/uplot/dist/uPlot.min.css");
+  a.dom_js = read_asset(dir, "src/dom.js");
   a.report_js = read_asset(dir, "src/report.js");
   a.campaign_js = read_asset(dir, "src/campaign.js");
   a.report_css = read_asset(dir, "src/report.css");

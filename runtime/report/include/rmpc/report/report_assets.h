@@ -13,6 +13,7 @@ struct ReportAssets {
   std::string orbit_controls;  // three/examples/jsm/controls/OrbitControls.js
   std::string uplot;           // uplot/dist/uPlot.iife.min.js (defines window.uPlot)
   std::string uplot_css;       // uplot/dist/uPlot.min.css
+  std::string dom_js;          // src/dom.js (a classic script: el() and section(), both pages)
   std::string report_js;       // src/report.js (an ES module)
   std::string campaign_js;     // src/campaign.js (a classic script: the campaign's page)
   std::string report_css;      // src/report.css
