@@ -94,9 +94,7 @@ void read_arm(const Reader& r, const Table& top, ArmConfig& c) {
 void read_workspace(const Reader& r, const Table& top, ArmConfig& c) {
   const Table ws = r.table(top, "workspace");
   r.expect_keys(ws, {"reach_radius", "floor", "ceiling"});
-  c.r_arm = r.number(ws, "reach_radius");
-  r.positive(ws, "reach_radius", c.r_arm);
-  r.check_range(ws, "reach_radius", c.r_arm, limits::kLength);
+  c.r_arm = r.positive_in(ws, "reach_radius", limits::kLength);
   c.z_min = r.number_in(ws, "floor", limits::kCoordinate);
   c.z_max = r.number_in(ws, "ceiling", limits::kCoordinate);
   if (!(c.z_min < c.z_max))
@@ -107,19 +105,13 @@ void read_workspace(const Reader& r, const Table& top, ArmConfig& c) {
 void read_controller(const Reader& r, const Table& top, ArmConfig& c) {
   const Table ctl = r.table(top, "controller");
   r.expect_keys(ctl, {"sample_time", "horizon", "weights", "slack_max", "progress_weight"});
-  c.dt = r.number(ctl, "sample_time");
-  r.positive(ctl, "sample_time", c.dt);
-  r.check_range(ctl, "sample_time", c.dt, limits::kSampleTime);
+  c.dt = r.positive_in(ctl, "sample_time", limits::kSampleTime);
   c.horizon = r.integer_in(ctl, "horizon", 1, limits::kMaxHorizon);
   c.weights = r.numbers<4>(ctl, "weights", {"c1", "c2", "c3", "c4"});
   r.check_elements(ctl, "weights", c.weights, "c", false);
   (void)r.numbers_in<4>(ctl, "weights", {"c1", "c2", "c3", "c4"}, limits::kWeight);
-  c.slack_max = r.number(ctl, "slack_max");
-  r.non_negative(ctl, "slack_max", c.slack_max);
-  r.check_range(ctl, "slack_max", c.slack_max, limits::kWeight);
-  c.progress_weight = r.number(ctl, "progress_weight");
-  r.non_negative(ctl, "progress_weight", c.progress_weight);
-  r.check_range(ctl, "progress_weight", c.progress_weight, limits::kWeight);
+  c.slack_max = r.non_negative_in(ctl, "slack_max", limits::kWeight);
+  c.progress_weight = r.non_negative_in(ctl, "progress_weight", limits::kWeight);
 }
 
 // Every value is checked on its own (the semantic check, then its plausible range), then across.
@@ -132,12 +124,8 @@ ArmConfig read(const Reader& r, const toml::table& root) {
 
   const Table dist = r.table(top, "disturbance");
   r.expect_keys(dist, {"delta_v", "delta_z"});
-  c.delta_v = r.number(dist, "delta_v");
-  r.non_negative(dist, "delta_v", c.delta_v);
-  r.check_range(dist, "delta_v", c.delta_v, limits::kSpeed);
-  c.delta_z = r.number(dist, "delta_z");
-  r.non_negative(dist, "delta_z", c.delta_z);
-  r.check_range(dist, "delta_z", c.delta_z, limits::kNonNegativeLength);
+  c.delta_v = r.non_negative_in(dist, "delta_v", limits::kSpeed);
+  c.delta_z = r.non_negative_in(dist, "delta_z", limits::kNonNegativeLength);
 
   read_controller(r, top, c);
 

@@ -25,14 +25,6 @@ bool has(const Table& tb, std::string_view key) {
   return tb.t.get(key) != nullptr;
 }
 
-double positive_in(const Reader& r, const Table& tb, std::string_view key,
-                   const config::PlausibleRange& range) {
-  const double v = r.number(tb, key);
-  r.positive(tb, key, v);
-  r.check_range(tb, key, v, range);
-  return v;
-}
-
 std::vector<double> times_in(const Reader& r, const Table& tb, std::string_view key) {
   const toml::node& n = r.require(tb, key, "key");
   const std::string path = join(tb.path, key);
@@ -112,13 +104,13 @@ void read_faults(const Reader& r, const Table& tb, FaultSettings& f) {
     const Table t = r.table(tb, "outlier");
     r.expect_keys(t, {"rate", "distance"});
     f.outlier.rate = r.number_in(t, "rate", limits::kFraction);
-    f.outlier.distance = positive_in(r, t, "distance", limits::kLength);
+    f.outlier.distance = r.positive_in(t, "distance", limits::kLength);
   }
   if (has(tb, "late")) {
     const Table t = r.table(tb, "late");
     r.expect_keys(t, {"rate", "extra"});
     f.late.rate = r.number_in(t, "rate", limits::kFraction);
-    f.late.extra = positive_in(r, t, "extra", limits::kDuration);
+    f.late.extra = r.positive_in(t, "extra", limits::kDuration);
   }
   if (has(tb, "solver")) {
     const Table t = r.table(tb, "solver");
@@ -133,9 +125,9 @@ void read_guard(const Reader& r, const Table& top, Scenario& s) {
   const Table tb = r.table(top, "guard");
   r.expect_keys(tb, {"max_speed", "max_age", "predict_limit", "position_tolerance"});
   control::GuardSettings g;
-  g.max_speed = positive_in(r, tb, "max_speed", limits::kSpeed);
-  g.max_age = positive_in(r, tb, "max_age", limits::kDuration);
-  g.predict_limit = positive_in(r, tb, "predict_limit", limits::kDuration);
+  g.max_speed = r.positive_in(tb, "max_speed", limits::kSpeed);
+  g.max_age = r.positive_in(tb, "max_age", limits::kDuration);
+  g.predict_limit = r.positive_in(tb, "predict_limit", limits::kDuration);
   g.position_tolerance = r.number_in(tb, "position_tolerance", limits::kNonNegativeLength);
   g.detection_radius = s.detection_radius;
   s.guard = g;
@@ -153,7 +145,7 @@ void read_solver(const Reader& r, const Table& top, SolveSettings& v) {
     r.fail(Reader::line(tb, "budget"), join(tb.path, "budget"),
            fmt::format("'{}' is not a solve budget (iterations or wall-clock)", budget));
   v.iterations = r.integer_in(tb, "iterations", 1, limits::kMaxSolveIterations);
-  v.milliseconds = positive_in(r, tb, "milliseconds", limits::kSolveBudgetMs);
+  v.milliseconds = r.positive_in(tb, "milliseconds", limits::kSolveBudgetMs);
 }
 
 void read_prediction(const Reader& r, const Table& top, Scenario& s) {
@@ -182,7 +174,7 @@ void read_optional_tables(const Reader& r, const Table& top, Scenario& s) {
 safety::MonitorSettings read_monitor_table(const Reader& r, const Table& tb) {
   r.expect_keys(tb, {"object_speed", "lag", "margin", "position_tolerance"});
   safety::MonitorSettings m;
-  m.object_speed = positive_in(r, tb, "object_speed", limits::kSpeed);
+  m.object_speed = r.positive_in(tb, "object_speed", limits::kSpeed);
   m.lag = r.number_in(tb, "lag", limits::kActuatorLag);
   m.margin = r.number_in(tb, "margin", limits::kNonNegativeLength);
   m.position_tolerance = r.number_in(tb, "position_tolerance", limits::kNonNegativeLength);

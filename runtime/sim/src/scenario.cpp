@@ -38,24 +38,6 @@ namespace limits = config::limits;
 using config::PlausibleRange;
 using model::Interval;
 
-// A number that must be positive (or not negative), then lie in its plausible range: the
-// semantic check first, as its message says more.
-double positive_in(const Reader& r, const Table& tb, std::string_view key,
-                   const PlausibleRange& range) {
-  const double v = r.number(tb, key);
-  r.positive(tb, key, v);
-  r.check_range(tb, key, v, range);
-  return v;
-}
-
-double non_negative_in(const Reader& r, const Table& tb, std::string_view key,
-                       const PlausibleRange& range) {
-  const double v = r.number(tb, key);
-  r.non_negative(tb, key, v);
-  r.check_range(tb, key, v, range);
-  return v;
-}
-
 // A [min, max] range with min positive (strictly) or not negative, both ends in `range`.
 Interval range_in(const Reader& r, const Table& tb, std::string_view key,
                   const PlausibleRange& range, bool strictly) {
@@ -123,13 +105,13 @@ double read_task(const Reader& r, const Table& top, Scenario& s) {
   check_reachable(r, tb, "home", t.home, s.arm);
   check_reachable(r, tb, "pick", t.pick, s.arm);
   check_reachable(r, tb, "place", t.place, s.arm);
-  t.approach_height = positive_in(r, tb, "approach_height", limits::kLength);
+  t.approach_height = r.positive_in(tb, "approach_height", limits::kLength);
   const double top_z = std::max(t.pick.z(), t.place.z()) + t.approach_height;
   if (top_z > s.arm.z_max)
     r.fail(
         Reader::line(tb, "approach_height"), join(tb.path, "approach_height"),
         fmt::format("the approach point at height {} is above the ceiling {}", top_z, s.arm.z_max));
-  t.dwell = non_negative_in(r, tb, "dwell", limits::kDuration);
+  t.dwell = r.non_negative_in(tb, "dwell", limits::kDuration);
   t.cycles = r.integer_in(tb, "cycles", 1, limits::kMaxCycles);
 
   const control::ArmInverseKinematics ik(s.arm);
@@ -193,7 +175,7 @@ void read_random(const Reader& r, const Table& top, Scenario& s) {
   g.speed_min = speed.lower, g.speed_max = speed.upper;
   g.radius_min = radius.lower, g.radius_max = radius.upper;
   g.miss_min = miss.lower, g.miss_max = miss.upper;
-  g.station_clearance = non_negative_in(r, tb, "station_clearance", limits::kNonNegativeLength);
+  g.station_clearance = r.non_negative_in(tb, "station_clearance", limits::kNonNegativeLength);
   g.stations = {s.task.pick.head<2>(), s.task.place.head<2>()};
   if (g.count > 0) check_crossing(r, tb, s);
   if (tb.t.get("motion") != nullptr) g.motion = read_drawn_motion(r, tb, s);
@@ -204,7 +186,7 @@ void read_sensor(const Reader& r, const Table& top, Scenario& s) {
   r.expect_keys(tb, {"seed", "delay_min", "delay_max", "error_scale"});
   auto& n = s.sensor;
   n.seed = r.unsigned_integer(tb, "seed");
-  n.delay_min = non_negative_in(r, tb, "delay_min", limits::kDuration);
+  n.delay_min = r.non_negative_in(tb, "delay_min", limits::kDuration);
   n.delay_max = r.number(tb, "delay_max");
   if (n.delay_max < n.delay_min)
     r.fail(Reader::line(tb, "delay_max"), join(tb.path, "delay_max"),
@@ -229,13 +211,13 @@ void read_ssm(const Reader& r, const Table& top, Scenario& s) {
   const Table tb = r.table(top, "ssm");
   r.expect_keys(tb, {"r2", "r3", "slow_factor", "repulsive_gain"});
   auto& m = s.ssm;
-  m.r2 = positive_in(r, tb, "r2", limits::kLength);
-  m.r3 = positive_in(r, tb, "r3", limits::kLength);
+  m.r2 = r.positive_in(tb, "r2", limits::kLength);
+  m.r3 = r.positive_in(tb, "r3", limits::kLength);
   if (!(m.r3 < m.r2))
     r.fail(Reader::line(tb, "r3"), join(tb.path, "r3"),
            fmt::format("{} is not below r2 = {}", m.r3, m.r2));
-  m.slow_factor = positive_in(r, tb, "slow_factor", limits::kFraction);
-  m.repulsive_gain = non_negative_in(r, tb, "repulsive_gain", limits::kWeight);
+  m.slow_factor = r.positive_in(tb, "slow_factor", limits::kFraction);
+  m.repulsive_gain = r.non_negative_in(tb, "repulsive_gain", limits::kWeight);
 }
 
 // A listed object: straight at its velocity, or moving as its motion table says (a group
@@ -257,9 +239,9 @@ std::vector<Cylinder> read_object(const Reader& r, const Table& tb, const Scenar
              fmt::format("speed {:g} m/s is above the limit of {} m/s", c.v.norm(),
                          limits::kSpeed.upper));
   }
-  c.radius = positive_in(r, tb, "radius", limits::kLength);
-  c.height = positive_in(r, tb, "height", limits::kLength);
-  c.t_start = non_negative_in(r, tb, "start", limits::kDuration);
+  c.radius = r.positive_in(tb, "radius", limits::kLength);
+  c.height = r.positive_in(tb, "height", limits::kLength);
+  c.t_start = r.non_negative_in(tb, "start", limits::kDuration);
   c.t_end = r.number_or_infinity(tb, "end");
   if (!(c.t_end > c.t_start))
     r.fail(Reader::line(tb, "end"), join(tb.path, "end"),
@@ -339,7 +321,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
 
   const Table det = r.table(top, "detection");
   r.expect_keys(det, {"radius"});
-  s.detection_radius = positive_in(r, det, "radius", limits::kLength);
+  s.detection_radius = r.positive_in(det, "radius", limits::kLength);
   if (!(s.detection_radius > s.arm.r_arm))
     r.fail(Reader::line(det, "radius"), join(det.path, "radius"),
            fmt::format("{} does not enclose the arm's reach radius {}", s.detection_radius,
@@ -350,7 +332,7 @@ Scenario read(const Reader& r, const toml::table& root, const std::filesystem::p
 
   const Table safety = r.table(top, "safety");
   r.expect_keys(safety, {"link_radius"});
-  s.link_radius = positive_in(r, safety, "link_radius", limits::kLength);
+  s.link_radius = r.positive_in(safety, "link_radius", limits::kLength);
 
   read_ssm(r, top, s);
   read_simulation(r, top, s);

@@ -289,6 +289,21 @@ class Reader {
     return v;
   }
 
+  // A number that must be positive (or not negative), then lie in its plausible range: the
+  // semantic check first, as its message says more.
+  double positive_in(const Table& tb, std::string_view key, const PlausibleRange& range) const {
+    const double v = number(tb, key);
+    positive(tb, key, v);
+    check_range(tb, key, v, range);
+    return v;
+  }
+  double non_negative_in(const Table& tb, std::string_view key, const PlausibleRange& range) const {
+    const double v = number(tb, key);
+    non_negative(tb, key, v);
+    check_range(tb, key, v, range);
+    return v;
+  }
+
   // An array of numbers, each within the plausible range (reported at its element).
   template <std::size_t N>
   std::array<double, N> numbers_in(const Table& tb, std::string_view key,
