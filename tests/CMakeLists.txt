@@ -24,8 +24,9 @@ target_compile_definitions(code_generator_test PRIVATE
   RMPC_TEST_CLANG="$<$<BOOL:${RMPC_TEST_CLANG}>:${RMPC_TEST_CLANG}>")
 
 # The solver packages and the Ipopt runtime (the reference problem).
-rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::nlp rmpc::config)
-rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver)
+rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::nlp rmpc::config
+                                  rmpc::test_support)
+rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::test_support)
 rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder)
 find_package(LAPACK REQUIRED)  # the dense LDL^T the sparse one is tested against
 rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver Eigen3::Eigen LAPACK::LAPACK)
@@ -151,7 +152,7 @@ foreach(n 1 3 20)
   endforeach()
 endforeach()
 rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 arm_n1 arm_n3 loop_arm_n1 loop_arm_n3
-              loop_arm_n20 rmpc::solver)
+              loop_arm_n20 rmpc::solver rmpc::test_support)
 
 # The rmpc command line: usage, bad arguments and input named, a small seeded batch end to end
 # (its solver package built at run time into the build tree's cache).

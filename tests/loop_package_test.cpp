@@ -14,6 +14,7 @@
 #include "loop_arm_n1.h"
 #include "loop_arm_n20.h"
 #include "loop_arm_n3.h"
+#include "package_eval.h"
 #include "rmpc/solver/nlp_solver.h"
 #include "rmpc/solver/reference_instances.h"
 
@@ -22,14 +23,7 @@ namespace {
 using rmpc::solver::NlpSolver;
 using rmpc::solver::PackageFunction;
 using rmpc::solver::SolverPackage;
-
-std::vector<double> eval(const PackageFunction& fn, const std::vector<const double*>& args) {
-  std::vector<double> out(static_cast<std::size_t>(fn.nnz()), NAN),
-      w(static_cast<std::size_t>(std::max(1, fn.work_size)), NAN);
-  double* res[1] = {out.data()};
-  REQUIRE(fn.eval(const_cast<const double**>(args.data()), res, w.data()) == 0);
-  return out;
-}
+using rmpc_test::eval;
 
 void same_pattern(const PackageFunction& a, const PackageFunction& b) {
   CHECK(a.rows == b.rows);

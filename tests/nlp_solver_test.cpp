@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "default_arm_n20.h"
+#include "package_eval.h"
 #include "rmpc/solver/nlp_solver.h"
 #include "rmpc/solver/reference_instances.h"
 
@@ -14,17 +15,9 @@ namespace {
 
 using rmpc::solver::IpoptOptions;
 using rmpc::solver::NlpSolver;
-using rmpc::solver::PackageFunction;
 using rmpc::solver::Solution;
 using rmpc::solver::SolverPackage;
-
-std::vector<double> eval(const PackageFunction& fn, std::vector<const double*> args) {
-  std::vector<double> out(static_cast<std::size_t>(fn.nnz())),
-      w(static_cast<std::size_t>(std::max(1, fn.work_size)));
-  double* res[1] = {out.data()};
-  fn.eval(args.data(), res, w.data());
-  return out;
-}
+using rmpc_test::eval;
 
 struct KktResidual {
   double stationarity = 0, feasibility = 0, complementarity = 0;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "default_arm_n20.h"
+#include "package_eval.h"
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/nlp/paper_rmpc.h"
@@ -16,20 +17,12 @@
 
 namespace {
 
-using rmpc::solver::PackageFunction;
 using rmpc::solver::SolverPackage;
+using rmpc_test::eval;
 
 const SolverPackage& package() {
   static const SolverPackage p = RMPC_SOLVER_PACKAGE(default_arm_n20_);
   return p;
-}
-
-std::vector<double> eval(const PackageFunction& fn, std::vector<const double*> args) {
-  std::vector<double> out(static_cast<std::size_t>(fn.nnz())),
-      w(static_cast<std::size_t>(std::max(1, fn.work_size)));
-  double* res[1] = {out.data()};
-  fn.eval(args.data(), res, w.data());
-  return out;
 }
 
 // A random point inside the variable bounds (unbounded slacks drawn from [0, 2]).
