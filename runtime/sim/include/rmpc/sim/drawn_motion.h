@@ -1,5 +1,5 @@
 // DrawnMotion: how the objects drawn by [random] move ([random.motion]; without it they walk
-// their straight lines). Each drawn object's line is drawn as before, then:
+// their straight lines). Each drawn object's line is drawn as it is without one, then:
 //  - kWalker: a stochastic walker (WalkerMotion) whose mean velocity is the line's;
 //  - kStopAndGo: walks the line from rest, stops at its point nearest the base for a pause
 //    drawn in [pause_min, pause_max], and walks on to where the line leaves the detection
