@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "file_text.h"
 #include "rmpc/config/arm_fingerprint.h"
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/ssm_controller.h"
@@ -21,6 +20,7 @@
 #include "rmpc/sim/simulator.h"
 #include "rmpc/validate/accuracy_sweep.h"
 #include "rmpc/validate/run_validation.h"
+#include "scenario_with_objects.h"
 #include "scratch_dir.h"
 
 using rmpc::model::ActuatorModel;
@@ -184,8 +184,9 @@ TEST_CASE("The replay's clearance is to the objects as they moved, at [faults] s
 TEST_CASE("A reactive object's path is rebuilt from the run: the clearances agree") {
   // A visitor walking up to the arm and staying 0.4 m from its links, reacting sample by
   // sample: the validator knows its path only from the run's records.
-  std::string text = rmpc_test::file_text(kSource / "examples" / "scenarios" / "short.toml");
-  text = text.substr(0, text.find("[[objects]]")) + R"(
+  const auto sc =
+      rmpc_test::scenario_with_objects(kSource / "examples" / "scenarios" / "short.toml",
+                                       R"(
 [[objects]]
 position = [3.0, -5.0]
 radius = 0.3
@@ -198,9 +199,8 @@ top_speed = 0.8
 top_acceleration = 1.0
 velocity = [0.0, 0.5]
 distance = 0.4
-)";
-  const auto sc =
-      rmpc::sim::parse_scenario(text, "reactive.toml", kSource / "examples" / "scenarios");
+)",
+                                       "reactive.toml");
   rmpc::control::SsmController ssm(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                    rmpc::sim::ssm_parameters(sc));
   const auto run = rmpc::sim::Simulator(sc).run(ssm);

@@ -13,7 +13,6 @@
 
 #include "closed_loop.h"
 #include "default_arm_whole_n20.h"
-#include "file_text.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/config/config_error.h"
 #include "rmpc/control/nominal_trajectory.h"
@@ -25,6 +24,7 @@
 #include "rmpc/sim/scenario.h"
 #include "rmpc/sim/sensor_model.h"
 #include "rmpc/sim/simulator.h"
+#include "scenario_with_objects.h"
 
 namespace {
 
@@ -53,9 +53,7 @@ void require_at(const Cylinder& c, double t, Vector2d p) {
 
 // short.toml with its two straight objects replaced by `objects`.
 Scenario short_with(std::string_view objects) {
-  std::string text = rmpc_test::file_text(kScenarios / "short.toml");
-  text = text.substr(0, text.find("[[objects]]")) + std::string(objects);
-  return rmpc::sim::parse_scenario(text, "short-motion.toml", kScenarios);
+  return rmpc_test::scenario_with_objects(kScenarios / "short.toml", objects, "short-motion.toml");
 }
 
 RunResult run(const std::string& controller, const Scenario& sc) {
