@@ -64,32 +64,38 @@ void check_dense_points(const sim::RunResult& run, int per_sample) {
         run.samples.size(), per_sample, total, config::limits::kMaxDensePointsPerRun));
 }
 
-int validate(const Arguments& args) {
-  ScenarioSource source(ScenarioSource::SeedWithScenario::kRefused);
+// What `rmpc validate` was asked to do, its arguments read and checked.
+struct ValidateRequest {
+  ScenarioSource source{ScenarioSource::SeedWithScenario::kRefused};
   std::filesystem::path run_file, dense_csv;
   std::string controller;
   bool sweep = false;
   validate::ValidationOptions o;
   validate::SweepOptions so;  // its own tolerances and density unless given
+  std::optional<model::ActuatorModel> actuator;
+};
+
+// The flags, each checked as it is read; then the combination.
+void read_request(const Arguments& args, ValidateRequest& q) {
   std::optional<double> rtol, atol;
   std::optional<int> dense_points;
-  std::optional<model::ActuatorModel> actuator;
   std::vector<std::string_view> parameters_given;
   namespace limits = config::limits;
+  validate::ValidationOptions& o = q.o;
   FlagReader r("validate", args);
   while (r.next()) {
     const std::string_view f = r.flag();
-    if (source.read(r)) continue;
+    if (q.source.read(r)) continue;
     if (f == "--run")
-      run_file = r.value();
+      q.run_file = r.value();
     else if (f == "--controller")
-      controller = r.value();
+      q.controller = r.value();
     else if (f == "--sweep")
-      sweep = true;
+      q.sweep = true;
     else if (f == "--dense-csv")
-      dense_csv = r.value();
+      q.dense_csv = r.value();
     else if (f == "--actuator")
-      actuator = o.actuator = actuator_named(r.value());
+      q.actuator = o.actuator = actuator_named(r.value());
     else if (f == "--tau")
       o.parameters.tau = r.number_in(limits::kActuatorTimeConstant);
     else if (f == "--omega")
@@ -114,56 +120,70 @@ int validate(const Arguments& args) {
     if (f == "--tau" || f == "--omega" || f == "--zeta" || f == "--accel-max")
       parameters_given.push_back(f);
   }
-  source.check();
-  const int sources = (sweep ? 1 : 0) + (run_file.empty() ? 0 : 1) + (controller.empty() ? 0 : 1);
+  q.source.check();
+  const int sources =
+      (q.sweep ? 1 : 0) + (q.run_file.empty() ? 0 : 1) + (q.controller.empty() ? 0 : 1);
   if (sources != 1)
     throw UsageError("give exactly one of --run FILE, --controller rmpc|ssm and --sweep");
-  if (!controller.empty() && controller != "rmpc" && controller != "ssm")
+  if (!q.controller.empty() && q.controller != "rmpc" && q.controller != "ssm")
     throw UsageError("--controller must be rmpc or ssm");
-  if (sweep && !dense_csv.empty()) throw UsageError("--dense-csv needs --run or --controller");
-  check_parameters_used(parameters_given, actuator, sweep);
-  if (!dense_csv.empty()) check_output("--dense-csv", dense_csv);
+  if (q.sweep && !q.dense_csv.empty()) throw UsageError("--dense-csv needs --run or --controller");
+  check_parameters_used(parameters_given, q.actuator, q.sweep);
+  if (!q.dense_csv.empty()) check_output("--dense-csv", q.dense_csv);
 
   // What was given overrides the defaults of whichever study runs (they differ: see --help).
-  for (validate::CvodeOptions* cvode : {&o.cvode, &so.cvode}) {
+  for (validate::CvodeOptions* cvode : {&o.cvode, &q.so.cvode}) {
     cvode->method = o.cvode.method;
     if (rtol) cvode->rtol = *rtol;
     if (atol) cvode->atol = *atol;
   }
-  if (dense_points) o.dense_points = so.dense_points = *dense_points;
+  if (dense_points) o.dense_points = q.so.dense_points = *dense_points;
+}
 
-  set_activity(fmt::format("loading {}", source.describe()));
-  const sim::Scenario file_scenario = source.load();
-  if (sweep) {
-    so.parameters = o.parameters;
-    if (actuator) so.models = {*actuator};
-    set_activity(fmt::format("sweeping the sample times of {}", file_scenario.name));
-    const auto rows = validate::accuracy_sweep(file_scenario.arm, file_scenario.task, so);
-    fmt::print("scenario {}, arm {}\n", file_scenario.name, file_scenario.arm.name);
-    validate::print_sweep(stdout, rows, so);
-    return 0;
-  }
-  set_activity(run_file.empty() ? fmt::format("running {} with {}", file_scenario.name, controller)
-                                : fmt::format("reading the run {}", run_file.string()));
-  const sim::RunResult run =
-      run_file.empty() ? run_scenario(controller, file_scenario) : sim::read_run_csv(run_file);
+// --sweep: the accuracy sweep over the sample times.
+int sweep(ValidateRequest& q, const sim::Scenario& file_scenario) {
+  q.so.parameters = q.o.parameters;
+  if (q.actuator) q.so.models = {*q.actuator};
+  set_activity(fmt::format("sweeping the sample times of {}", file_scenario.name));
+  const auto rows = validate::accuracy_sweep(file_scenario.arm, file_scenario.task, q.so);
+  fmt::print("scenario {}, arm {}\n", file_scenario.name, file_scenario.arm.name);
+  validate::print_sweep(stdout, rows, q.so);
+  return 0;
+}
+
+// A run (read, or made with --controller) replayed through CVODE; its dense trajectory written
+// with --dense-csv.
+int replay(const ValidateRequest& q, const sim::Scenario& file_scenario) {
+  set_activity(q.run_file.empty()
+                   ? fmt::format("running {} with {}", file_scenario.name, q.controller)
+                   : fmt::format("reading the run {}", q.run_file.string()));
+  const sim::RunResult run = q.run_file.empty() ? run_scenario(q.controller, file_scenario)
+                                                : sim::read_run_csv(q.run_file);
   const sim::Scenario sc = sim::scenario_of_run(file_scenario, run);  // a run's --seed
-  check_dense_points(run, o.dense_points);
+  check_dense_points(run, q.o.dense_points);
   set_activity(fmt::format("replaying {} samples through CVODE", run.samples.size()));
-  const validate::ValidationReport report = validate::validate_run(sc, run, o);
+  const validate::ValidationReport report = validate::validate_run(sc, run, q.o);
   fmt::print("scenario {}, arm {}, controller {}{}\n", sc.name, sc.arm.name, run.controller,
-             run_file.empty() ? "" : fmt::format(" (run {})", run_file.string()));
+             q.run_file.empty() ? "" : fmt::format(" (run {})", q.run_file.string()));
   validate::print_validation(stdout, report);
-  if (!dense_csv.empty()) {
-    set_activity(fmt::format("writing {}", dense_csv.string()));
+  if (!q.dense_csv.empty()) {
+    set_activity(fmt::format("writing {}", q.dense_csv.string()));
     io::OutputFiles out;
-    out.write_with(dense_csv, [&](const std::filesystem::path& tmp) {
+    out.write_with(q.dense_csv, [&](const std::filesystem::path& tmp) {
       validate::write_dense_csv(tmp, report);
     });
     out.commit();
-    fmt::print("dense trajectory written to {}\n", dense_csv.string());
+    fmt::print("dense trajectory written to {}\n", q.dense_csv.string());
   }
   return 0;
+}
+
+int validate(const Arguments& args) {
+  ValidateRequest q;
+  read_request(args, q);
+  set_activity(fmt::format("loading {}", q.source.describe()));
+  const sim::Scenario file_scenario = q.source.load();
+  return q.sweep ? sweep(q, file_scenario) : replay(q, file_scenario);
 }
 
 }  // namespace

@@ -99,14 +99,49 @@ void BatchComparison::add(std::uint64_t seed, const RunResult& rmpc, const RunRe
   }
 }
 
+namespace {
+
+// Below the table: the completion-time and time-lost ratios, the runs not done and the pace.
+// Sorts `ratios` (the completion-time ratios of the scenarios both controllers finished).
+void print_ratios(std::FILE* out, const BatchComparison& b, std::vector<double>& ratios) {
+  const double worst_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+  const double mean_ratio = mean(ratios);
+  fmt::print(out,
+             "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
+             "worst {:.3f} (the paper: 0.603)\n",
+             ratios.size(), median(ratios), mean_ratio, worst_ratio);
+  std::vector<double> lost_ratios;
+  if (b.rmpc_no_objects && b.ssm_no_objects)
+    for (const BatchEntry& e : b.entries)
+      if (e.rmpc.task_done && e.ssm.task_done)
+        if (const std::optional<double> q = lost_ratio(e.rmpc.completion_time - *b.rmpc_no_objects,
+                                                       e.ssm.completion_time - *b.ssm_no_objects))
+          lost_ratios.push_back(*q);
+  if (lost_ratios.empty())
+    fmt::print(out, "time lost rmpc/ssm: no scenario in which the baseline lost {:g} s or more\n",
+               kLostRatioMinimum);
+  else
+    fmt::print(out,
+               "time lost rmpc/ssm over {} scenarios in which the baseline lost {:g} s or more: "
+               "median {:.3f}, worst {:.3f} (the target: median at most 0.3)\n",
+               lost_ratios.size(), kLostRatioMinimum, median(lost_ratios),
+               *std::max_element(lost_ratios.begin(), lost_ratios.end()));
+  for (const BatchEntry& e : b.entries)
+    for (const auto& [name, run] : {std::pair{"rmpc", &e.rmpc}, std::pair{"ssm", &e.ssm}})
+      if (!run->task_done)
+        fmt::print(out, "not done: seed {} {}: {}\n", e.seed, name, run->unfinished);
+  fmt::print(out, "simulated {:.0f} s in {:.1f} s: {:.1f}x real time\n", b.simulated_time,
+             b.wall_time, b.wall_time > 0 ? b.simulated_time / b.wall_time : 0.0);
+}
+
+}  // namespace
+
 void print_batch_table(std::FILE* out, const BatchComparison& b) {
   Column r = column(b, &BatchEntry::rmpc), s = column(b, &BatchEntry::ssm);
   std::vector<double> ratios;
   for (const BatchEntry& e : b.entries)
     if (e.rmpc.task_done && e.ssm.task_done)
       ratios.push_back(e.rmpc.completion_time / e.ssm.completion_time);
-  const double worst_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
-  const double mean_ratio = mean(ratios);
   std::vector<double> solves = b.rmpc_solve_ms;
 
   const auto n = b.entries.size();
@@ -166,32 +201,7 @@ void print_batch_table(std::FILE* out, const BatchComparison& b) {
       fmt::format("{}", s.predictions));
   row("monitor interventions", fmt::format("{}", r.interventions),
       fmt::format("{}", s.interventions));
-  fmt::print(out,
-             "completion time rmpc/ssm over {} scenarios done by both: median {:.3f}, mean {:.3f}, "
-             "worst {:.3f} (the paper: 0.603)\n",
-             ratios.size(), median(ratios), mean_ratio, worst_ratio);
-  std::vector<double> lost_ratios;
-  if (b.rmpc_no_objects && b.ssm_no_objects)
-    for (const BatchEntry& e : b.entries)
-      if (e.rmpc.task_done && e.ssm.task_done)
-        if (const std::optional<double> q = lost_ratio(e.rmpc.completion_time - *b.rmpc_no_objects,
-                                                       e.ssm.completion_time - *b.ssm_no_objects))
-          lost_ratios.push_back(*q);
-  if (lost_ratios.empty())
-    fmt::print(out, "time lost rmpc/ssm: no scenario in which the baseline lost {:g} s or more\n",
-               kLostRatioMinimum);
-  else
-    fmt::print(out,
-               "time lost rmpc/ssm over {} scenarios in which the baseline lost {:g} s or more: "
-               "median {:.3f}, worst {:.3f} (the target: median at most 0.3)\n",
-               lost_ratios.size(), kLostRatioMinimum, median(lost_ratios),
-               *std::max_element(lost_ratios.begin(), lost_ratios.end()));
-  for (const BatchEntry& e : b.entries)
-    for (const auto& [name, run] : {std::pair{"rmpc", &e.rmpc}, std::pair{"ssm", &e.ssm}})
-      if (!run->task_done)
-        fmt::print(out, "not done: seed {} {}: {}\n", e.seed, name, run->unfinished);
-  fmt::print(out, "simulated {:.0f} s in {:.1f} s: {:.1f}x real time\n", b.simulated_time,
-             b.wall_time, b.wall_time > 0 ? b.simulated_time / b.wall_time : 0.0);
+  print_ratios(out, b, ratios);
 }
 
 void write_batch_csv(const std::filesystem::path& path, const BatchComparison& b) {

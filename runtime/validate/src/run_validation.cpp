@@ -62,6 +62,34 @@ std::vector<sim::Cylinder> moved_objects(const sim::Scenario& sc, const sim::Run
   return out;
 }
 
+// The report's settings, its clearances at +inf until a sample lowers them.
+ValidationReport start_report(const sim::RunResult& run, const ValidationOptions& o) {
+  ValidationReport r;
+  r.actuator = o.actuator;
+  r.parameters = o.parameters;
+  r.cvode = o.cvode;
+  r.dt = run.dt;
+  r.samples = static_cast<int>(run.samples.size());
+  r.dense_points = o.dense_points;
+  r.sampled_clearance = r.substep_clearance = r.continuous_clearance =
+      std::numeric_limits<double>::infinity();
+  return r;
+}
+
+// The replayed state x against the run's sample s: the largest joint and P4 errors so far.
+void compare_sample(const sim::Scenario& sc, const State& x, const sim::Sample& s,
+                    ValidationReport& r) {
+  const Joints q = model::joints_of<double>(x);
+  for (int j = 0; j < 4; ++j)
+    r.joint_error[static_cast<std::size_t>(j)] =
+        std::max(r.joint_error[static_cast<std::size_t>(j)], std::abs(q[j] - s.x[j]));
+  const double e = (model::end_effector(sc.arm.links, q) - s.p4).norm();
+  if (e > r.p4_error) {
+    r.p4_error = e;
+    r.p4_error_t = s.t;
+  }
+}
+
 }  // namespace
 
 ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run,
@@ -86,14 +114,7 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
     return c;
   };
 
-  ValidationReport r;
-  r.actuator = o.actuator;
-  r.parameters = o.parameters;
-  r.cvode = o.cvode;
-  r.dt = dt;
-  r.samples = static_cast<int>(run.samples.size());
-  r.dense_points = o.dense_points;
-  r.sampled_clearance = r.substep_clearance = r.continuous_clearance = kInf;
+  ValidationReport r = start_report(run, o);
   ViolationTracker violations(XrConstraints::of(sc.arm));
   const std::size_t stride = std::max<std::size_t>(
       1, run.samples.size() / static_cast<std::size_t>(std::max(1, o.jacobian_points)));
@@ -116,15 +137,7 @@ ValidationReport validate_run(const sim::Scenario& sc, const sim::RunResult& run
   State x = f.at_rest(run.samples.front().x);
   for (std::size_t k = 0; k < run.samples.size(); ++k) {
     const sim::Sample& s = run.samples[k];
-    const Joints q = model::joints_of<double>(x);
-    for (int j = 0; j < 4; ++j)
-      r.joint_error[static_cast<std::size_t>(j)] =
-          std::max(r.joint_error[static_cast<std::size_t>(j)], std::abs(q[j] - s.x[j]));
-    const double e = (model::end_effector(sc.arm.links, q) - s.p4).norm();
-    if (e > r.p4_error) {
-      r.p4_error = e;
-      r.p4_error_t = s.t;
-    }
+    compare_sample(sc, x, s, r);
     r.sampled_clearance =
         std::min(r.sampled_clearance, clearance_at(s.t, model::arm_points(sc.arm.links, s.x)));
     r.substep_clearance = std::min(r.substep_clearance, s.clearance);
