@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   Solves on_paper, on_random;
   add_run(paper, pkg, on_paper);
   for (int i = 0; i < seeds; ++i)
-    add_run(rmpc::sim::reseeded(random, static_cast<std::uint64_t>(1 + i)), pkg, on_random);
+    add_run(rmpc::sim::reseeded(random, static_cast<std::uint64_t>(i) + 1), pkg, on_random);
 
   fmt::print(
       "The RMPC's solves in the closed loop (wall ms and Ipopt iterations per solve; targets: "

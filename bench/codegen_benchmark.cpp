@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
 
   const auto t0 = Clock::now();
   std::vector<Row> rows;
+  rows.reserve(horizons.size());
   for (int n : horizons) rows.push_back(measure(n));
 
   fmt::print(

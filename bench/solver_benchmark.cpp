@@ -217,6 +217,7 @@ struct Horizon {
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-function-size): the benchmark's tables, printed in order
 int main(int argc, char** argv) {
   std::string csv_path;
   int count = rmpc::solver::kReferenceInstances;

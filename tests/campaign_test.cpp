@@ -949,8 +949,10 @@ TEST_CASE("a campaign's run replays from --spec, --family and --seed with its st
     const rmpc::sim::Scenario sc = run_scenario(spec, f, 3);
     const RunRecord replay = make_record(family, 3, rmpc::report::load_report_run(csv, sc).run, sc,
                                          spec.assumed_max_speed);
+    // Copies: clang before 16 cannot capture a structured binding.
+    const std::string family_name = family, controller_name = controller;
     const auto row = std::find_if(stored.begin(), stored.end(), [&](const RunRecord& r) {
-      return r.family == family && r.seed == 3 && r.controller == controller;
+      return r.family == family_name && r.seed == 3 && r.controller == controller_name;
     });
     REQUIRE(row != stored.end());
     // Every figure the run's file gives: exactly, but for the times the reader rebuilds from the

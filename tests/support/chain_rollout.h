@@ -18,7 +18,7 @@ inline codegen::Function single_shooting_rollout(int n, double dt = 0.1) {
   model::Joints<Expr> x = x0;
   std::vector<Expr> p;
   for (int k = 0; k < n; ++k) {
-    x = model::euler_step<Expr>(x, u.segment<4>(4 * k), dt);
+    x = model::euler_step<Expr>(x, u.segment<4>(Eigen::Index{4} * k), dt);
     const auto p4 = model::end_effector<Expr>(model::LinkLengths{}, x);
     p.insert(p.end(), p4.begin(), p4.end());
   }

@@ -11,8 +11,8 @@ namespace rmpc_test {
 
 // <tmp>/rmpc_<test>_<pid>/<name>, emptied and created.
 inline std::filesystem::path scratch_dir(const std::string& test, const std::string& name = "") {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() /
-                                  ("rmpc_" + test + "_" + std::to_string(::getpid())) / name;
+  std::filesystem::path d = std::filesystem::temp_directory_path() /
+                            ("rmpc_" + test + "_" + std::to_string(::getpid())) / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

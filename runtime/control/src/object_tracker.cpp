@@ -100,9 +100,7 @@ ObjectMeasurement ObjectTracker::estimate(const ObjectMeasurement& o, double t) 
   // A report at the next sample continues the track (within half a sample, for rounding).
   const bool continued = tr.known && t - tr.last_seen <= 1.5 * sample_time_;
   tr.restarted = false;
-  if (!continued)
-    restart(tr, o, stamp);
-  else if (stamp > tr.frames[tr.latest].stamp && !advance(tr, o, stamp, a_max))
+  if (!continued || (stamp > tr.frames[tr.latest].stamp && !advance(tr, o, stamp, a_max)))
     restart(tr, o, stamp);
   tr.last_seen = t;
   const Frame& latest = tr.frames[tr.latest];

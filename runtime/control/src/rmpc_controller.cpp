@@ -158,6 +158,7 @@ bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
   return true;
 }
 
+// NOLINTNEXTLINE(readability-function-size): one pass over the objects, each threat in turn
 RmpcController::Threat RmpcController::assess(const Measurement& m) {
   Threat t;
   const double r_eff = arm_.reach_tightened();

@@ -55,8 +55,8 @@ bool repeats(const control::ObjectMeasurement& o, const Eigen::Vector2d& positio
 // how far (m) any point of the arm can be from where it is at the interval's end.
 struct SafetyMonitor::Path {
   int size = 0;
-  std::array<Joints, 2 * kPointsPerPhase> q;
-  std::array<double, 2 * kPointsPerPhase> t_end, slack;
+  std::array<Joints, std::size_t{2} * kPointsPerPhase> q;
+  std::array<double, std::size_t{2} * kPointsPerPhase> t_end, slack;
 };
 
 SafetyMonitor::SafetyMonitor(const model::LinkLengths& links, double link_radius, double dt,

@@ -58,7 +58,7 @@ ActuatorFunctions::ActuatorFunctions(model::ActuatorModel model,
     for (int j = 0; j < (g == rhs_ ? 3 : 2); ++j) out = std::max(out, nnz(g->sparsity_out(j)));
   }
   work_.resize(static_cast<std::size_t>(work));
-  sparse_.resize(static_cast<std::size_t>(3 * out));
+  sparse_.resize(3 * static_cast<std::size_t>(out));
 }
 
 State ActuatorFunctions::at_rest(const Joints& q) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "rmpc/model/feasible_set.h"
 
@@ -24,8 +25,8 @@ std::array<double, XrConstraints::kCount> XrConstraints::residuals(
     const model::Joints<double>& q, const Eigen::Vector3d& p4) const {
   std::array<double, kCount> r{};
   for (int j = 0; j < 4; ++j) {
-    r[static_cast<std::size_t>(2 * j)] = joints[static_cast<std::size_t>(j)].lower - q[j];
-    r[static_cast<std::size_t>(2 * j + 1)] = q[j] - joints[static_cast<std::size_t>(j)].upper;
+    r[2 * static_cast<std::size_t>(j)] = joints[static_cast<std::size_t>(j)].lower - q[j];
+    r[2 * static_cast<std::size_t>(j) + 1] = q[j] - joints[static_cast<std::size_t>(j)].upper;
   }
   r[8] = std::hypot(p4[0], p4[1]) - set.reach_radius;  // in metres, not squared as in the NLP
   r[9] = model::floor_residual(p4, set.floor);
@@ -55,7 +56,7 @@ void ViolationTracker::sample(double t, const model::Joints<double>& q, const Ei
   for (std::size_t i = 0; i < v_.size(); ++i) {
     v_[i].sampled_depth = std::max(v_[i].sampled_depth, r[i]);
     sample_start_[i] = r[i];
-    interval_max_[i] = -INFINITY;
+    interval_max_[i] = -std::numeric_limits<double>::infinity();
   }
   if (!started_) {
     for (std::size_t i = 0; i < v_.size(); ++i) {
