@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -300,9 +301,10 @@ CallResult<T> call_c(const Function& f, CFunction<T>* cf,
   return r;
 }
 
-// |c - r| <= rtol * max(|r|, floor): floor = 0 asks for plain relative agreement; in single
-// precision floor is the output's largest magnitude, as cancellation makes small entries lose
-// their relative accuracy.
+// |c - r| <= rtol * max(|r|, floor): floor = 0 asks for plain relative agreement; otherwise floor
+// is the output's largest magnitude, as cancellation makes small entries lose their relative
+// accuracy: in single precision, and in double precision where the C's sines and cosines (within
+// 2 ulps of <math.h>'s, which the interpreter calls) feed a Jacobian entry that cancels to zero.
 struct Mismatch {
   int output = -1, element = -1;
   double c = 0, ref = 0;
@@ -689,9 +691,9 @@ TEST_CASE("emitted C compiles warning-free with gcc and clang and matches the in
     }
     SECTION(cat({"single- and multiple-shooting rollouts, ", lib.compiler})) {
       check_function<double>(find(c.package, "rollout"), *lib.so, "rmpc_rollout", rng, 10, -1, 1,
-                             1e-12, false);
+                             1e-12, true);
       check_function<double>(find(c.package, "shooting"), *lib.so, "rmpc_shooting", rng, 10, -1, 1,
-                             1e-12, false);
+                             1e-12, true);
     }
     SECTION(cat({"corner cases of the calling convention, ", lib.compiler})) {
       for (const char* name : {"copy", "constant", "nothing", "empty_out"})
@@ -709,7 +711,7 @@ TEST_CASE("emitted C compiles warning-free with gcc and clang and matches the in
       for (int j = 0; j < f.n_out(); ++j) out.emplace_back(static_cast<std::size_t>(f.nnz_out(j)));
       for (auto& o : out) res.push_back(o.data());
       REQUIRE(call(arg.data(), res.data()) == 0);
-      CHECK(compare(out, f(args), 1e-12, false).output < 0);
+      CHECK(compare(out, f(args), 1e-12, true).output < 0);
     }
   }
 }
@@ -854,7 +856,7 @@ TEST_CASE("null result pointers skip outputs") {
       CHECK_FALSE(r.overran);  // also: the skipped outputs were not written
       if (only >= 0)
         CHECK(compare({r.out[static_cast<std::size_t>(only)]},
-                      {ref[static_cast<std::size_t>(only)]}, 1e-12, false)
+                      {ref[static_cast<std::size_t>(only)]}, 1e-12, true)
                   .output < 0);
     }
     // Every other output.
@@ -863,7 +865,7 @@ TEST_CASE("null result pointers skip outputs") {
     const auto r = call_c<double>(f, cf, args, want);
     CHECK_FALSE(r.overran);
     for (std::size_t j = 1; j < want.size(); j += 2)
-      CHECK(compare({r.out[j]}, {ref[j]}, 1e-12, false).output < 0);
+      CHECK(compare({r.out[j]}, {ref[j]}, 1e-12, true).output < 0);
   }
   // The interpreter follows the same convention.
   std::vector<const double*> arg;
@@ -929,6 +931,78 @@ TEST_CASE("two packages with different prefixes link into one shared object") {
         CHECK(both(0.5) == Approx(0.5 * 2.0 + std::exp(0.5)).epsilon(1e-6));
       }
     }
+  }
+}
+
+TEST_CASE("the sine and cosine of one operand are one call, within 2 ulps of <math.h>") {
+  const Expr x = Expr::symbol("x");
+  const Function f("trig", {{"x", {x}}}, {{"s", sin(x)}, {"c", cos(x)}});
+  CodeGenerator gen("trig", CodeGenOptions{"tr_", CodeGenOptions::Real::kDouble, {}});
+  gen.add(f);
+  const std::string src = gen.source();
+  CHECK(src.find("  tr_sin_cos(a0[0], &t") != std::string::npos);
+  CHECK(src.find("= sin(a0") == std::string::npos);
+  CHECK(src.find("= cos(a0") == std::string::npos);
+  // Single precision calls <math.h> (a compiler may still merge the two into sincosf).
+  CodeGenerator single("trig", CodeGenOptions{"tr_", CodeGenOptions::Real::kFloat, {}});
+  single.add(f);
+  CHECK(single.source().find("sin_cos") == std::string::npos);
+  CHECK(single.source().find("sinf(a0[0])") != std::string::npos);
+  // Without a pair there is no such function (it would be unused).
+  CodeGenerator lone("trig", CodeGenOptions{"tr_", CodeGenOptions::Real::kDouble, {}});
+  lone.add(Function("s", {{"x", {x}}}, {{"s", sin(x)}}));
+  CHECK(lone.source().find("sin_cos") == std::string::npos);
+
+  // Arguments: a fine grid through the fast range and past its end (|x| < 256 and beyond), the
+  // doubles nearest to multiples of pi/2 (where the reduction cancels) and their neighbours,
+  // tiny and subnormal values, signed zeros, infinities and NaN.
+  std::vector<double> xs;
+  for (int i = -300000; i <= 300000; ++i) xs.push_back(i * 1e-3);
+  for (int k = -170; k <= 170; ++k) {
+    double lo = k * 1.5707963267948966, hi = lo;
+    for (int j = 0; j < 20; ++j) {
+      xs.push_back(lo);
+      xs.push_back(hi);
+      lo = std::nextafter(lo, -HUGE_VAL);
+      hi = std::nextafter(hi, HUGE_VAL);
+    }
+  }
+  for (int e = -1074; e <= 8; ++e)
+    for (double m : {1.0, -1.0, 1.7, -1.3}) xs.push_back(std::ldexp(m, e));
+  for (double v : {0.0, -0.0, 255.99999999999997, 256.0, -256.0, 1e22, HUGE_VAL, -HUGE_VAL,
+                   std::numeric_limits<double>::quiet_NaN()})
+    xs.push_back(v);
+
+  auto ulps = [](double got, double want) {
+    if (got == want) return 0.0;
+    const double a = std::abs(want);
+    return std::abs(got - want) / (std::nextafter(a, HUGE_VAL) - a);
+  };
+  const std::vector<Library> libs = build_libraries("trig", gen, {});
+  for (const Library& lib : libs) {
+    require_compiled(lib);
+    INFO("compiler: " << lib.compiler);
+    auto* cf = lib.so->get<CFunction<double>>("tr_trig");
+    double worst_s = 0, worst_c = 0;
+    int wrong_special = 0;
+    for (double v : xs) {
+      double s = 0, c = 0;
+      const double* arg[1] = {&v};
+      double* res[2] = {&s, &c};
+      REQUIRE(cf(arg, res, nullptr) == 0);
+      const double ws = std::sin(v), wc = std::cos(v);
+      if (!std::isfinite(v) || v == 0) {
+        wrong_special += !(std::isnan(ws) ? std::isnan(s) : s == ws) ||
+                         std::signbit(s) != std::signbit(ws) ||
+                         !(std::isnan(wc) ? std::isnan(c) : c == wc);
+        continue;
+      }
+      worst_s = std::max(worst_s, ulps(s, ws));
+      worst_c = std::max(worst_c, ulps(c, wc));
+    }
+    CHECK(wrong_special == 0);
+    CHECK(worst_s <= 2.0);
+    CHECK(worst_c <= 2.0);
   }
 }
 
@@ -1057,7 +1131,9 @@ TEST_CASE("the emitted source allocates nothing, has no mutable globals, include
     for (std::size_t at = line.find("static"); at != std::string::npos;
          at = line.find("static", at + 1)) {
       ++statics;
-      CHECK(line.compare(at, 13, "static const ") == 0);
+      // Const data, or the package's sine and cosine function (which keeps no state).
+      CHECK((line.compare(at, 13, "static const ") == 0 ||
+             line.rfind("static void rmpc_sin_cos(double x, double* s, double* c) {", 0) == 0));
     }
     // A file-scope declaration (not a function) must be const data.
     if (!line.empty() && line[0] != ' ' && line[0] != '#' && line[0] != '/' && line[0] != '}' &&
@@ -1091,11 +1167,13 @@ TEST_CASE("invalid names throw std::invalid_argument") {
     CHECK_THROWS_AS(gen.add(fn(bad)), std::invalid_argument);
   }
   gen.add(fn("f"));
-  CHECK_THROWS_AS(gen.add(fn("f")), std::invalid_argument);       // twice
-  CHECK_THROWS_AS(gen.add(fn("F")), std::invalid_argument);       // P_F_SZ_W twice
-  CHECK_THROWS_AS(gen.add(fn("f_n_in")), std::invalid_argument);  // a query of f
-  CHECK_THROWS_AS(gen.add(fn("real_t")), std::invalid_argument);  // p_real_t
-  CHECK_THROWS_AS(gen.add(fn("sp0")), std::invalid_argument);     // p_sp0, a sparsity array
+  CHECK_THROWS_AS(gen.add(fn("f")), std::invalid_argument);        // twice
+  CHECK_THROWS_AS(gen.add(fn("F")), std::invalid_argument);        // P_F_SZ_W twice
+  CHECK_THROWS_AS(gen.add(fn("f_n_in")), std::invalid_argument);   // a query of f
+  CHECK_THROWS_AS(gen.add(fn("real_t")), std::invalid_argument);   // p_real_t
+  CHECK_THROWS_AS(gen.add(fn("sp0")), std::invalid_argument);      // p_sp0, a sparsity array
+  CHECK_THROWS_AS(gen.add(fn("sin_cos")), std::invalid_argument);  // the package's p_sin_cos
+  CHECK_THROWS_AS(gen.add_array("sin_cos", std::vector<int>{1}), std::invalid_argument);
   CHECK_NOTHROW(gen.add(fn("g")));
   CHECK_NOTHROW(gen.add(fn("sin")));  // p_sin is fine with a prefix...
   CodeGenerator bare("pkg", CodeGenOptions{"", CodeGenOptions::Real::kDouble, {}});

@@ -117,13 +117,83 @@ std::string literal(double v, bool single) {
 
 constexpr int kSlotsPerLine = 16;
 
+// The package's own sine-and-cosine function (double precision): <prefix>sin_cos.
+std::string sin_cos_name(const std::string& prefix) {
+  return prefix + "sin_cos";
+}
+
+// Its definition. The sine and cosine of one argument share one reduction by pi/2 and then
+// evaluate both Taylor polynomials on [-pi/4, pi/4] (to x^17 and x^16: truncation below 0.01
+// ulp), within 2 ulps of the correctly rounded values, as the tests check against <math.h>.
+// k = x 2/pi rounded to an integer by adding and subtracting 1.5 * 2^52 (the cast rounds to
+// double, so C99's rules for excess precision keep it exact); pi/2 is split into parts of 33, 33
+// and 53 bits, so that k times the first two is exact and x - k * part1 is exact (Sterbenz).
+// Tiny arguments (where sin x rounds to x), |x| >= 256 and non-finite ones go to <math.h>.
+// A static function, not a macro: the compiler decides whether to inline it.
+std::string sin_cos_definition(const std::string& name) {
+  return fmt::format(
+      R"(static void {}(double x, double* s, double* c) {{
+  const double ax = fabs(x);
+  int n;
+  unsigned q;
+  double k, r, z, z2, z4, ps, pc, sr, cr, sq, cq;
+  if (!(ax >= 7.450580596923828e-09 && ax < 256.0)) {{
+    *s = sin(x);
+    *c = cos(x);
+    return;
+  }}
+  k = (double)(x * 0.63661977236758138 + 6755399441055744.0) - 6755399441055744.0;
+  n = (int)k;
+  r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11) - k * 2.0222662487959506e-21;
+  z = r * r;
+  z2 = z * z;
+  z4 = z2 * z2;
+  ps = ((-0.16666666666666666 + z * 0.0083333333333333332) +
+        z2 * (-0.00019841269841269841 + z * 2.7557319223985893e-06)) +
+       z4 * ((-2.505210838544172e-08 + z * 1.6059043836821613e-10) +
+             z2 * (-7.6471637318198164e-13 + z * 2.8114572543455206e-15));
+  pc = ((0.041666666666666664 + z * -0.0013888888888888889) +
+        z2 * (2.4801587301587302e-05 + z * -2.7557319223985888e-07)) +
+       z4 * ((2.08767569878681e-09 + z * -1.1470745597729725e-11) + z2 * 4.7794773323873853e-14);
+  sr = r + (r * z) * ps;
+  cr = (1.0 - 0.5 * z) + z2 * pc;
+  q = (unsigned)n & 3u;
+  sq = (q & 1u) ? cr : sr;
+  cq = (q & 1u) ? sr : cr;
+  *s = (q & 2u) ? -sq : sq;
+  *c = ((q + 1u) & 2u) ? -cq : cq;
+}}
+
+)",
+      name);
+}
+
+// Whether instructions k and k + 1 are the sine and the cosine (in either order) of one operand:
+// emission puts such pairs side by side (Algorithm::build).
+bool is_sin_cos_pair(const std::vector<Instruction>& ins, std::size_t k) {
+  if (k + 1 >= ins.size()) return false;
+  const Instruction& a = ins[k];
+  const Instruction& b = ins[k + 1];
+  if (a.kind != Instruction::Kind::kCompute || b.kind != Instruction::Kind::kCompute) return false;
+  const bool sc = a.op == Op::kSin && b.op == Op::kCos, cs = a.op == Op::kCos && b.op == Op::kSin;
+  return (sc || cs) && a.arg[0].kind == b.arg[0].kind && a.arg[0].index == b.arg[0].index &&
+         a.arg[0].element == b.arg[0].element;
+}
+
+bool has_sin_cos_pair(const Algorithm& alg) {
+  for (std::size_t k = 0; k < alg.instructions.size(); ++k)
+    if (is_sin_cos_pair(alg.instructions, k)) return true;
+  return false;
+}
+
 class FunctionWriter {
  public:
   FunctionWriter(const Function& f, const CodeGenOptions& o, std::string real)
       : f_(f),
         single_(o.real == CodeGenOptions::Real::kFloat),
         real_(std::move(real)),
-        cname_(o.prefix + f.name()) {}
+        cname_(o.prefix + f.name()),
+        sin_cos_(sin_cos_name(o.prefix)) {}
 
   std::string operand(const Operand& a) const {
     switch (a.kind) {
@@ -204,12 +274,20 @@ class FunctionWriter {
         fmt::format_to(out_it, "{}t{}", j > k ? ", " : "", j);
       fmt::format_to(out_it, ";\n");
     }
-    for (const Instruction& ins : alg.instructions) {
-      if (ins.kind == Instruction::Kind::kOutput)
+    for (std::size_t k = 0; k < alg.instructions.size(); ++k) {
+      const Instruction& ins = alg.instructions[k];
+      if (!single_ && is_sin_cos_pair(alg.instructions, k)) {
+        const Instruction& other = alg.instructions[k + 1];
+        const bool sin_first = ins.op == Op::kSin;
+        fmt::format_to(out_it, "  {}({}, &t{}, &t{});\n", sin_cos_, operand(ins.arg[0]),
+                       sin_first ? ins.dest : other.dest, sin_first ? other.dest : ins.dest);
+        ++k;
+      } else if (ins.kind == Instruction::Kind::kOutput) {
         fmt::format_to(out_it, "  if (r{}) r{}[{}] = {};\n", ins.dest, ins.dest, ins.element,
                        operand(ins.arg[0]));
-      else
+      } else {
         fmt::format_to(out_it, "  t{} = {};\n", ins.dest, expression(ins));
+      }
     }
     fmt::format_to(out_it, "  return 0;\n}}\n\n");
   }
@@ -219,6 +297,7 @@ class FunctionWriter {
   bool single_;
   std::string real_;
   std::string cname_;
+  std::string sin_cos_;
 };
 
 int work_macro_value(int work_size) {
@@ -284,6 +363,7 @@ void CodeGenerator::add(const Function& f) {
     if (id == real_type()) fail(id, "the package's real type");
     if (id == include_guard(prefix, basename_)) fail(id, "the package's include guard");
     if (is_sparsity_array(id, prefix)) fail(id, "the name of a sparsity pattern");
+    if (id == sin_cos_name(prefix)) fail(id, "the package's sine and cosine function");
   }
   const std::set<std::string> mine(symbols.begin(), symbols.end());
   for (const auto& g : functions_)
@@ -345,7 +425,7 @@ void CodeGenerator::add_data(Data d) {
   };
   if (is_reserved(id)) fail("a name reserved by C or <math.h>");
   if (id == real_type() || macro == include_guard(prefix, basename_) ||
-      is_sparsity_array(id, prefix))
+      is_sparsity_array(id, prefix) || id == sin_cos_name(prefix))
     fail("a name the package uses itself");
   for (const auto& g : functions_)
     for (const std::string& sym : function_symbols(prefix, g))
@@ -464,6 +544,13 @@ std::string CodeGenerator::source() const {
     for (int j = 0; j < f.n_out(); ++j) sp_out[k].push_back(pattern(f.sparsity_out(j)));
   }
   fmt::format_to(it, "\n");
+
+  if (options_.real == CodeGenOptions::Real::kDouble) {
+    bool pairs = false;
+    for (std::size_t k = 0; k < functions_.size() && !pairs; ++k)
+      pairs = custom_[k].definition.empty() && has_sin_cos_pair(functions_[k].algorithm());
+    if (pairs) fmt::format_to(it, "{}", sin_cos_definition(sin_cos_name(options_.prefix)));
+  }
 
   const std::string real = real_type();
   for (std::size_t k = 0; k < functions_.size(); ++k) {

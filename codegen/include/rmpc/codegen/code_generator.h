@@ -4,7 +4,8 @@
 //   int <prefix><name>(const real_t** arg, real_t** res, real_t* w);
 // with its work size, inputs, outputs and their compressed-column sparsity queryable, and the
 // sizes also as macros so firmware can allocate statically. The body is the function's
-// Algorithm, straight-line, one statement per instruction. Output is deterministic.
+// Algorithm, straight-line, one statement per instruction; in double precision the sine and
+// cosine of one operand are one call of the package's <prefix>sin_cos. Output is deterministic.
 #pragma once
 
 #include <filesystem>
