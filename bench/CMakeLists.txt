@@ -14,8 +14,11 @@ endforeach()
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE rmpc::solver rmpc::default_arm_n20 default_arm_n10
                                                default_arm_n40 default_arm_n80 default_arm_n160 fmt::fmt
-                                               rmpc::allocator
+                                               rmpc::nlp rmpc::config rmpc::allocator
                                                rmpc::compile_options)
+# The operations per callback, from the generator itself, for the default arm.
+target_compile_definitions(solver_benchmark
+  PRIVATE RMPC_DEFAULT_ARM="${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml")
 
 # closed_loop_benchmark: the RMPC's solve times and iterations in the closed loop, on the paper's
 # case and a seeded batch, as rmpc simulate runs them (with the command line's libraries).

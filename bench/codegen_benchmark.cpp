@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "casadi_reference.h"
 #include "chain_rollout.h"
 #include "rmpc/codegen/code_generator.h"
 #include "rmpc/codegen/differentiation.h"
@@ -123,15 +124,8 @@ std::string us(double s) {
 }  // namespace
 
 // The reference problem paper-rmpc for the default arm at N = 20: the operations emitted per
-// function beside the instruction counts of CasADi 3.7.2's SX CodeGenerator for the same NLP
-// (a reference from outside: CasADi is not a dependency, so they are constants here).
+// function beside the instruction counts of CasADi 3.7.2's SX CodeGenerator for the same NLP.
 void print_reference_problem_operations() {
-  struct Reference {
-    const char* name;
-    int casadi;
-  };
-  constexpr Reference kCasadi[] = {
-      {"f", 325}, {"grad_f", 327}, {"g", 1770}, {"jac_g", 2362}, {"hess_l", 5305}};
   const auto arm = rmpc::config::load_arm_config(RMPC_DEFAULT_ARM);
   const auto package = rmpc::nlp::solver_package(
       rmpc::nlp::make_nlp(rmpc::nlp::Formulation::kPaperRmpc, arm.rmpc_options(20)), "ops", {});
@@ -140,12 +134,12 @@ void print_reference_problem_operations() {
       "instructions for the same NLP (target: no more). CasADi counts its input, output and "
       "constant instructions too; 'with writes' adds the output stores to the operations.\n\n"
       "| function | operations | with writes | CasADi | ratio |\n|---|---:|---:|---:|---:|\n");
-  for (const Reference& r : kCasadi)
+  for (const auto& r : rmpc::bench::kCasadiReference)
     for (const Function& f : package.functions())
-      if (f.name() == r.name) {
+      if (f.name() == r.function) {
         const auto with_writes = static_cast<int>(f.algorithm().instructions.size());
-        fmt::print("| {} | {} | {} | {} | {:.2f} |\n", r.name, f.n_operations(), with_writes,
-                   r.casadi, static_cast<double>(with_writes) / r.casadi);
+        fmt::print("| {} | {} | {} | {} | {:.2f} |\n", r.function, f.n_operations(), with_writes,
+                   r.instructions, static_cast<double>(with_writes) / r.instructions);
       }
 }
 

@@ -4,7 +4,9 @@
 // milliseconds and mean iterations of the 200 cold instances (and writes the reference run to
 // --csv FILE), how often the iteration counts agree, where the time goes, the linear solver
 // alone on the matrices Ipopt factored, the cost per horizon N = 10 .. 160, a receding-horizon
-// sequence warm- against cold-started, and the cost of each generated callback.
+// sequence warm- against cold-started, and each generated callback: the operations emitted
+// beside CasADi's instructions and the nanoseconds per call beside the target
+// (--callbacks-only: that part alone).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,11 +20,16 @@
 #include <string>
 #include <vector>
 
+#include "casadi_reference.h"
 #include "default_arm_n10.h"
 #include "default_arm_n160.h"
 #include "default_arm_n20.h"
 #include "default_arm_n40.h"
 #include "default_arm_n80.h"
+#include "rmpc/codegen/function.h"
+#include "rmpc/config/arm_config.h"
+#include "rmpc/nlp/formulation.h"
+#include "rmpc/nlp/package_source.h"
 #include "rmpc/solver/nlp_solver.h"
 #include "rmpc/solver/reference_instances.h"
 #include "rmpc/solver/sparse_ldl.h"
@@ -93,18 +100,97 @@ void print_header() {
              "p90 ms", "max ms", "cpu ms", "iters", "ms/iter");
 }
 
-// Nanoseconds per call of one generated function, at the point w, p (and sigma, lambda).
-double ns_per_call(const rmpc::solver::PackageFunction& fn, const double** arg, int n_out) {
-  std::vector<double> out(static_cast<std::size_t>(n_out)),
-      work(static_cast<std::size_t>(std::max(1, fn.work_size)));
-  double* res[1] = {out.data()};
-  int reps = 1000;
-  for (;;) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r) fn.eval(arg, res, work.data());
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (s > 0.05) return 1e9 * s / reps;
-    reps *= 4;
+// Nanoseconds per call of the generated functions at one point. Each round times every function
+// once, over enough calls to last at least 2 ms, one function after the other, so that a load
+// that comes and goes touches all of them alike; a load can only add time, so the best round is
+// the cost of the call itself, and the median says how much the load moved it.
+struct CallTiming {
+  double best_ns = 0, median_ns = 0;
+};
+std::vector<CallTiming> time_calls(const std::vector<const rmpc::solver::PackageFunction*>& fns,
+                                   const std::vector<int>& n_out, const double** arg, int rounds) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::vector<double>> out, work;
+  std::vector<int> reps;
+  for (std::size_t k = 0; k < fns.size(); ++k) {
+    out.emplace_back(static_cast<std::size_t>(n_out[k]));
+    work.emplace_back(static_cast<std::size_t>(std::max(1, fns[k]->work_size)));
+  }
+  auto seconds = [&](std::size_t k, int n) {
+    double* res[1] = {out[k].data()};
+    const auto t0 = Clock::now();
+    for (int r = 0; r < n; ++r) fns[k]->eval(arg, res, work[k].data());
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  for (std::size_t k = 0; k < fns.size(); ++k) {
+    int n = 16;
+    while (seconds(k, n) < 2e-3) n *= 2;
+    reps.push_back(n);
+  }
+  std::vector<std::vector<double>> ns(fns.size());
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t k = 0; k < fns.size(); ++k)
+      ns[k].push_back(1e9 * seconds(k, reps[k]) / reps[k]);
+  std::vector<CallTiming> t;
+  for (const auto& v : ns) t.push_back({*std::min_element(v.begin(), v.end()), percentile(v, 0.5)});
+  return t;
+}
+
+// The generated callbacks at instance 0's solution: the operations the generator emits for the
+// checked-in package (generated_drift_test keeps the two the same) beside CasADi's instructions,
+// and the time per call beside CasADi's and the target.
+void print_callbacks(NlpSolver& reference) {
+  const SolverPackage& pkg = reference.package();
+  const auto p0 = rmpc::solver::reference_instance(0);
+  reference.solve(p0);
+  const auto& sol = reference.solution();
+  const double sigma = 1.0;
+  const double* arg[4] = {sol.w.data(), p0.data(), &sigma, sol.lambda.data()};
+  auto function = [&](const std::string& name) -> const rmpc::solver::PackageFunction* {
+    if (name == "f") return &pkg.f();
+    if (name == "grad_f") return &pkg.grad_f();
+    if (name == "g") return &pkg.g();
+    if (name == "jac_g") return &pkg.jac_g();
+    if (name == "hess_l") return &pkg.hess_l();
+    throw std::invalid_argument("solver_benchmark: no callback '" + name + "'");
+  };
+  std::vector<const rmpc::solver::PackageFunction*> fns;
+  for (const auto& ref : rmpc::bench::kCasadiReference) fns.push_back(function(ref.function));
+  std::vector<int> n_out;
+  for (const auto* fn : fns) n_out.push_back(fn->nnz());
+  constexpr int kRounds = 31;
+  const std::vector<CallTiming> t = time_calls(fns, n_out, arg, kRounds);
+
+  const auto arm = rmpc::config::load_arm_config(RMPC_DEFAULT_ARM);
+  const auto generator = rmpc::nlp::solver_package(
+      rmpc::nlp::make_nlp(rmpc::nlp::Formulation::kPaperRmpc, arm.rmpc_options(pkg.horizon())),
+      "ops", {});
+  fmt::print(
+      "\nGenerated callbacks at instance 0's solution, N = {}: operations emitted (and with the "
+      "output stores) against CasADi 3.7.2's SX instructions (target: no more); ns per call, the "
+      "best of {} interleaved rounds of at least 2 ms each (median beside it), against CasADi's "
+      "generated C (target: 0.8 of it for g, jac_g, hess_l)\n",
+      pkg.horizon(), kRounds);
+  fmt::print("  {:<7} {:>6} {:>7} {:>7} {:>6}  {:>7} {:>7} {:>7} {:>6}  {}\n", "", "ops", "+writes",
+             "CasADi", "ratio", "ns", "median", "CasADi", "ratio", "target");
+  for (std::size_t k = 0; k < fns.size(); ++k) {
+    const auto& ref = rmpc::bench::kCasadiReference[k];
+    int ops = -1, with_writes = -1;
+    for (const auto& f : generator.functions())
+      if (f.name() == ref.function) {
+        ops = f.n_operations();
+        with_writes = static_cast<int>(f.algorithm().instructions.size());
+      }
+    const std::string ops_verdict = with_writes <= ref.instructions ? "met" : "NOT met";
+    std::string ns_target = "-";
+    if (ref.target_ns > 0)
+      ns_target = fmt::format("<= {:.0f} ns: {}", ref.target_ns,
+                              t[k].best_ns <= ref.target_ns ? "met" : "NOT met");
+    fmt::print(
+        "  {:<7} {:>6} {:>7} {:>7} {:>6.2f}  {:>7.0f} {:>7.0f} {:>7.0f} {:>6.2f}  ops {}; {}\n",
+        ref.function, ops, with_writes, ref.instructions,
+        static_cast<double>(with_writes) / ref.instructions, t[k].best_ns, t[k].median_ns, ref.ns,
+        t[k].best_ns / ref.ns, ops_verdict, ns_target);
   }
 }
 
@@ -220,17 +306,21 @@ struct Horizon {
 int main(int argc, char** argv) {
   std::string csv_path;
   int count = rmpc::solver::kReferenceInstances;
+  bool callbacks_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--csv" && i + 1 < argc) {
       csv_path = argv[++i];
     } else if (a == "--instances" && i + 1 < argc) {
       count = std::clamp(std::stoi(argv[++i]), 1, rmpc::solver::kReferenceInstances);
+    } else if (a == "--callbacks-only") {
+      callbacks_only = true;
     } else {
       fmt::print(stderr,
-                 "usage: solver_benchmark [--csv FILE] [--instances K]\n"
-                 "  --csv FILE      write instance,iters,obj,status,ms of the reference run\n"
-                 "  --instances K   solve the first K of the 200 instances (default 200)\n");
+                 "usage: solver_benchmark [--csv FILE] [--instances K] [--callbacks-only]\n"
+                 "  --csv FILE        write instance,iters,obj,status,ms of the reference run\n"
+                 "  --instances K     solve the first K of the 200 instances (default 200)\n"
+                 "  --callbacks-only  only the generated callbacks' operations and times\n");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -245,6 +335,10 @@ int main(int argc, char** argv) {
       "paper-rmpc, default arm, N = {}: {} variables, {} constraints, jac_g nnz {}, "
       "hess_l nnz {}; allocator {}\n\n",
       pkg.horizon(), pkg.n_w(), pkg.n_g(), pkg.jac_g().nnz(), pkg.hess_l().nnz(), RMPC_ALLOCATOR);
+  if (callbacks_only) {
+    print_callbacks(reference);
+    return 0;
+  }
 
   // 1. Cold solves: the contract's options (MUMPS) and the tuned ones (the sparse LDL^T).
   const Batch ref = solve_all(reference, count);
@@ -382,31 +476,6 @@ int main(int argc, char** argv) {
       warm_rh.runs.size());
 
   // 5. Callbacks at instance 0's solution.
-  reference.solve(rmpc::solver::reference_instance(0));
-  const auto& sol = reference.solution();
-  const auto p0 = rmpc::solver::reference_instance(0);
-  const double sigma = 1.0;
-  const double* arg[4] = {sol.w.data(), p0.data(), &sigma, sol.lambda.data()};
-  // The targets: 0.8 of CasADi 3.7.2's generated C for the same NLP, measured on this kind of
-  // machine in one run with the same timing loop (f and grad_f have none).
-  struct Callback {
-    const char* name;
-    const rmpc::solver::PackageFunction& fn;
-    int n_out;
-    double target_ns;
-  };
-  const Callback callbacks[] = {{"f", pkg.f(), 1, NAN},
-                                {"grad_f", pkg.grad_f(), pkg.n_w(), NAN},
-                                {"g", pkg.g(), pkg.n_g(), 915},
-                                {"jac_g", pkg.jac_g(), pkg.jac_g().nnz(), 1200},
-                                {"hess_l", pkg.hess_l(), pkg.hess_l().nnz(), 1190}};
-  fmt::print("\nGenerated callbacks at instance 0 (ns per call; target: 0.8 of CasADi's)\n");
-  for (const Callback& c : callbacks) {
-    const double ns = ns_per_call(c.fn, arg, c.n_out);
-    fmt::print("  {:<7} {:>8.0f}   nnz {:<6}{}\n", c.name, ns, c.n_out,
-               std::isnan(c.target_ns) ? std::string()
-                                       : fmt::format("target <= {:.0f}: {}", c.target_ns,
-                                                     ns <= c.target_ns ? "met" : "NOT met"));
-  }
+  print_callbacks(reference);
   return 0;
 }
