@@ -122,12 +122,13 @@ std::string sin_cos_name(const std::string& prefix) {
   return prefix + "sin_cos";
 }
 
-// Its definition. The sine and cosine of one argument share one reduction by pi/2 and then
-// evaluate both Taylor polynomials on [-pi/4, pi/4] (to x^17 and x^16: truncation below 0.01
-// ulp), within 2 ulps of the correctly rounded values, as the tests check against <math.h>.
-// k = x 2/pi rounded to an integer by adding and subtracting 1.5 * 2^52 (the cast rounds to
-// double, so C99's rules for excess precision keep it exact); pi/2 is split into parts of 33, 33
-// and 53 bits, so that k times the first two is exact and x - k * part1 is exact (Sterbenz).
+// Its definition. The sine and cosine of one argument share one reduction by pi/2, to r in
+// [-pi/4, pi/4], and then evaluate sin r = r + r^3 P(r^2) and cos r = 1 - r^2/2 + r^4 Q(r^2), P
+// and Q of degree 5 fitted to them in high precision (Chebyshev fits, errors below 0.1 ulp of
+// the results): within 2 ulps of the correctly rounded values, as the tests check against
+// <math.h>. k = x 2/pi rounded to an integer by adding and subtracting 1.5 * 2^52 (the cast rounds
+// to double, so C99's rules for excess precision keep it exact); pi/2 is split into parts of 33,
+// 33 and 53 bits, so that k times the first two is exact and x - k * part1 is exact (Sterbenz).
 // Tiny arguments (where sin x rounds to x), |x| >= 256 and non-finite ones go to <math.h>.
 // A static function, not a macro: the compiler decides whether to inline it.
 std::string sin_cos_definition(const std::string& name) {
@@ -148,13 +149,12 @@ std::string sin_cos_definition(const std::string& name) {
   z = r * r;
   z2 = z * z;
   z4 = z2 * z2;
-  ps = ((-0.16666666666666666 + z * 0.0083333333333333332) +
-        z2 * (-0.00019841269841269841 + z * 2.7557319223985893e-06)) +
-       z4 * ((-2.505210838544172e-08 + z * 1.6059043836821613e-10) +
-             z2 * (-7.6471637318198164e-13 + z * 2.8114572543455206e-15));
-  pc = ((0.041666666666666664 + z * -0.0013888888888888889) +
-        z2 * (2.4801587301587302e-05 + z * -2.7557319223985888e-07)) +
-       z4 * ((2.08767569878681e-09 + z * -1.1470745597729725e-11) + z2 * 4.7794773323873853e-14);
+  ps = (-0.16666666666666666 + z * 0.008333333333330948) +
+       z2 * (-0.00019841269836756774 + z * 2.7557316101617874e-06) +
+       z4 * (-2.505113165023518e-08 + z * 1.5918115263265974e-10);
+  pc = (0.041666666666666664 + z * -0.0013888888888887398) +
+       z2 * (2.480158729876456e-05 + z * -2.7557317271145144e-07) +
+       z4 * (2.087614614655861e-09 + z * -1.1382623647474604e-11);
   sr = r + (r * z) * ps;
   cr = (1.0 - 0.5 * z) + z2 * pc;
   q = (unsigned)n & 3u;
