@@ -20,6 +20,37 @@ static const int loop_arm_n2_sp10[] = {26, 1, 0, 26, 0, 1, 2, 3, 4, 5, 6, 7, 8, 
 static const int loop_arm_n2_sp11[] = {26, 24, 0, 3, 6, 9, 10, 12, 14, 16, 17, 22, 27, 32, 35, 38, 41, 44, 45, 47, 49, 51, 52, 56, 60, 64, 66, 0, 4, 5, 1, 6, 7, 2, 8, 9, 3, 4, 5, 6, 7, 8, 9, 11, 0, 10, 11, 12, 13, 1, 10, 11, 12, 14, 2, 10, 11, 12, 15, 3, 10, 16, 13, 17, 18, 14, 19, 20, 15, 21, 22, 16, 17, 18, 19, 20, 21, 22, 24, 13, 23, 24, 25, 14, 23, 24, 25, 15, 23, 24, 25, 16, 23};
 static const int loop_arm_n2_sp12[] = {24, 24, 0, 0, 0, 0, 0, 0, 0, 0, 0, 4, 7, 9, 10, 10, 10, 10, 10, 10, 10, 10, 10, 14, 17, 19, 20, 8, 9, 10, 11, 9, 10, 11, 10, 11, 11, 20, 21, 22, 23, 21, 22, 23, 22, 23, 23};
 
+static void loop_arm_n2_sin_cos(double x, double* s, double* c) {
+  const double ax = fabs(x);
+  int n;
+  unsigned q;
+  double k, r, z, z2, z4, ps, pc, sr, cr, sq, cq;
+  if (!(ax >= 7.450580596923828e-09 && ax < 256.0)) {
+    *s = sin(x);
+    *c = cos(x);
+    return;
+  }
+  k = (double)(x * 0.63661977236758138 + 6755399441055744.0) - 6755399441055744.0;
+  n = (int)k;
+  r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11) - k * 2.0222662487959506e-21;
+  z = r * r;
+  z2 = z * z;
+  z4 = z2 * z2;
+  ps = (-0.16666666666666666 + z * 0.008333333333330948) +
+       z2 * (-0.00019841269836756774 + z * 2.7557316101617874e-06) +
+       z4 * (-2.505113165023518e-08 + z * 1.5918115263265974e-10);
+  pc = (0.041666666666666664 + z * -0.0013888888888887398) +
+       z2 * (2.480158729876456e-05 + z * -2.7557317271145144e-07) +
+       z4 * (2.087614614655861e-09 + z * -1.1382623647474604e-11);
+  sr = r + (r * z) * ps;
+  cr = (1.0 - 0.5 * z) + z2 * pc;
+  q = (unsigned)n & 3u;
+  sq = (q & 1u) ? cr : sr;
+  cq = (q & 1u) ? sr : cr;
+  *s = (q & 2u) ? -sq : sq;
+  *c = ((q + 1u) & 2u) ? -cq : cq;
+}
+
 int loop_arm_n2_loop_stage_f(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t** res, loop_arm_n2_real_t* w) {
   const loop_arm_n2_real_t* a2 = arg[2];
   const loop_arm_n2_real_t* a3 = arg[3];
@@ -174,19 +205,15 @@ int loop_arm_n2_loop_stage_g(const loop_arm_n2_real_t** arg, loop_arm_n2_real_t*
   t0 = -a2[2];
   t0 = t0 - a2[6];
   if (r0) r0[9] = t0;
-  t0 = sin(a2[11]);
-  t1 = cos(a2[11]);
-  t2 = cos(a2[9]);
-  t3 = sin(a2[9]);
+  loop_arm_n2_sin_cos(a2[11], &t0, &t1);
+  loop_arm_n2_sin_cos(a2[9], &t3, &t2);
   t2 = t2 * 2.0;
   t4 = t0 * t2;
-  t5 = sin(a2[8]);
-  t6 = cos(a2[8]);
+  loop_arm_n2_sin_cos(a2[8], &t5, &t6);
   t5 = t5 * (-2.5);
   t7 = t0 * t5;
   t4 = t4 + t7;
-  t7 = sin(a2[10]);
-  t8 = cos(a2[10]);
+  loop_arm_n2_sin_cos(a2[10], &t7, &t8);
   t0 = t0 * t7;
   t0 = t4 + t0;
   t0 = t0 * t0;
@@ -276,21 +303,17 @@ int loop_arm_n2_loop_stage_jac_g(const loop_arm_n2_real_t** arg, loop_arm_n2_rea
   if (r0) r0[25] = 1.0;
   if (r0) r0[29] = 1.0;
   if (r0) r0[33] = 1.0;
-  t0 = sin(a2[11]);
-  t1 = cos(a2[11]);
-  t2 = cos(a2[9]);
-  t3 = sin(a2[9]);
+  loop_arm_n2_sin_cos(a2[11], &t0, &t1);
+  loop_arm_n2_sin_cos(a2[9], &t3, &t2);
   t2 = t2 * 2.0;
   if (r0) r0[27] = t2;
   if (r0) r0[28] = t2;
   t4 = t0 * t2;
-  t5 = sin(a2[8]);
-  t6 = cos(a2[8]);
+  loop_arm_n2_sin_cos(a2[8], &t5, &t6);
   t7 = t5 * (-2.5);
   t8 = t0 * t7;
   t4 = t4 + t8;
-  t8 = sin(a2[10]);
-  t9 = cos(a2[10]);
+  loop_arm_n2_sin_cos(a2[10], &t8, &t9);
   if (r0) r0[31] = t8;
   if (r0) r0[32] = t8;
   t10 = t0 * t8;
@@ -377,10 +400,8 @@ int loop_arm_n2_loop_stage_hess_l(const loop_arm_n2_real_t** arg, loop_arm_n2_re
   (void)w;
   loop_arm_n2_real_t t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15;
   loop_arm_n2_real_t t16, t17, t18, t19, t20, t21, t22, t23;
-  t0 = cos(a2[8]);
-  t1 = sin(a2[8]);
-  t2 = sin(a2[11]);
-  t3 = cos(a2[11]);
+  loop_arm_n2_sin_cos(a2[8], &t1, &t0);
+  loop_arm_n2_sin_cos(a2[11], &t2, &t3);
   t4 = (-2.5) * t0;
   t5 = t2 * t4;
   t5 = t5 + t5;
@@ -396,13 +417,11 @@ int loop_arm_n2_loop_stage_hess_l(const loop_arm_n2_real_t** arg, loop_arm_n2_re
   t6 = 2.5 * t5;
   t4 = t4 - t6;
   t4 = t0 * t4;
-  t6 = sin(a2[10]);
-  t7 = cos(a2[10]);
+  loop_arm_n2_sin_cos(a2[10], &t6, &t7);
   t8 = t3 * t6;
   t9 = t1 * (-2.5);
   t10 = t3 * t9;
-  t11 = cos(a2[9]);
-  t12 = sin(a2[9]);
+  loop_arm_n2_sin_cos(a2[9], &t12, &t11);
   t13 = t11 * 2.0;
   t14 = t3 * t13;
   t15 = t10 + t14;
