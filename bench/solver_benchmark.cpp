@@ -112,6 +112,9 @@ std::vector<CallTiming> time_calls(const std::vector<const rmpc::solver::Package
   using Clock = std::chrono::steady_clock;
   std::vector<std::vector<double>> out, work;
   std::vector<int> reps;
+  out.reserve(fns.size());
+  work.reserve(fns.size());
+  reps.reserve(fns.size());
   for (std::size_t k = 0; k < fns.size(); ++k) {
     out.emplace_back(static_cast<std::size_t>(n_out[k]));
     work.emplace_back(static_cast<std::size_t>(std::max(1, fns[k]->work_size)));
@@ -128,10 +131,12 @@ std::vector<CallTiming> time_calls(const std::vector<const rmpc::solver::Package
     reps.push_back(n);
   }
   std::vector<std::vector<double>> ns(fns.size());
+  for (auto& v : ns) v.reserve(static_cast<std::size_t>(rounds));
   for (int round = 0; round < rounds; ++round)
     for (std::size_t k = 0; k < fns.size(); ++k)
       ns[k].push_back(1e9 * seconds(k, reps[k]) / reps[k]);
   std::vector<CallTiming> t;
+  t.reserve(ns.size());
   for (const auto& v : ns) t.push_back({*std::min_element(v.begin(), v.end()), percentile(v, 0.5)});
   return t;
 }
@@ -155,8 +160,10 @@ void print_callbacks(NlpSolver& reference) {
     throw std::invalid_argument("solver_benchmark: no callback '" + name + "'");
   };
   std::vector<const rmpc::solver::PackageFunction*> fns;
+  fns.reserve(std::size(rmpc::bench::kCasadiReference));
   for (const auto& ref : rmpc::bench::kCasadiReference) fns.push_back(function(ref.function));
   std::vector<int> n_out;
+  n_out.reserve(fns.size());
   for (const auto* fn : fns) n_out.push_back(fn->nnz());
   constexpr int kRounds = 31;
   const std::vector<CallTiming> t = time_calls(fns, n_out, arg, kRounds);
@@ -303,8 +310,10 @@ struct Horizon {
 
 }  // namespace
 
+namespace {
+
 // NOLINTNEXTLINE(readability-function-size): the benchmark's tables, printed in order
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string csv_path;
   int count = rmpc::solver::kReferenceInstances;
   bool callbacks_only = false;
@@ -479,4 +488,18 @@ int main(int argc, char** argv) {
   // 5. Callbacks at instance 0's solution.
   print_callbacks(reference);
   return 0;
+}
+
+}  // namespace
+
+// A failure (a package that does not load, a bad argument) is a message and exit status 1.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fputs("solver_benchmark: ", stderr);
+    std::fputs(e.what(), stderr);
+    std::fputs("\n", stderr);
+    return 1;
+  }
 }
