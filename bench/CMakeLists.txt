@@ -14,8 +14,8 @@ endforeach()
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE rmpc::solver rmpc::default_arm_n20 default_arm_n10
                                                default_arm_n40 default_arm_n80 default_arm_n160 fmt::fmt
-                                               rmpc::nlp rmpc::config rmpc::allocator
-                                               rmpc::compile_options)
+                                               rmpc::nlp rmpc::config rmpc::solver_test_support
+                                               rmpc::allocator rmpc::compile_options)
 # The operations per callback, from the generator itself, for the default arm.
 target_compile_definitions(solver_benchmark
   PRIVATE RMPC_DEFAULT_ARM="${PROJECT_SOURCE_DIR}/examples/arms/default-arm.toml")

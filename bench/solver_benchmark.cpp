@@ -16,6 +16,7 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,21 +27,22 @@
 #include "default_arm_n20.h"
 #include "default_arm_n40.h"
 #include "default_arm_n80.h"
+#include "kkt_capture.h"
+#include "reference_instances.h"
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/nlp/formulation.h"
 #include "rmpc/nlp/package_source.h"
 #include "rmpc/solver/nlp_solver.h"
-#include "rmpc/solver/reference_instances.h"
 #include "rmpc/solver/sparse_ldl.h"
 
 namespace {
 
 using rmpc::solver::IpoptOptions;
-using rmpc::solver::KktMatrix;
 using rmpc::solver::NlpSolver;
 using rmpc::solver::SolverPackage;
 using rmpc::solver::SolveSummary;
+using rmpc_test::KktMatrix;
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -76,10 +78,10 @@ struct Batch {
 
 Batch solve_all(NlpSolver& solver, int count) {
   Batch b;
-  rmpc::solver::ReferenceInstanceSettings settings;
+  rmpc_test::ReferenceInstanceSettings settings;
   settings.horizon = solver.package().horizon();
   for (int i = 0; i < count; ++i)
-    b.runs.push_back(solver.solve(rmpc::solver::reference_instance(i, settings)));
+    b.runs.push_back(solver.solve(rmpc_test::reference_instance(i, settings)));
   return b;
 }
 
@@ -141,7 +143,7 @@ std::vector<CallTiming> time_calls(const std::vector<const rmpc::solver::Package
 // and the time per call beside CasADi's and the target.
 void print_callbacks(NlpSolver& reference) {
   const SolverPackage& pkg = reference.package();
-  const auto p0 = rmpc::solver::reference_instance(0);
+  const auto p0 = rmpc_test::reference_instance(0);
   reference.solve(p0);
   const auto& sol = reference.solution();
   const double sigma = 1.0;
@@ -260,15 +262,17 @@ struct TunedRun {
 };
 TunedRun run_tuned(NlpSolver& solver, int count, int captured) {
   TunedRun t;
-  rmpc::solver::ReferenceInstanceSettings settings;
+  rmpc_test::ReferenceInstanceSettings settings;
   settings.horizon = solver.package().horizon();
   std::vector<KktMatrix> matrices;
   const auto calls0 = rmpc::solver::ma27_calls();
+  std::optional<rmpc_test::KktCapture> capture;
+  capture.emplace(matrices);
   for (int i = 0; i < count; ++i) {
-    rmpc::solver::capture_factorizations(i < captured ? &matrices : nullptr);
-    t.batch.runs.push_back(solver.solve(rmpc::solver::reference_instance(i, settings)));
+    if (i == captured) capture.reset();
+    t.batch.runs.push_back(solver.solve(rmpc_test::reference_instance(i, settings)));
   }
-  rmpc::solver::capture_factorizations(nullptr);
+  capture.reset();
   const auto calls1 = rmpc::solver::ma27_calls();
   const double iters = t.batch.mean_iters() * static_cast<double>(t.batch.runs.size());
   t.factorizations_per_iter =
@@ -306,14 +310,14 @@ struct Horizon {
 // NOLINTNEXTLINE(readability-function-size): the benchmark's tables, printed in order
 int main(int argc, char** argv) {
   std::string csv_path;
-  int count = rmpc::solver::kReferenceInstances;
+  int count = rmpc_test::kReferenceInstances;
   bool callbacks_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--csv" && i + 1 < argc) {
       csv_path = argv[++i];
     } else if (a == "--instances" && i + 1 < argc) {
-      count = std::clamp(std::stoi(argv[++i]), 1, rmpc::solver::kReferenceInstances);
+      count = std::clamp(std::stoi(argv[++i]), 1, rmpc_test::kReferenceInstances);
     } else if (a == "--callbacks-only") {
       callbacks_only = true;
     } else {
@@ -447,7 +451,7 @@ int main(int argc, char** argv) {
     std::vector<double> x0;
     rmpc::solver::Solution previous, previous_mumps;
     for (int t = 0; t < steps; ++t) {
-      const auto p = rmpc::solver::receding_horizon_step(i, t, x0);
+      const auto p = rmpc_test::receding_horizon_step(i, t, x0);
       const SolveSummary c = tuned.solve(p);
       const auto cold_w = tuned.solution().w;
       if (t > 0) {

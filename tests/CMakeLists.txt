@@ -25,12 +25,15 @@ target_compile_definitions(code_generator_test PRIVATE
   RMPC_TEST_CLANG="$<$<BOOL:${RMPC_TEST_CLANG}>:${RMPC_TEST_CLANG}>")
 
 # The solver packages and the Ipopt runtime (the reference problem).
-rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::nlp rmpc::config
-                                  rmpc::test_support)
-rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver rmpc::test_support)
-rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder)
+rmpc_add_test(solver_package_test LIBS rmpc::default_arm_n20 rmpc::solver_test_support rmpc::nlp
+                                  rmpc::config rmpc::test_support)
+rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver_test_support
+                              rmpc::test_support)
+rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder
+                                  rmpc::solver_test_support)
 find_package(LAPACK REQUIRED)  # the dense LDL^T the sparse one is tested against
-rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver Eigen3::Eigen LAPACK::LAPACK)
+rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver_test_support Eigen3::Eigen
+                              LAPACK::LAPACK)
 foreach(t solver_package_test package_builder_test)
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
@@ -161,7 +164,7 @@ foreach(n 1 3 20)
 endforeach()
 rmpc_add_test(loop_package_test LIBS rmpc::default_arm_n20 rmpc::default_arm_whole_n20 arm_n1
               arm_n3 loop_arm_n1 loop_arm_n3 loop_arm_n20 arm_whole_n1 arm_whole_n3
-              loop_arm_whole_n1 loop_arm_whole_n3 loop_arm_whole_n20 rmpc::solver
+              loop_arm_whole_n1 loop_arm_whole_n3 loop_arm_whole_n20 rmpc::solver_test_support
               rmpc::test_support)
 
 # A 2-stage loop package against tests/golden/loop_arm_n2.c, byte for byte (the command that

@@ -22,8 +22,8 @@
 #include "loop_arm_whole_n20.h"
 #include "loop_arm_whole_n3.h"
 #include "package_eval.h"
+#include "reference_instances.h"
 #include "rmpc/solver/nlp_solver.h"
-#include "rmpc/solver/reference_instances.h"
 
 namespace {
 
@@ -119,9 +119,9 @@ TEST_CASE("the loop form of whole-arm-rmpc equals the straight-line form for N =
 TEST_CASE("Ipopt over the loop form finds the straight-line form's solutions") {
   NlpSolver straight(RMPC_SOLVER_PACKAGE(default_arm_n20_));
   NlpSolver loop(RMPC_SOLVER_PACKAGE(loop_arm_n20_));
-  for (int i = 0; i < rmpc::solver::kReferenceInstances; i += 20) {
+  for (int i = 0; i < rmpc_test::kReferenceInstances; i += 20) {
     INFO("instance " << i);
-    const auto p = rmpc::solver::reference_instance(i);
+    const auto p = rmpc_test::reference_instance(i);
     const auto a = straight.solve(p);
     const auto b = loop.solve(p);
     REQUIRE(a.status == 0);

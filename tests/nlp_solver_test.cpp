@@ -8,8 +8,8 @@
 
 #include "default_arm_n20.h"
 #include "package_eval.h"
+#include "reference_instances.h"
 #include "rmpc/solver/nlp_solver.h"
-#include "rmpc/solver/reference_instances.h"
 
 namespace {
 
@@ -65,9 +65,9 @@ KktResidual kkt(const SolverPackage& pkg, const Solution& s, const std::vector<d
 
 TEST_CASE("every reference instance converges to a KKT point") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_));
-  for (int i = 0; i < rmpc::solver::kReferenceInstances; ++i) {
+  for (int i = 0; i < rmpc_test::kReferenceInstances; ++i) {
     INFO("instance " << i);
-    const auto p = rmpc::solver::reference_instance(i);
+    const auto p = rmpc_test::reference_instance(i);
     const auto s = solver.solve(p);
     REQUIRE(s.status == 0);  // Solve_Succeeded
     CHECK(s.iterations > 0);
@@ -88,7 +88,7 @@ TEST_CASE("a warm start never needs more iterations than a cold start on the rec
     Solution previous;
     for (int t = 0; t < 30; ++t) {
       INFO("sequence " << i << " step " << t);
-      const auto p = rmpc::solver::receding_horizon_step(i, t, x0);
+      const auto p = rmpc_test::receding_horizon_step(i, t, x0);
       const auto cold = solver.solve(p);
       REQUIRE(cold.success);
       const auto cold_w = solver.solution().w;
@@ -158,7 +158,7 @@ TEST_CASE("each warm-start option set solves with its own options") {
                    IpoptOptions::warm_start(1e-2, 1e-1));
   const int near = solver.add_warm_options(IpoptOptions::warm_start());
   CHECK(near == 1);
-  const auto p = rmpc::solver::reference_instance(0);
+  const auto p = rmpc_test::reference_instance(0);
   REQUIRE(solver.solve(p).success);
   const Solution at = solver.solution();
   // From the solution itself: the defaults' small push and mu_init need about no iteration, the
@@ -183,22 +183,22 @@ TEST_CASE("misuse of the solver is reported") {
       Catch::Contains("tol"));
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_));
   CHECK_THROWS_WITH(solver.solve({1.0, 2.0}), Catch::Contains("26 parameters, got 2"));
-  CHECK_THROWS_WITH(solver.solve(rmpc::solver::reference_instance(0), Solution{}),
+  CHECK_THROWS_WITH(solver.solve(rmpc_test::reference_instance(0), Solution{}),
                     Catch::Contains("warm start"));
-  CHECK_THROWS_WITH(rmpc::solver::reference_instance(200), Catch::Contains("200"));
+  CHECK_THROWS_WITH(rmpc_test::reference_instance(200), Catch::Contains("200"));
 }
 
 TEST_CASE("an iteration limit is a failure with Ipopt's status, not an exception") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_),
                    IpoptOptions::reference().set("max_iter", 2));
-  const auto s = solver.solve(rmpc::solver::reference_instance(0));
+  const auto s = solver.solve(rmpc_test::reference_instance(0));
   CHECK_FALSE(s.success);
   CHECK(std::string(s.status_name) == "Maximum_Iterations_Exceeded");
 }
 
 TEST_CASE("an iteration limit counts a warm solve and its cold retry together") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
-  const auto p = rmpc::solver::reference_instance(0);
+  const auto p = rmpc_test::reference_instance(0);
   const auto free = solver.solve(p);
   REQUIRE(free.success);
   REQUIRE(free.iterations > 3);
@@ -236,7 +236,7 @@ TEST_CASE("an iteration limit counts a warm solve and its cold retry together") 
 
 TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
-  const auto p = rmpc::solver::reference_instance(0);
+  const auto p = rmpc_test::reference_instance(0);
   REQUIRE(solver.solve(p).success);
   const rmpc::solver::Solution start = NlpSolver::shifted(solver.solution(), solver.package());
   solver.set_time_limit(1e-6);  // over at the first iteration's end

@@ -18,10 +18,10 @@
 #include <stdexcept>
 
 #include "default_arm_n20.h"
+#include "reference_instances.h"
 #include "rmpc/builder/package_builder.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/solver/nlp_solver.h"
-#include "rmpc/solver/reference_instances.h"
 
 namespace {
 
@@ -62,7 +62,7 @@ fs::path manifest_of(const fs::path& so) {
 
 // g at the initial guess of reference instance 3: one call into w0 and one into g of the package.
 std::vector<double> g_at_w0(const rmpc::solver::SolverPackage& pkg) {
-  const auto p = rmpc::solver::reference_instance(3, {pkg.horizon(), 0.2, 0.1, 4.97});
+  const auto p = rmpc_test::reference_instance(3, {pkg.horizon(), 0.2, 0.1, 4.97});
   std::vector<double> work(static_cast<std::size_t>(pkg.max_work_size()) + 1);
   std::vector<double> w(static_cast<std::size_t>(pkg.w0().nnz()));
   std::vector<double> g(static_cast<std::size_t>(pkg.g().nnz()));
@@ -82,7 +82,7 @@ void solves_as_linked(const rmpc::solver::SolverPackage& package) {
   CHECK(loaded.package().hess_l().nnz() == linked.package().hess_l().nnz());
   CHECK(g_at_w0(loaded.package()) == g_at_w0(linked.package()));
   for (int i = 0; i < 5; ++i) {
-    const auto p = rmpc::solver::reference_instance(i * 17);
+    const auto p = rmpc_test::reference_instance(i * 17);
     const auto a = loaded.solve(p), b = linked.solve(p);
     CHECK(a.status == b.status);
     CHECK(a.iterations == b.iterations);
@@ -137,7 +137,7 @@ TEST_CASE("a package compiled at run time solves exactly as the linked one") {
   CHECK(other.hash != hash);
   CHECK(other.library.package().horizon() == 10);
   CHECK(rmpc::solver::NlpSolver(other.library.package())
-            .solve(rmpc::solver::reference_instance(3, {10, 0.2, 0.1, 4.97}))
+            .solve(rmpc_test::reference_instance(3, {10, 0.2, 0.1, 4.97}))
             .success);
   // The closed loop's problem is another package, with its own name and layout.
   o.horizon = 0;

@@ -8,12 +8,12 @@
 
 #include "default_arm_n20.h"
 #include "package_eval.h"
+#include "reference_instances.h"
 #include "rmpc/codegen/function.h"
 #include "rmpc/config/arm_config.h"
 #include "rmpc/nlp/package_source.h"
 #include "rmpc/nlp/paper_rmpc.h"
 #include "rmpc/nlp/whole_arm_rmpc.h"
-#include "rmpc/solver/reference_instances.h"
 #include "rmpc/solver/solver_package.h"
 
 namespace {
@@ -183,7 +183,7 @@ TEST_CASE(
 }
 
 TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x0") {
-  const auto p = rmpc::solver::reference_instance(7);
+  const auto p = rmpc_test::reference_instance(7);
   const auto w0 = eval(package().w0(), {p.data()});
   for (int k = 0; k < 20; ++k)
     for (int i = 0; i < 12; ++i) {
@@ -197,7 +197,7 @@ TEST_CASE("generated derivatives agree with central finite differences") {
   std::mt19937 rng(42);
   const double h = 1e-6, sigma = 0.7;
   for (int trial = 0; trial < 3; ++trial) {
-    const auto p = rmpc::solver::reference_instance(trial * 31);
+    const auto p = rmpc_test::reference_instance(trial * 31);
     auto w = random_w(rng);
     std::vector<double> lambda(static_cast<std::size_t>(pkg.n_g()));
     for (auto& l : lambda) l = std::uniform_real_distribution<double>(-2, 2)(rng);
@@ -255,7 +255,7 @@ TEST_CASE("the generated C matches the symbolic problem it came from") {
   const rmpc::codegen::Function f("fg", {{"w", nlp.w}, {"p", nlp.p}}, {{"f", nlp.f}, {"g", nlp.g}});
   std::mt19937 rng(7);
   for (int trial = 0; trial < 10; ++trial) {
-    const auto p = rmpc::solver::reference_instance(trial);
+    const auto p = rmpc_test::reference_instance(trial);
     const auto w = random_w(rng);
     const auto ref = f({w, p});
     CHECK(eval(package().f(), {w.data(), p.data()})[0] == Approx(ref[0][0]).epsilon(1e-12));

@@ -10,8 +10,9 @@
 #include <random>
 
 #include "default_arm_n20.h"
+#include "kkt_capture.h"
+#include "reference_instances.h"
 #include "rmpc/solver/nlp_solver.h"
-#include "rmpc/solver/reference_instances.h"
 #include "rmpc/solver/sparse_ldl.h"
 
 extern "C" {
@@ -176,10 +177,11 @@ TEST_CASE("on the matrices Ipopt factors the sparse LDL^T has LAPACK's inertia")
   // Instance 57 ends on systems whose pivots, in AMD's order, cancel: the delays are exercised.
   rmpc::solver::NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_),
                                  rmpc::solver::IpoptOptions::tuned());
-  std::vector<rmpc::solver::KktMatrix> captured;
-  rmpc::solver::capture_factorizations(&captured);
-  const auto summary = solver.solve(rmpc::solver::reference_instance(57));
-  rmpc::solver::capture_factorizations(nullptr);
+  std::vector<rmpc_test::KktMatrix> captured;
+  const auto summary = [&] {
+    const rmpc_test::KktCapture capture(captured);
+    return solver.solve(rmpc_test::reference_instance(57));
+  }();
   REQUIRE(summary.success);
   REQUIRE(captured.size() >= static_cast<std::size_t>(summary.iterations));
   int delayed = 0, singular = 0;
@@ -231,9 +233,9 @@ TEST_CASE("inside Ipopt the sparse LDL^T reaches MUMPS' solutions on the 200 ins
   NlpSolver ldl(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
   NlpSolver mumps(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::reference());
   int same_iterations = 0;
-  for (int i = 0; i < rmpc::solver::kReferenceInstances; ++i) {
+  for (int i = 0; i < rmpc_test::kReferenceInstances; ++i) {
     INFO("instance " << i);
-    const auto p = rmpc::solver::reference_instance(i);
+    const auto p = rmpc_test::reference_instance(i);
     const auto a = ldl.solve(p), b = mumps.solve(p);
     REQUIRE(a.status == 0);
     CHECK_FALSE(a.linear_solver_fallback);

@@ -3,7 +3,7 @@ find_package(Ipopt REQUIRED)
 find_package(AMD REQUIRED)
 
 add_library(rmpc_solver src/ipopt_clock.cpp src/layout_block.cpp src/ldl_kernel.cpp src/ma27_ldl.cpp
-  src/nlp_solver.cpp src/package_library.cpp src/package_tnlp.cpp src/reference_instances.cpp
+  src/nlp_solver.cpp src/package_library.cpp src/package_tnlp.cpp
   src/solver_package.cpp src/sparse_ldl.cpp)
 add_library(rmpc::solver ALIAS rmpc_solver)
 target_include_directories(rmpc_solver

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 #include <vector>
 
 #include "ldl_kernel.h"
@@ -25,17 +26,6 @@ constexpr int kHeader = 8;           // magic0, magic1, n, nz, id, nnz_c, nnz_l,
 
 std::atomic<int> g_next_id{1};
 std::atomic<long long> g_factorizations{0}, g_solves{0};
-std::vector<KktMatrix>* g_capture = nullptr;
-
-void capture(int n, int nz, const int* irn, const int* icn, const double* a, double pivtol) {
-  KktMatrix m{n, std::vector<int>(irn, irn + nz), std::vector<int>(icn, icn + nz),
-              std::vector<double>(a, a + nz), pivtol};
-  for (int k = 0; k < nz; ++k) {
-    --m.rows[static_cast<std::size_t>(k)];
-    --m.cols[static_cast<std::size_t>(k)];
-  }
-  g_capture->push_back(std::move(m));
-}
 
 // The analysis of each sparsity pattern: AMD's ordering and the symbolic factorization over it.
 // Ipopt calls MA27AD at the start of every solve, with the same pattern each time for a given
@@ -175,7 +165,6 @@ void ma27bd(ipfint* N, ipfint* NZ, const ipfint* irn, const ipfint* icn, double*
     info[1] = static_cast<int>(nz + s.reals());
     return;
   }
-  if (g_capture) capture(n, nz, irn, icn, a, cntl[0]);
   g_factorizations.fetch_add(1, std::memory_order_relaxed);
   auto r = ldl::factor(s, ldl::layout(s, iw + kHeader), ldl::layout(s, a + nz), a, cntl[0]);
   // A vanished pivot is delayed (ldl::reorder), in IKEEP (3N entries: perm, id, delays,
@@ -222,8 +211,9 @@ Ma27Calls ma27_calls() {
   return {g_factorizations.load(), g_solves.load()};
 }
 
-void capture_factorizations(std::vector<KktMatrix>* sink) {
-  g_capture = sink;
+Ma27Routines sparse_ldl_ma27() {
+  static_assert(std::is_same_v<ipfint, int>, "Ma27Routines spells Ipopt's Fortran integer int");
+  return {&ma27ad, &ma27bd, &ma27cd, &ma27id};
 }
 
 }  // namespace rmpc::solver

@@ -59,16 +59,18 @@ struct Ma27Calls {
 };
 Ma27Calls ma27_calls();
 
-// A matrix Ipopt factors, as 0-based triplets (duplicates and both triangles, as Ipopt passes
-// them), and the pivot tolerance it asked for.
-struct KktMatrix {
-  int n = 0;
-  std::vector<int> rows, cols;
-  std::vector<double> values;
-  double pivtol = 0.0;
+// The MA27 routines that register_sparse_ldl_with_ipopt installs, with HSL's argument lists
+// (ipfint is int), for a program that installs wrappers around them with LSL_setMA27: the tests
+// and the benchmarks record the matrices Ipopt factors so.
+struct Ma27Routines {
+  void (*ad)(int* n, int* nz, const int* irn, const int* icn, int* iw, int* liw, int* ikeep,
+             int* iw1, int* nsteps, int* iflag, int* icntl, double* cntl, int* info, double* ops);
+  void (*bd)(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
+             int* ikeep, int* nsteps, int* maxfrt, int* iw1, int* icntl, double* cntl, int* info);
+  void (*cd)(int* n, double* a, int* la, int* iw, int* liw, double* w, int* maxfrt, double* rhs,
+             int* iw1, int* nsteps, int* icntl, double* cntl);
+  void (*id)(int* icntl, double* cntl);
 };
-// While set, every matrix factored through the MA27 interface is appended to *sink (nullptr
-// stops). Not synchronised: set it only while one thread solves.
-void capture_factorizations(std::vector<KktMatrix>* sink);
+Ma27Routines sparse_ldl_ma27();
 
 }  // namespace rmpc::solver

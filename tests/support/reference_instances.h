@@ -5,7 +5,7 @@
 
 #include <vector>
 
-namespace rmpc::solver {
+namespace rmpc_test {
 
 struct ReferenceInstanceSettings {
   int horizon = 20;
@@ -25,4 +25,4 @@ std::vector<double> reference_instance(int i, const ReferenceInstanceSettings& s
 std::vector<double> receding_horizon_step(int i, int t, const std::vector<double>& x0,
                                           const ReferenceInstanceSettings& settings = {});
 
-}  // namespace rmpc::solver
+}  // namespace rmpc_test

@@ -1,4 +1,4 @@
-#include "rmpc/solver/reference_instances.h"
+#include "reference_instances.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace rmpc::solver {
+namespace rmpc_test {
 
 std::vector<double> reference_instance(int i, const ReferenceInstanceSettings& s) {
   return receding_horizon_step(i, 0, {}, s);
@@ -34,4 +34,4 @@ std::vector<double> receding_horizon_step(int i, int t, const std::vector<double
   return p;
 }
 
-}  // namespace rmpc::solver
+}  // namespace rmpc_test
