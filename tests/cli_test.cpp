@@ -10,13 +10,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "file_text.h"
 #include "scratch_dir.h"
 
 #if defined(__has_feature)
@@ -36,17 +34,6 @@ const fs::path kArm = kSource / "examples" / "arms" / "default-arm.toml";
 
 fs::path work_dir(const std::string& name) {
   return rmpc_test::scratch_dir("cli_test", name);
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
 }
 
 // The names in dir, to tell that nothing was added (no temporary either).
@@ -70,7 +57,8 @@ Result run(const std::string& program, const std::string& args, const std::strin
   const std::string command =
       before + "timeout 120 " + program + " " + args + " >" + out.string() + " 2>" + log.string();
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log), read(out)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, rmpc_test::file_text(log),
+          rmpc_test::file_text(out)};
 }
 Result rmpc(const std::string& args) {
   return run(RMPC_BINARY, args);
@@ -190,16 +178,16 @@ TEST_CASE("simulate --csv writes the run, its plans and its events all or none")
   const fs::path dir = work_dir("simulate_csv");
   const std::string simulate = "simulate --scenario " + kShort.string() +
                                " --controller ssm --csv " + (dir / "run.csv").string();
-  write(dir / "run.csv", "an older run");
+  rmpc_test::write_file_text(dir / "run.csv", "an older run");
   fs::create_directories(dir / "run.plan.csv" / "inside");  // the plans cannot be written
   const Result r = rmpc(simulate);
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains((dir / "run.plan.csv").string()));
-  CHECK(read(dir / "run.csv") == "an older run");
+  CHECK(rmpc_test::file_text(dir / "run.csv") == "an older run");
   CHECK(names(dir) == std::set<std::string>{"run.csv", "run.plan.csv"});
   fs::remove_all(dir / "run.plan.csv");
   REQUIRE(rmpc(simulate).code == 0);
-  CHECK(read(dir / "run.csv") != "an older run");
+  CHECK(rmpc_test::file_text(dir / "run.csv") != "an older run");
   CHECK(names(dir) == std::set<std::string>{"run.csv", "run.events.csv", "run.plan.csv"});
 }
 
@@ -267,14 +255,16 @@ TEST_CASE("simulate and compare print the time lost against the task with no obj
 
 TEST_CASE("compare --csv-dir writes both controllers' files all or none") {
   const fs::path dir = work_dir("compare_csv");
-  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"}) write(dir / f, "older");
+  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"})
+    rmpc_test::write_file_text(dir / f, "older");
   fs::create_directories(dir / "ssm.plan.csv" / "inside");  // the baseline's plans cannot go
   const std::string compare =
       "compare --scenario " + kShort.string() + " --csv-dir " + dir.string();
   const Result r = rmpc(compare);
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains((dir / "ssm.plan.csv").string() + ": cannot write the file"));
-  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"}) CHECK(read(dir / f) == "older");
+  for (const char* f : {"rmpc.csv", "rmpc.plan.csv", "ssm.csv"})
+    CHECK(rmpc_test::file_text(dir / f) == "older");
   CHECK(names(dir) ==
         std::set<std::string>{"rmpc.csv", "rmpc.plan.csv", "ssm.csv", "ssm.plan.csv"});
   // Into directories it makes.
@@ -326,14 +316,14 @@ TEST_CASE("rmpc-codegen writes the .c and the .h both or neither") {
   const std::string args =
       "--config " + kArm.string() + " --horizon 1 --name pkg --out " + dir.string();
   REQUIRE(codegen(args).code == 0);
-  const std::string old_h = read(dir / "pkg.h");
+  const std::string old_h = rmpc_test::file_text(dir / "pkg.h");
   // Another package under the same name, whose .c cannot be written.
   fs::remove(dir / "pkg.c");
   fs::create_directories(dir / "pkg.c" / "inside");
   const Result r = codegen(args + " --real float");
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains((dir / "pkg.c").string()));
-  CHECK(read(dir / "pkg.h") == old_h);
+  CHECK(rmpc_test::file_text(dir / "pkg.h") == old_h);
   CHECK(names(dir) == std::set<std::string>{"pkg.c", "pkg.h"});
 }
 
@@ -414,12 +404,13 @@ TEST_CASE("compare and campaign announce a package's first build too, once, not 
   }
   SECTION("campaign") {
     const fs::path dir = work_dir("first_build_campaign");
-    write(dir / "small.toml", "name = \"small\"\nbase = \"" + kShort.string() +
-                                  "\"\nfirst_seed = 1\nseeds = 2\ncontrollers = [\"rmpc\"]\n\n"
-                                  "[[families]]\nname = \"standing\"\nkind = \"standing\"\n"
-                                  "count = [1, 1]\nstart = [0.0, 5.0]\nradius = [0.2, 0.3]\n"
-                                  "height = [1.6, 2.0]\nnear = [\"path\"]\n"
-                                  "distance = [0.5, 1.0]\nduration = [5.0, 10.0]\n");
+    rmpc_test::write_file_text(dir / "small.toml",
+                               "name = \"small\"\nbase = \"" + kShort.string() +
+                                   "\"\nfirst_seed = 1\nseeds = 2\ncontrollers = [\"rmpc\"]\n\n"
+                                   "[[families]]\nname = \"standing\"\nkind = \"standing\"\n"
+                                   "count = [1, 1]\nstart = [0.0, 5.0]\nradius = [0.2, 0.3]\n"
+                                   "height = [1.6, 2.0]\nnear = [\"path\"]\n"
+                                   "distance = [0.5, 1.0]\nduration = [5.0, 10.0]\n");
     const std::string args = "campaign --spec " + (dir / "small.toml").string() + " --out " +
                              (dir / "store").string() + " --workers 2";
     const std::string env = "RMPC_CACHE_DIR=" + (dir / "cache").string() + " ";

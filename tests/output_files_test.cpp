@@ -4,11 +4,10 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <iterator>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+#include "file_text.h"
 #include "scratch_dir.h"
 
 namespace fs = std::filesystem;
@@ -21,17 +20,6 @@ fs::path work_dir(const std::string& name) {
   return rmpc_test::scratch_dir("output_files_test", name);
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
-
 long entries(const fs::path& dir) {
   return static_cast<long>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
@@ -40,29 +28,30 @@ long entries(const fs::path& dir) {
 
 TEST_CASE("committed files replace the old ones; nothing else is left") {
   const fs::path dir = work_dir("commit");
-  write(dir / "a.txt", "old a");
+  rmpc_test::write_file_text(dir / "a.txt", "old a");
   OutputFiles out;
   out.write(dir / "a.txt", "new a");
-  out.write_with(dir / "b.txt", [](const fs::path& tmp) { write(tmp, "new b"); });
-  CHECK(read(dir / "a.txt") == "old a");  // nothing in place before commit()
+  out.write_with(dir / "b.txt",
+                 [](const fs::path& tmp) { rmpc_test::write_file_text(tmp, "new b"); });
+  CHECK(rmpc_test::file_text(dir / "a.txt") == "old a");  // nothing in place before commit()
   CHECK_FALSE(fs::exists(dir / "b.txt"));
   out.commit();
-  CHECK(read(dir / "a.txt") == "new a");
-  CHECK(read(dir / "b.txt") == "new b");
+  CHECK(rmpc_test::file_text(dir / "a.txt") == "new a");
+  CHECK(rmpc_test::file_text(dir / "b.txt") == "new b");
   CHECK(entries(dir) == 2);
   CHECK_THROWS_AS(out.write(dir / "c.txt", "late"), std::logic_error);
 }
 
 TEST_CASE("outputs not committed leave nothing new or changed") {
   const fs::path dir = work_dir("abandon");
-  write(dir / "a.txt", "old a");
+  rmpc_test::write_file_text(dir / "a.txt", "old a");
   {
     OutputFiles out;
     out.create_directories(dir / "new" / "deeper");
     out.write(dir / "new" / "deeper" / "x.txt", "x");
     out.write(dir / "a.txt", "new a");
   }
-  CHECK(read(dir / "a.txt") == "old a");
+  CHECK(rmpc_test::file_text(dir / "a.txt") == "old a");
   CHECK(entries(dir) == 1);  // the directories it made are gone too
 }
 
@@ -72,7 +61,7 @@ TEST_CASE("a writer's failure names the file, not the temporary, and leaves noth
   out.write(dir / "first.txt", "1");
   CHECK_THROWS_WITH(out.write_with(dir / "second.txt",
                                    [](const fs::path& tmp) {
-                                     write(tmp, "half");
+                                     rmpc_test::write_file_text(tmp, "half");
                                      throw std::runtime_error(tmp.string() + ": disk full");
                                    }),
                     (dir / "second.txt").string() + ": disk full");
@@ -89,7 +78,7 @@ TEST_CASE("a writer's failure names the file, not the temporary, and leaves noth
 
 TEST_CASE("a directory in the way of the last file: the earlier files stay as they were") {
   const fs::path dir = work_dir("in_the_way");
-  write(dir / "run.csv", "old run");
+  rmpc_test::write_file_text(dir / "run.csv", "old run");
   fs::create_directories(dir / "run.plan.csv" / "inside");
   {
     OutputFiles out;
@@ -99,7 +88,7 @@ TEST_CASE("a directory in the way of the last file: the earlier files stay as th
     CHECK_THROWS_WITH(out.commit(), (dir / "run.plan.csv").string() +
                                         ": cannot write the file: a directory is in the way");
   }
-  CHECK(read(dir / "run.csv") == "old run");
+  CHECK(rmpc_test::file_text(dir / "run.csv") == "old run");
   CHECK_FALSE(fs::exists(dir / "fresh.csv"));
   CHECK(fs::is_directory(dir / "run.plan.csv" / "inside"));
   CHECK(entries(dir) == 2);  // run.csv and the directory: no temporary, no backup
@@ -112,6 +101,6 @@ TEST_CASE("a single report replaces the old one whole") {
     out.write(dir / "r.html", text);
     out.commit();
   }
-  CHECK(read(dir / "r.html") == "second");
+  CHECK(rmpc_test::file_text(dir / "r.html") == "second");
   CHECK(entries(dir) == 1);
 }
