@@ -147,6 +147,7 @@ std::vector<std::string> stored_rows(const fs::path& db) {
 // A program (argv[0] its path) with its output to a log; the child's pid.
 pid_t start(const std::vector<std::string>& argv, const fs::path& log) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t pid = fork();

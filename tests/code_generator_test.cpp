@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -92,7 +93,7 @@ const fs::path& scratch() {
 }
 
 fs::path subdir(const std::string& name) {
-  const fs::path p = scratch() / name;
+  fs::path p = scratch() / name;
   fs::create_directories(p);
   return p;
 }
@@ -106,7 +107,7 @@ struct Compiler {
 const std::vector<Compiler>& compilers() {
   static const std::vector<Compiler> list = [] {
     std::vector<Compiler> found;
-    for (Compiler c : {Compiler{"gcc", RMPC_TEST_GCC}, Compiler{"clang", RMPC_TEST_CLANG}})
+    for (const Compiler& c : {Compiler{"gcc", RMPC_TEST_GCC}, Compiler{"clang", RMPC_TEST_CLANG}})
       if (!c.path.empty() && fs::exists(c.path)) found.push_back(c);
     return found;
   }();
@@ -266,11 +267,13 @@ CallResult<T> call_c(const Function& f, CFunction<T>* cf,
     in.emplace_back(a.begin(), a.end());
     in.back().resize(a.size() + kGuardCount, static_cast<T>(kGuard));
   }
+  arg.reserve(in.size());
   for (const auto& a : in) arg.push_back(a.data());
   std::vector<std::vector<T>> out;
   std::vector<T*> res;
+  out.reserve(static_cast<std::size_t>(f.n_out()));
   for (int j = 0; j < f.n_out(); ++j)
-    out.emplace_back(static_cast<std::size_t>(f.nnz_out(j) + kGuardCount), static_cast<T>(kGuard));
+    out.emplace_back(static_cast<std::size_t>(f.nnz_out(j)) + kGuardCount, static_cast<T>(kGuard));
   for (int j = 0; j < f.n_out(); ++j) {
     const bool on = want.empty() || want[static_cast<std::size_t>(j)];
     res.push_back(on ? out[static_cast<std::size_t>(j)].data() : nullptr);
@@ -379,6 +382,7 @@ class RandomExpressions {
     out.push_back(2.5);
     const Sparsity sp = Sparsity::from_triplets(3, 4, {{0, 0}, {2, 1}, {1, 3}, {2, 3}});
     std::vector<Expr> nz;
+    nz.reserve(static_cast<std::size_t>(sp.nnz()));
     for (int k = 0; k < sp.nnz(); ++k) nz.push_back(pick().e);
     return Function(name, {{"x", x}, {"y", y}}, {{"out", out}, {"sparse", ExprMatrix(sp, nz)}});
   }
@@ -396,7 +400,8 @@ class RandomExpressions {
     return std::bernoulli_distribution(0.4)(rng_) ? pool_[recent(rng_)] : pool_[any(rng_)];
   }
 
-  Value apply(Op op, const Value& a, const Value& b) {
+  // One case per operation, each with its domain and bound: a table read as one piece.
+  Value apply(Op op, const Value& a, const Value& b) {  // NOLINT(readability-function-size)
     using namespace rmpc::codegen;
     const Expr &x = a.e, &y = b.e;
     const double A = a.bound, B = b.bound;
@@ -705,9 +710,12 @@ TEST_CASE("emitted C compiles warning-free with gcc and clang and matches the in
       auto* call = lib.so->get<int(const double**, double**)>("call_rmpc_shooting");
       const auto args = random_args<double>(f, rng, -1, 1);
       std::vector<const double*> arg;
+      arg.reserve(args.size());
       for (const auto& a : args) arg.push_back(a.data());
       std::vector<std::vector<double>> out;
       std::vector<double*> res;
+      out.reserve(static_cast<std::size_t>(f.n_out()));
+      res.reserve(static_cast<std::size_t>(f.n_out()));
       for (int j = 0; j < f.n_out(); ++j) out.emplace_back(static_cast<std::size_t>(f.nnz_out(j)));
       for (auto& o : out) res.push_back(o.data());
       REQUIRE(call(arg.data(), res.data()) == 0);
@@ -869,6 +877,7 @@ TEST_CASE("null result pointers skip outputs") {
   }
   // The interpreter follows the same convention.
   std::vector<const double*> arg;
+  arg.reserve(args.size());
   for (const auto& a : args) arg.push_back(a.data());
   std::vector<double> g(ref[1].size(), kGuard);
   std::vector<double*> res(static_cast<std::size_t>(f.n_out()), nullptr);
@@ -1272,7 +1281,8 @@ TEST_CASE("constants: exact round trip, signed zero, infinities and NaN") {
           if (std::isnan(ref[0][k]))
             CHECK(std::isnan(c.out[0][k]));
           else
-            CHECK(std::memcmp(&c.out[0][k], &ref[0][k], sizeof(double)) == 0);
+            CHECK(std::bit_cast<std::uint64_t>(c.out[0][k]) ==
+                  std::bit_cast<std::uint64_t>(ref[0][k]));
         }
       } else {
         const auto c = call_c<float>(f, so.get<CFunction<float>>("k_k"), args);

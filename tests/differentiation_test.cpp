@@ -158,6 +158,7 @@ TEST_CASE("derivatives of random expressions match finite differences and each o
     INFO("seed " << seed);
     rmpc::testing::RandomExpr gen(static_cast<std::uint32_t>(seed), x);
     std::vector<Expr> f;
+    f.reserve(static_cast<std::size_t>(m));
     for (int i = 0; i < m; ++i) f.push_back(gen(6));
     const auto fo = ops_of(f);
     ops.insert(fo.begin(), fo.end());
@@ -192,8 +193,8 @@ TEST_CASE("derivatives of random expressions match finite differences and each o
     }
   }
   WARN("Jacobian entries compared with finite differences: "
-       << fdc.compared << ", skipped " << fdc.skipped << " at kinks; " << nodes / (kExprs * m)
-       << " nodes per expression");
+       << fdc.compared << ", skipped " << fdc.skipped << " at kinks; "
+       << nodes / static_cast<std::size_t>(kExprs * m) << " nodes per expression");
   // Every operation of the table occurs, so every partial derivative has been exercised.
   for (const auto& oi : cg::kOpTable) {
     INFO(oi.name);

@@ -128,7 +128,9 @@ int compare(const fs::path& target_file, const fs::path& host_file, double tol, 
 
 }  // namespace
 
-int main() {
+// The test's steps in order (find the tools, build, run on the target and on the host, compare),
+// read top to bottom.
+int main() {  // NOLINT(readability-function-size)
   const std::string cross = find_program("arm-none-eabi-gcc");
   const std::string qemu = find_program("qemu-system-arm");
   const std::string timeout = find_program("timeout");

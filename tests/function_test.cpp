@@ -127,15 +127,13 @@ void check_dataflow(const Algorithm& alg, const Algorithm& ref) {
     }
     for (int k = 0; k < (output ? 1 : cg::info(a.op).arity); ++k) {
       const Operand &oa = a.arg[k], &ob = b.arg[k];
-      if (oa.kind != ob.kind) {
-        ++mismatched;
-      } else if (oa.kind == Operand::Kind::kWork) {
+      if (oa.kind == ob.kind && oa.kind == Operand::Kind::kWork) {
         const int wa = slot(holder, oa.index), wb = slot(ref_holder, ob.index);
         if (wa < 0 || wb < 0)
           ++unwritten;
         else if (wa != wb)
           ++wrong_value;
-      } else if (oa.index != ob.index || oa.element != ob.element) {
+      } else if (oa.kind != ob.kind || oa.index != ob.index || oa.element != ob.element) {
         ++mismatched;
       }
     }
@@ -167,7 +165,8 @@ void check_liveness(const Function& f, std::uint32_t seed) {
     Values args;
     for (const auto& in : g.in) {
       args.emplace_back();
-      for (std::size_t k = 0; k < in.size(); ++k) args.back().push_back(gen() / 2147483648.0 - 1);
+      for (std::size_t k = 0; k < in.size(); ++k)
+        args.back().push_back(static_cast<double>(gen()) / 2147483648.0 - 1);
     }
     const Values want = run(ref, args, g);
     CHECK(same(run(alg, args, g), want));
@@ -278,6 +277,7 @@ TEST_CASE("slot reuse changes nothing but the size of the work array") {
       INFO("seed " << seed);
       rmpc::testing::RandomExpr gen(seed, x);
       std::vector<Expr> f;
+      f.reserve(3);
       for (int i = 0; i < 3; ++i) f.push_back(gen(6));
       const Function fn("f", {{"x", x}},
                         {{"f", f}, {"J", cg::jacobian(f, x)}, {"g", cg::gradient(f[0], x)}});

@@ -70,8 +70,8 @@ constexpr std::size_t kIds = 4;
 
 // One object measured at time t, its frame `age` old: at `position` then, velocity measured as
 // `velocity`, its acceleration bound a_max.
-Measurement frame(double t, Vector2d position, Vector2d velocity, double age, double a_max,
-                  int id = 0) {
+Measurement frame(double t, const Vector2d& position, const Vector2d& velocity, double age,
+                  double a_max, int id = 0) {
   Measurement m;
   m.t = t;
   ObjectMeasurement o;

@@ -158,8 +158,9 @@ std::vector<rmpc::campaign::RunRecord> campaign_records() {
         r.controller = controller;
         r.objects = 1;
         r.done = 1;
-        r.completion_time = std::string(controller) == "rmpc" ? 16.0 + seed : 20.0;
-        r.min_clearance = 0.1 * seed;
+        r.completion_time =
+            std::string(controller) == "rmpc" ? 16.0 + static_cast<double>(seed) : 20.0;
+        r.min_clearance = 0.1 * static_cast<double>(seed);
         r.solves = std::string(controller) == "rmpc" ? 40 : 0;
         r.iterations_p99 = r.iterations_max = r.solves > 0 ? 10 + seed : 0;
       }

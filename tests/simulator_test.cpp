@@ -87,8 +87,8 @@ class ConstantRates final : public rmpc::control::Controller {
 };
 
 // An object walking along a line from `from` at `speed`, in direction `dir`.
-Cylinder walker(int id, Eigen::Vector2d from, Eigen::Vector2d dir, double speed, double radius,
-                double height) {
+Cylinder walker(int id, const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double speed,
+                double radius, double height) {
   Cylinder c;
   c.id = id;
   c.p0 = from;

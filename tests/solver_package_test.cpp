@@ -164,8 +164,10 @@ TEST_CASE(
     std::vector<Expr> x, w, q;
     for (int i = 0; i < 4; ++i) x.push_back(w_at(sw * (k - 1) + st.x_in_w + i));
     for (int i = 0; i < sw; ++i) w.push_back(w_at(sw * k + i));
-    for (std::size_t i = 0; i < st.q_offset.size(); ++i)
-      q.push_back(nlp.p[static_cast<std::size_t>(st.q_offset[i] + st.q_stride[i] * k)]);
+    for (std::size_t i = 0; i < st.q_offset.size(); ++i) {
+      const int at = st.q_offset[i] + st.q_stride[i] * k;
+      q.push_back(nlp.p[static_cast<std::size_t>(at)]);
+    }
     const auto out = st.equations.call({{Expr(k)}, x, w, q});
     REQUIRE(static_cast<int>(out[1].size()) == sg);
     for (int i = 0; i < sg; ++i)
@@ -187,7 +189,8 @@ TEST_CASE("the initial guess is the spec's: zero inputs, slacks and eps, x_k = x
   const auto w0 = eval(package().w0(), {p.data()});
   for (int k = 0; k < 20; ++k)
     for (int i = 0; i < 12; ++i) {
-      const double v = w0[static_cast<std::size_t>(12 * k + i)];
+      const int at = 12 * k + i;
+      const double v = w0[static_cast<std::size_t>(at)];
       CHECK(v == (i < 8 ? 0.0 : p[static_cast<std::size_t>(i - 8)]));
     }
 }

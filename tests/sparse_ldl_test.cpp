@@ -50,7 +50,7 @@ DenseLdl lapack_ldl(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
       const Eigen::Matrix2d block{{f(k, k), f(k + 1, k)}, {f(k + 1, k), f(k + 1, k + 1)}};
       const Eigen::Vector2d ev =
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(block).eigenvalues();
-      d.negative += (ev.array() < 0).count();
+      d.negative += static_cast<int>((ev.array() < 0).count());
       d.smallest = std::min(d.smallest, ev.cwiseAbs().minCoeff());
       ++k;
     }

@@ -86,7 +86,7 @@ TEST_CASE("add_loop rejects a description that does not fit the stage or the sig
   CHECK_THROWS_WITH(gen.add_loop(sum_signature(), sum_loop()),
                     Contains("calls 'stage', which is not in the package"));
   gen.add(square_stage());
-  auto fails = [&](StageLoop loop, const std::string& why) {
+  auto fails = [&](const StageLoop& loop, const std::string& why) {
     CHECK_THROWS_WITH(gen.add_loop(sum_signature(), loop), Contains(why));
   };
   StageLoop loop = sum_loop();

@@ -137,7 +137,9 @@ std::string Mutator::mutate(std::mt19937_64& rng) const {
   return text;
 }
 
-void Mutator::mutate_once(std::string& s, std::mt19937_64& rng) const {
+// One case per mutation, read as one table.
+void Mutator::mutate_once(std::string& s,  // NOLINT(readability-function-size)
+                          std::mt19937_64& rng) const {
   const auto byte_at = [&] { return pick(rng, s.size() + 1); };
   const auto random_line = [&](std::vector<Range>& lines) {
     return lines[pick(rng, lines.size())];
@@ -145,7 +147,11 @@ void Mutator::mutate_once(std::string& s, std::mt19937_64& rng) const {
   std::vector<Range> lines = lines_of(s);
   switch (pick(rng, 18)) {
     case 0:  // flip one bit
-      if (!s.empty()) s[pick(rng, s.size())] ^= static_cast<char>(1u << pick(rng, 8));
+      if (!s.empty()) {
+        const auto bit = static_cast<char>(1u << pick(rng, 8));  // drawn before the position
+        char& c = s[pick(rng, s.size())];
+        c = static_cast<char>(c ^ bit);
+      }
       return;
     case 1:  // replace a byte
       if (!s.empty()) s[pick(rng, s.size())] = static_cast<char>(rng());

@@ -24,7 +24,9 @@ class RandomExpr {
     if (vars_.empty()) throw std::invalid_argument("RandomExpr: no variables");
   }
 
-  double uniform(double lo, double hi) { return lo + (hi - lo) * (gen_() / 4294967296.0); }
+  double uniform(double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(gen_()) / 4294967296.0);
+  }
   int below(int n) { return static_cast<int>(gen_() % static_cast<std::uint32_t>(n)); }
 
   std::vector<double> point(std::size_t n, double lo = -1.5, double hi = 1.5) {
