@@ -2,9 +2,9 @@
 #  - clang_tidy: clang-tidy with the top-level .clang-tidy (warnings are errors) over the
 #    project's own .cpp files of RMPC_TIDY_DIRS, with the flags of the build's
 #    compile_commands.json, checked as one translation unit per directory (cmake/TidyUnits.cmake
-#    says why and how), two units at a time. By default the production code (all but tests/);
-#    -DRMPC_TIDY_DIRS="codegen|runtime|bench|tools|examples|tests" adds the tests, whose own
-#    findings are not fixed.
+#    says why and how), two units at a time. By default the production code (all but tests/),
+#    to keep the check short: the tests are fifty more units, each parsing Catch2;
+#    -DRMPC_TIDY_DIRS="codegen|runtime|bench|tools|examples|tests" adds them (clean too).
 #  - clang_format: clang-format --dry-run -Werror over the sources (codegen, runtime, bench,
 #    tests, examples, tools); the checked-in generated code (generated/, tests' golden files)
 #    and the report's third-party libraries are left out.
