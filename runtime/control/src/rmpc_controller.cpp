@@ -466,6 +466,9 @@ Command RmpcController::sample(const Measurement& m) {
 }
 
 Command RmpcController::stop(StopCause cause) {
+  // Stopping off the nominal plan leaves it here: the rejoin searches from this phase on, not
+  // from an earlier takeover, where the periodic plan passes the same pose a cycle before.
+  if (state_ == State::kNominal) s_switch_ = s_;
   state_ = State::kStopped;
   stop_cause_ = cause;
   have_plan_ = false;
