@@ -664,6 +664,24 @@ TEST_CASE("a phased object passes closest to the base at its phase's time") {
     }
 }
 
+TEST_CASE("after a protective stop straight from the nominal mode the arm resumes, not repeats") {
+  // base-walkers seed 3 of the default campaign: a walker stops the arm at the base in its last
+  // cycle before the RMPC has taken over; the plan passes the stopped pose a cycle earlier too,
+  // and the rejoin must not go back there and redo the cycle.
+  const CampaignSpec spec = load_campaign_spec(RMPC_SOURCE_DIR "/examples/campaigns/default.toml");
+  const auto family = std::find_if(spec.families.begin(), spec.families.end(),
+                                   [](const Family& f) { return f.name == "base-walkers"; });
+  REQUIRE(family != spec.families.end());
+  const CampaignRunner runner(spec);
+  const RunRecord r = runner.run(*family, 3, "rmpc");
+  REQUIRE(r.done == 1);
+  REQUIRE(r.stops_at_base >= 1);
+  CHECK(r.collisions == 0);
+  const rmpc::control::NominalTrajectory nominal(spec.base.arm, spec.base.task);
+  // Lost: the stop, and a few seconds of the RMPC's way around the walkers; a cycle is 12.5 s.
+  CHECK(r.completion_time - nominal.duration() < r.time_stopped + 0.5 * nominal.cycle_duration());
+}
+
 TEST_CASE("Clopper-Pearson upper bounds match the exact binomial values") {
   CHECK(regularized_beta(0.5, 2.0, 3.0) == Approx(11.0 / 16.0).margin(1e-12));
   CHECK(regularized_beta(0.3, 1.0, 1.0) == Approx(0.3).margin(1e-12));
