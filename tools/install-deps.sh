@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   g++ gcc clang make cmake pkg-config ccache git
+  clang-tidy clang-format  # the ci preset's source checks (clang_tidy, clang_format)
   dpkg-dev  # dpkg-shlibdeps, for the .deb's dependencies (cpack -G DEB)
   libeigen3-dev libfmt-dev catch2 libtomlplusplus-dev libgoogle-perftools-dev
   coinor-libipopt-dev libsundials-dev libsuitesparse-dev liblapack-dev libsqlite3-dev
