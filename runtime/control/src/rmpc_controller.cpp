@@ -105,6 +105,26 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());
+  prepare_solver();
+}
+
+void RmpcController::prepare_solver() {
+  // The problem without objects, from the trajectory's start: its sparsity pattern is every
+  // problem's, so the first takeover's solve needs no first-time setup.
+  const Layout& l = layout_;
+  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
+    return params_[static_cast<std::size_t>(b.at(k, i))];
+  };
+  const Joints x0 = trajectory_.x(0.0);
+  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = x0[i];
+  p(l.theta_ref, 0) = trajectory_.x(horizon_ * arm_.dt)[3];
+  for (int k = 0; k < horizon_; ++k) {
+    p(l.z_req, k) = arm_.z_min;
+    p(l.r_in, k) = p(l.r_out, k) = arm_.reach_tightened();
+    p(l.theta_lo, k) = arm_.joint_bounds.theta.lower;
+    p(l.theta_hi, k) = arm_.joint_bounds.theta.upper;
+  }
+  solver_.prepare(params_);
 }
 
 RmpcController::Layout RmpcController::layout_of(const solver::SolverPackage& pkg) {

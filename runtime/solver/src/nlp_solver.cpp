@@ -352,6 +352,24 @@ SolveSummary NlpSolver::solve(const std::vector<double>& p, const Solution& star
   return cold;
 }
 
+void NlpSolver::prepare(const std::vector<double>& p) {
+  Impl& m = *impl_;
+  const double time_limit = m.time_limit_ms;
+  const int iteration_limit = m.iteration_limit;
+  m.time_limit_ms = 0.0;
+  m.iteration_limit = 1;  // stops it after two iterations, past every first-time setup
+  m.start_clock();
+  try {
+    m.run(p, nullptr, 0);
+  } catch (...) {
+    m.time_limit_ms = time_limit;
+    m.iteration_limit = iteration_limit;
+    throw;
+  }
+  m.time_limit_ms = time_limit;
+  m.iteration_limit = iteration_limit;
+}
+
 const Solution& NlpSolver::solution() const {
   return impl_->tnlp->solution();
 }

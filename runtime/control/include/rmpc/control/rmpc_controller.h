@@ -147,6 +147,8 @@ class RmpcController final : public Controller {
   Command decide(const Measurement& m);
   // Enters State::kStopped for `cause`: the protective stop's command.
   Command stop(StopCause cause);
+  // The solver's first-time setup, at construction rather than in the first takeover's solve.
+  void prepare_solver();
   // The solve of this sample, or none (an injected failure: a default, failed summary).
   solver::SolveSummary solve(bool inject_failure);
   // How this sample's problem is started: cold; from the last solution's primal shifted, after

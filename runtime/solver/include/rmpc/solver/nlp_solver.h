@@ -79,6 +79,12 @@ class NlpSolver {
   // std::invalid_argument for a set add_warm_options did not return.
   SolveSummary solve(const std::vector<double>& p, const Solution& start, int set = 0);
   const Solution& solution() const;
+  // Does ahead of time what the first solve of this problem would otherwise do inside its time:
+  // Ipopt builds the cold solve's algorithm, and the linear solver orders and analyses the
+  // problem's sparsity pattern. By a cold solve at p (n_p() values; throws as solve) stopped
+  // after two iterations, whatever its time and iteration limits, and not reported; the
+  // solution it leaves is not one. Later solves take the same iterations to the same digits.
+  void prepare(const std::vector<double>& p);
 
   // The previous solution moved one stage earlier, its last stage repeated: the receding
   // horizon's warm start.
