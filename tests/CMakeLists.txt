@@ -32,6 +32,9 @@ rmpc_add_test(nlp_solver_test LIBS rmpc::default_arm_n20 rmpc::solver_test_suppo
 rmpc_add_test(package_builder_test LIBS rmpc::default_arm_n20 rmpc::builder
                                   rmpc::solver_test_support)
 find_package(LAPACK REQUIRED)  # the dense LDL^T the sparse one is tested against
+# Against the reference BLAS (LAPACK's) the replaced wrappers stand for.
+find_package(Ipopt REQUIRED)
+rmpc_add_test(ipopt_blas_test LIBS rmpc::solver Ipopt::Ipopt LAPACK::LAPACK)
 rmpc_add_test(sparse_ldl_test LIBS rmpc::default_arm_n20 rmpc::solver_test_support Eigen3::Eigen
                               LAPACK::LAPACK)
 foreach(t solver_package_test package_builder_test)

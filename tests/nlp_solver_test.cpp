@@ -234,6 +234,25 @@ TEST_CASE("an iteration limit counts a warm solve and its cold retry together") 
   CHECK_THROWS_WITH(solver.set_iteration_limit(-1), Catch::Contains("iteration limit"));
 }
 
+TEST_CASE("prepare leaves the limits as they were and the solves as a fresh solver's") {
+  const auto p = rmpc_test::reference_instance(3);
+  NlpSolver fresh(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
+  const auto want = fresh.solve(p);
+  REQUIRE(want.success);
+  NlpSolver prepared(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
+  prepared.set_iteration_limit(want.iterations);
+  prepared.prepare(rmpc_test::reference_instance(0));  // another instance: the same pattern
+  const auto got = prepared.solve(p);
+  CHECK(got.success);
+  CHECK_FALSE(got.out_of_iterations);
+  CHECK(got.iterations == want.iterations);
+  CHECK(prepared.solution().w == fresh.solution().w);
+  CHECK(prepared.solution().lambda == fresh.solution().lambda);
+  prepared.set_iteration_limit(want.iterations - 1);  // the limit it had is still there
+  CHECK(prepared.solve(p).out_of_iterations);
+  CHECK_THROWS_WITH(prepared.prepare({1.0}), Catch::Contains("parameters"));
+}
+
 TEST_CASE("a time limit ends a solve, warm or cold, every time it is reached") {
   NlpSolver solver(RMPC_SOLVER_PACKAGE(default_arm_n20_), IpoptOptions::tuned());
   const auto p = rmpc_test::reference_instance(0);
