@@ -15,6 +15,7 @@ int idamax_(const int* n, const double* x, const int* inc);
 void dcopy_(const int* n, const double* x, const int* incx, double* y, const int* incy);
 void daxpy_(const int* n, const double* a, const double* x, const int* incx, double* y,
             const int* incy);
+void dscal_(const int* n, const double* a, double* x, const int* incx);
 }
 
 namespace {
@@ -54,7 +55,7 @@ TEST_CASE("idamax is the reference BLAS's on ties, NaNs, infinities and strides"
     }
 }
 
-TEST_CASE("copy and axpy are the reference BLAS's, bit for bit") {
+TEST_CASE("copy, axpy and scal are the reference BLAS's, bit for bit") {
   for (int n = 0; n <= 24; ++n)
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
       INFO("n " << n << " seed " << seed);
@@ -72,6 +73,14 @@ TEST_CASE("copy and axpy are the reference BLAS's, bit for bit") {
         for (double& r : ref) r += a * x[0];
         if (n > 0) CHECK(same_bits(ours, ref));
       }
+      for (const double a : {1.0, 0.0, -2.5, kNaN})
+        for (int inc : {1, 2}) {
+          std::vector<double> ours = x, ref = x;
+          const int len = n / inc;
+          Ipopt::IpBlasDscal(len, a, ours.data(), inc);
+          dscal_(&len, &a, ref.data(), &inc);
+          CHECK(same_bits(ours, ref));
+        }
       std::vector<double> ours(y), ref(y);
       const int one = 1, two = 2, half = n / 2;
       Ipopt::IpBlasDcopy(n, x.data(), 1, ours.data(), 1);

@@ -1,9 +1,9 @@
 // Ipopt's vector kernels that the reference BLAS makes slow: the index of the largest magnitude
-// (every norm Ipopt's convergence test and line search take), the copy and the scalar fill, and
-// y += alpha x. libipopt calls these wrappers through its PLT, as it does its clocks
-// (ipopt_clock.cpp), so these definitions in the program take their place. Each returns exactly
-// what Ipopt's wrapper over the reference BLAS returns (IpBlas.cpp, BLAS 3.11): the same index
-// on ties and NaNs, the same bits (an element-wise product and sum, never fused: the project
+// (every norm Ipopt's convergence test and line search take), the copy and the scalar fill,
+// y += alpha x and x = alpha x. libipopt calls these wrappers through its PLT, as it does its
+// clocks (ipopt_clock.cpp), so these definitions in the program take their place. Each returns
+// exactly what Ipopt's wrapper over the reference BLAS returns (IpBlas.cpp, BLAS 3.11): the same
+// index on ties and NaNs, the same bits (an element-wise product and sum, never fused: the project
 // builds for baseline x86-64), so a solve takes the same iterations to the same digits
 // (docs/decisions.md, "Ipopt's vector kernels").
 #include <IpBlas.hpp>
@@ -120,6 +120,17 @@ void IpBlasDaxpy(Index size, Number alpha, const Number* x, Index incX, Number* 
   }
   for (Index i = 0; i < size; ++i)
     y[static_cast<std::ptrdiff_t>(i) * incY] = y[static_cast<std::ptrdiff_t>(i) * incY] + ax;
+}
+
+// BLAS's DSCAL: x = alpha x, nothing for alpha 1 (BLAS 3.11 returns before the loop).
+void IpBlasDscal(Index size, Number alpha, Number* x, Index incX) {
+  if (size <= 0 || incX <= 0 || alpha == 1.0) return;
+  if (incX == 1) {
+    for (Index i = 0; i < size; ++i) x[i] = alpha * x[i];
+    return;
+  }
+  for (Index i = 0; i < size; ++i)
+    x[static_cast<std::ptrdiff_t>(i) * incX] = alpha * x[static_cast<std::ptrdiff_t>(i) * incX];
 }
 
 }  // namespace Ipopt
