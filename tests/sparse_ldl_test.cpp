@@ -156,6 +156,12 @@ TEST_CASE("a nearly singular KKT matrix keeps its tiny pivots and its inertia") 
   }
   rmpc::solver::SparseLdl d(2, {0, 1}, {0, 1});
   CHECK_FALSE(d.factor({1.0, 1e-9}).singular);
+  // A pivot within pivtol eps of the largest entry is judged against its own row and column:
+  // here they hold nothing larger, so it is kept.
+  rmpc::solver::SparseLdl t(3, {0, 1, 2}, {0, 1, 2});
+  const auto tiny = t.factor({1.0, 1e-30, -1.0});
+  CHECK_FALSE(tiny.singular);
+  CHECK(tiny.negative_eigenvalues == 1);
 }
 
 TEST_CASE("a singular KKT matrix is reported as singular") {

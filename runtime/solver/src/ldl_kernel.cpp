@@ -8,6 +8,10 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rmpc::solver::ldl {
 
 // ci gets nz slots although C has only nnz_c <= nz entries: the pattern is first laid out with
@@ -205,19 +209,50 @@ void analyse(const Sizes& s, const int* irn, const int* jcn, bool one_based, con
     }
 }
 
+namespace {
+
+// The largest |x[i]| of n values, NaNs skipped.
+double largest_magnitude(int n, const double* x) {
+  int i = 0;
+  double m = 0.0;
+#if defined(__SSE2__)
+  const __m128d sign = _mm_set1_pd(-0.0);
+  __m128d a = _mm_setzero_pd(), b = a;
+  for (; i + 4 <= n; i += 4) {  // maxpd(v, a): v where v > a, else a (a NaN in v leaves a)
+    a = _mm_max_pd(_mm_andnot_pd(sign, _mm_loadu_pd(x + i)), a);
+    b = _mm_max_pd(_mm_andnot_pd(sign, _mm_loadu_pd(x + i + 2)), b);
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, _mm_max_pd(a, b));
+  m = std::max(lanes[0], lanes[1]);
+#endif
+  for (; i < n; ++i) m = std::max(m, std::abs(x[i]));
+  return m;
+}
+
+// The largest magnitude in each row and column of C (its upper triangle stands for both).
+void row_column_magnitudes(int n, const Symbolic& y, const double* cx, double* amax) {
+  std::fill(amax, amax + n, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int p = y.cp[j]; p < y.cp[j + 1]; ++p) {
+      const double v = std::abs(cx[p]);
+      amax[j] = std::max(amax[j], v);
+      amax[y.ci[p]] = std::max(amax[y.ci[p]], v);
+    }
+}
+
+}  // namespace
+
 Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double* a, double pivtol) {
   const int n = s.n;
   std::fill(m.cx, m.cx + s.nnz_c, 0.0);
   for (int k = 0; k < s.nz; ++k) m.cx[y.map[k]] += a[k];
-  // Largest magnitude in each row and column of the permuted matrix, for the pivot test.
+  // The pivot test asks for the largest magnitude in pivot k's row and column (amax) only of a
+  // pivot within pivtol eps of the largest magnitude of all, cmax >= amax[k]: amax is made for
+  // every row the first time one is, and otherwise not at all.
+  const double cmax = largest_magnitude(s.nnz_c, m.cx);
   double* amax = m.x;
-  std::fill(amax, amax + n, 0.0);
-  for (int j = 0; j < n; ++j)
-    for (int p = y.cp[j]; p < y.cp[j + 1]; ++p) {
-      const double v = std::abs(m.cx[p]);
-      amax[j] = std::max(amax[j], v);
-      amax[y.ci[p]] = std::max(amax[y.ci[p]], v);
-    }
+  bool have_amax = false;
   Result r;
   std::fill(m.y, m.y + n, 0.0);
   for (int k = 0; k < n; ++k) {
@@ -236,8 +271,13 @@ Result factor(const Sizes& s, const Symbolic& y, const Numeric& m, const double*
       m.lx[end] = lki;
     }
     m.d[k] = dk;
-    if (!std::isfinite(dk) ||
-        std::abs(dk) <= std::max({DBL_MIN, pivtol * DBL_EPSILON * amax[k], DBL_EPSILON * gross})) {
+    bool small = !std::isfinite(dk) || std::abs(dk) <= std::max(DBL_MIN, DBL_EPSILON * gross);
+    if (!small && std::abs(dk) <= pivtol * DBL_EPSILON * cmax) {
+      if (!have_amax) row_column_magnitudes(n, y, m.cx, amax);
+      have_amax = true;
+      small = std::abs(dk) <= pivtol * DBL_EPSILON * amax[k];
+    }
+    if (small) {
       r.singular_at = k;
       r.zero_diagonal_pivot =
           y.cp[k] == y.cp[k + 1] || y.ci[y.cp[k + 1] - 1] != k || m.cx[y.cp[k + 1] - 1] == 0.0;
