@@ -469,3 +469,31 @@ TEST_CASE("a controller made for another problem is refused") {
           "linear_solver");
   CHECK(rmpc::control::RmpcSettings().problem().empty());
 }
+
+TEST_CASE("the whole-arm problem's slack lowers the raised floor, never the workspace's") {
+  const auto pkg = RMPC_SOLVER_PACKAGE(default_arm_whole_n20_);
+  std::vector<double> w(static_cast<std::size_t>(pkg.n_w()), 0.0);
+  std::vector<double> p(static_cast<std::size_t>(pkg.n_p()), 0.0);
+  const auto at = [](std::vector<double>& v, int i) -> double& {
+    return v[static_cast<std::size_t>(i)];
+  };
+  const double z_min = paper().arm.z_min;
+  for (int k = 0; k < pkg.horizon(); ++k) at(p, pkg.p_block("z_req").at(k)) = z_min;
+  // x_1 with L1 tilted and L2 lowered: P3 at -0.58 m and P4 at -1.58 m, below z_min = 0.2 m;
+  // eps_0 at its bound of 3 m.
+  const double x1[4] = {-1.0, -1.3, 0.0, 0.0};
+  for (int i = 0; i < 4; ++i) at(w, pkg.w_block("x").at(0, i)) = x1[i];
+  at(w, pkg.w_block("eps").at(0)) = 3.0;
+  std::vector<double> g(static_cast<std::size_t>(pkg.n_g()), 0.0);
+  const double* args[2] = {w.data(), p.data()};
+  double* res[1] = {g.data()};
+  std::vector<double> work(static_cast<std::size_t>(pkg.max_work_size()));
+  REQUIRE(pkg.g().eval(args, res, work.data()) == 0);
+  for (int i = 0; i < 2; ++i) {
+    const int floor = pkg.g_block("floor").at(0, i),
+              ground = pkg.g_block("workspace_floor").at(0, i);
+    CAPTURE(i);
+    CHECK(at(g, floor) >= pkg.lbg()[floor]);         // the slack lifts the raised floor's row
+    CHECK(at(g, ground) > pkg.ubg()[ground] + 0.5);  // and not the workspace's
+  }
+}

@@ -222,6 +222,34 @@ TEST_CASE("rates and joints outside their bounds are applied and counted") {
   CHECK(r.summary.joint_bound_violations == 7);
 }
 
+TEST_CASE("states below the workspace floor are counted") {
+  const Scenario s = bare(3.0);
+  // Tilting L1 and lowering L2 take P3 from 2.8 m to below the floor (z_min 0.2 m) by 2 s.
+  ConstantRates c(Joints(-0.3, -0.6, 0.0, 0.0), 30);
+  const Joints x0(-0.3, 0.2, 0.5, 0.0);
+  const RunResult r = Simulator(s).run(c, x0);
+  int below = 0;
+  double least = std::numeric_limits<double>::infinity();
+  auto count = [&](const Joints& x) {
+    const auto p = rmpc::model::arm_points(s.arm.links, x);
+    const double h = std::min(p.p3.z(), p.p4.z()) - s.arm.z_min;
+    least = std::min(least, h);
+    below += h < -rmpc::sim::kFloorTolerance ? 1 : 0;
+  };
+  for (const auto& sample : r.samples) count(sample.x);
+  count(r.x_final);
+  CHECK(below > 5);
+  CHECK(r.summary.floor_violations == below);
+  CHECK(r.summary.min_floor_height == Approx(least));
+  CHECK(least < -0.3);
+
+  // A still arm above the floor: its height, nothing counted.
+  ConstantRates still(Joints::Zero(), 10);
+  const RunResult kept = Simulator(s).run(still, x0);
+  CHECK(kept.summary.floor_violations == 0);
+  CHECK(kept.summary.min_floor_height > 1.0);
+}
+
 TEST_CASE("modes and solve times are summarised") {
   const Scenario s = bare(2.0);
   ConstantRates rmpc(Joints::Zero(), 100, Mode::kRmpc);

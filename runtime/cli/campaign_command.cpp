@@ -92,8 +92,8 @@ void finish(const CampaignOptions& o, const campaign::CampaignSpec& spec,
       "collisions: runs with a collision of the moving arm / its contact episodes; unavoidable: "
       "contacts no stop could avoid; struck stopped: runs; monitor interv: commands the "
       "safety monitor slowed or replaced by a stop; stops and fallbacks summed by cause; faults "
-      "injected and "
-      "measurements the guard refused; ratio: median completion over the baseline's\n");
+      "injected and measurements the guard refused; below floor: runs with P3 or P4 below the "
+      "workspace floor (z_min); ratio: median completion over the baseline's\n");
   fmt::print("ran {} runs in {:.1f} s ({:.2f} runs/s on {}); {:.1f} s in all\n", ran, run_s,
              run_s > 0 ? static_cast<double>(ran) / run_s : 0.0, workers, all_s);
   if (!o.csv.empty()) {

@@ -44,7 +44,8 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   stage_constraint("disk", 11, 2, "x^2 + y^2 - R_in_k^2 <= 0 at P3, then at P2", "m^2");
   stage_constraint("floor", 13, 2, "z + eps_k - z_req_k >= 0 at P4, then at P3", "m");
   stage_constraint("ceiling", 15, 1, "z - z_max <= 0 at P4", "m");
-  stage_constraint("theta", 16, 2,
+  stage_constraint("workspace_floor", 16, 2, "z_min - z <= 0 at P4, then at P3 (no slack)", "m");
+  stage_constraint("theta", 18, 2,
                    "theta_{k+1} - theta_hi_k <= 0, then theta_lo_k - theta_{k+1} <= 0", "rad");
 
   // Stage k: q = (theta_ref, z_req_k, R_in_k, R_out_k, theta_lo_k, theta_hi_k).
@@ -59,6 +60,10 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   stage.constrain(pts.p4[2] + stage.eps() - z_req, 0.0, kInf);
   stage.constrain(pts.p3[2] + stage.eps() - z_req, 0.0, kInf);
   stage.constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);
+  // The slack lowers the raised floor over an object (eq. 27), never the workspace's own: z_min
+  // is a table or the ground, which no plan may pass through.
+  stage.constrain(model::floor_residual<Expr>(pts.p4, Expr(o.feasible.floor)), -kInf, 0.0);
+  stage.constrain(model::floor_residual<Expr>(pts.p3, Expr(o.feasible.floor)), -kInf, 0.0);
   stage.constrain(stage.x_next()[3] - theta_hi, -kInf, 0.0);
   stage.constrain(theta_lo - stage.x_next()[3], -kInf, 0.0);
   nlp.stage =

@@ -89,6 +89,7 @@ std::vector<FamilyStatistics> campaign_statistics(const CampaignSpec& spec,
         s.unfinished += r.done ? 0 : 1;
         s.beyond_assumed_speed += r.beyond_assumed_speed ? 1 : 0;
         s.least_clearance = std::min(s.least_clearance, r.min_clearance);
+        s.below_floor += r.floor_violations > 0 ? 1 : 0;
         add_causes(r, s);
         if (!r.done) continue;
         completion.push_back(r.completion_time);
@@ -167,13 +168,13 @@ void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& row
   };
   constexpr const char* kLine =
       "{:<{}} {:<{}} {:>5} {:>10} {:>7} {:>7} {:>7} {:>23} {:>23} {:>7} {:>9} {:>11} {:>14} "
-      "{:>6} {:>6}\n";
+      "{:>6} {:>6} {:>6}\n";
   fmt::print(out, kLine, "", w, "", cw, "", "collisions", "unavoid", "struck", "monitor",
              "stops at base/critical/", "fallbacks failed/time/", "faults", "measures",
-             "pred misses", "not done", "block", "ratio");
+             "pred misses", "not done", "block", "below", "ratio");
   fmt::print(out, kLine, "family", w, "ctrl", cw, "runs", "runs/total", "-able", "stopped",
              "interv", "object lost/never valid", "iterations/injected", "injectd", "refused",
-             "runs/total", "blkd/stop/time", "-ages", "median");
+             "runs/total", "blkd/stop/time", "-ages", "floor", "median");
   for (const FamilyStatistics& s : rows) {
     const StopCounts& st = s.stops_by;
     const FallbackCounts& fb = s.fallbacks_by;
@@ -184,7 +185,8 @@ void print_causes_table(std::FILE* out, const std::vector<FamilyStatistics>& row
         slashed({st.at_base, st.critical, st.object_lost, st.never_valid}),
         slashed({fb.failed, fb.over_time, fb.over_iterations, fb.injected}), s.faults_injected,
         s.measurements_rejected, slashed({s.with_miss, s.prediction_misses}),
-        slashed({s.ended_blocked, s.ended_stopped, ran_out}), s.blocks, number(s.ratio.median, 3));
+        slashed({s.ended_blocked, s.ended_stopped, ran_out}), s.blocks, s.below_floor,
+        number(s.ratio.median, 3));
   }
 }
 

@@ -16,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using R = RunRecord;
 
-const std::array<RunColumn, 46> kColumns = {{
+const std::array<RunColumn, 48> kColumns = {{
     {"objects", &R::objects},
     {"fastest", &R::fastest},
     {"beyond_assumed_speed", &R::beyond_assumed_speed},
@@ -42,6 +42,8 @@ const std::array<RunColumn, 46> kColumns = {{
     {"fallbacks_over_iterations", &R::fallbacks_over_iterations},
     {"joint_bound_violations", &R::joint_bound_violations},
     {"rate_bound_violations", &R::rate_bound_violations},
+    {"min_floor_height", &R::min_floor_height},
+    {"floor_violations", &R::floor_violations},
     {"rms_jerk", &R::rms_jerk},
     {"vertical_reversals", &R::vertical_reversals},
     {"unavoidable_contacts", &R::unavoidable_contacts},
@@ -161,6 +163,8 @@ RunRecord make_record(std::string family, std::int64_t seed, const sim::RunResul
   r.fallbacks_over_iterations = s.fallbacks_over_iterations;
   r.joint_bound_violations = s.joint_bound_violations;
   r.rate_bound_violations = s.rate_bound_violations;
+  r.min_floor_height = s.min_floor_height;
+  r.floor_violations = s.floor_violations;
   r.rms_jerk = s.rms_jerk;
   r.vertical_reversals = s.vertical_reversals;
   r.unavoidable_contacts = s.unavoidable_contacts;

@@ -171,6 +171,7 @@ class RunLoop {
     for (std::size_t k = 0;; ++k) {
       t_ = static_cast<double>(k) * dt_;
       if (!within(s_.arm.joint_bounds, x_)) ++r_.summary.joint_bound_violations;
+      check_floor();
       if (controller_.task_done()) {
         done_ = true;
         break;
@@ -201,6 +202,14 @@ class RunLoop {
     r_.objects.reserve(max_samples_ * n_);
     r_.collisions.reserve(4 * n_);
     r_.summary.min_clearance = kInf;
+    r_.summary.min_floor_height = kInf;
+  }
+
+  void check_floor() {
+    const model::ArmPoints<double> p = model::arm_points(s_.arm.links, x_);
+    const double height = std::min(p.p3.z(), p.p4.z()) - s_.arm.z_min;
+    r_.summary.min_floor_height = std::min(r_.summary.min_floor_height, height);
+    if (height < -kFloorTolerance) ++r_.summary.floor_violations;
   }
 
   // Sample k: the objects react, the controller commands, the command reaches the arm, and the

@@ -14,7 +14,7 @@
 namespace rmpc::sim {
 namespace {
 
-constexpr std::size_t kRows = 33;
+constexpr std::size_t kRows = 34;
 
 struct Row {
   const char* figure;
@@ -93,6 +93,9 @@ std::array<Row, kRows> rows(const RunSummary& s) {
       {"solve wall time max", fmt::format("{:.3f} ms", s.solve_ms_max)},
       {"fallbacks", fallbacks(s)},
       {"joint-bound violations", fmt::format("{}", s.joint_bound_violations)},
+      {"least height over floor",
+       fmt::format("{:.3f} m (P3, P4; {} sampled state{} below)", s.min_floor_height,
+                   s.floor_violations, s.floor_violations == 1 ? "" : "s")},
       {"rate-bound violations", fmt::format("{}", s.rate_bound_violations)},
       {"RMS jerk of P4", fmt::format("{:.3f} m/s^3", s.rms_jerk)},
       {"P4 vertical reversals", fmt::format("{}", s.vertical_reversals)},

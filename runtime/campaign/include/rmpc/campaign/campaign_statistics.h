@@ -60,7 +60,8 @@ struct FamilyStatistics {
   int ended_blocked = 0, ended_stopped = 0;
   long blocks = 0;
   long prediction_misses = 0;
-  int with_miss = 0;  // runs with a prediction miss
+  int with_miss = 0;    // runs with a prediction miss
+  int below_floor = 0;  // runs with a sampled state below the workspace floor
 };
 
 // Per family (the reference first, then the spec's order) and controller (its order), over the

@@ -39,6 +39,8 @@ struct RunRecord {
   long iterations_total = 0, iterations_median = 0, iterations_p99 = 0, iterations_max = 0;
   long fallbacks = 0, fallbacks_failed = 0, fallbacks_over_time = 0, fallbacks_over_iterations = 0;
   long joint_bound_violations = 0, rate_bound_violations = 0;
+  double min_floor_height = 0.0;  // (m) of P3 and P4 above the workspace floor
+  long floor_violations = 0;      // sampled states below it
   double rms_jerk = 0.0;
   long vertical_reversals = 0;
   // Faults ([faults], [guard]): contacts no stop could avoid, stops and fallbacks by cause, and

@@ -8,6 +8,9 @@
 
 namespace rmpc::sim {
 
+// Below the floor by more than the solver's constraint tolerance and the Euler model's error.
+inline constexpr double kFloorTolerance = 1e-3;  // (m)
+
 struct RunSummary {
   bool task_done = false;
   double completion_time = 0.0;  // (s) when the controller reported the task done; NaN if never
@@ -67,7 +70,12 @@ struct RunSummary {
   int fallbacks_injected = 0;  // kInjected and kInjectedSlow
 
   int joint_bound_violations = 0;  // sampled states with a joint outside its bounds
-  int rate_bound_violations = 0;   // commands with a rate outside its bounds (applied unclamped)
+  // The workspace floor z_min (a table, the ground) under P3 and P4, the links' lowest points:
+  // their least height above it over the sampled states, and the states more than
+  // kFloorTolerance below it.
+  double min_floor_height = 0.0;  // (m)
+  int floor_violations = 0;
+  int rate_bound_violations = 0;  // commands with a rate outside its bounds (applied unclamped)
 
   double rms_jerk = 0.0;       // RMS of |P4'''| (m/s^3), third finite differences of P4
   int vertical_reversals = 0;  // sign changes of dz4/dt, ignoring |dz4/dt| < 0.02 m/s
