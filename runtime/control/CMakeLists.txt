@@ -12,6 +12,7 @@ add_library(rmpc_control
   src/nominal_trajectory.cpp
   src/object_tracker.cpp
   src/phase.cpp
+  src/radial_box.cpp
   src/rmpc_controller.cpp
   src/rmpc_settings.cpp
   src/robust_invariant_set.cpp

@@ -10,6 +10,7 @@
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/phase.h"
+#include "rmpc/control/radial_box.h"
 #include "rmpc/model/arm_kinematics.h"
 
 namespace rmpc::control {
@@ -58,6 +59,12 @@ bool transit(Phase p) {
 // about the base (m).
 constexpr double kTuckedIn = 0.05;
 
+// What the disks may ask of the arm by a stage: what it reaches at this share of its rate
+// bounds, and this room (m) beyond, so that the interior point method has an interior to move in
+// rather than one pose at full rate.
+constexpr double kReachRate = 0.8;
+constexpr double kReachRoom = 0.02;
+
 // An object's axis `ahead` seconds after its measurement.
 Eigen::Vector2d predicted(const ObjectMeasurement& o, double ahead) {
   return o.position + o.velocity * ahead;
@@ -102,6 +109,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
     stage->assign(static_cast<std::size_t>(horizon_), 0.0);
   params_.assign(static_cast<std::size_t>(pkg.n_p()), 0.0);
   previous_params_.assign(params_.size(), 0.0);
+  boxes_.assign(static_cast<std::size_t>(horizon_), RadialBox{});
   plan_x_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_u_.assign(static_cast<std::size_t>(horizon_), Joints::Zero());
   plan_ee_.assign(static_cast<std::size_t>(horizon_), model::Vec3<double>::Zero());
@@ -174,6 +182,14 @@ bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
   return true;
 }
 
+const RadialBox& RmpcController::reachable(const Joints& x, std::size_t k) {
+  if (!boxes_ready_)
+    for (std::size_t i = 0; i < boxes_.size(); ++i)
+      boxes_[i] = RadialBox::reachable(arm_, x, kReachRate * static_cast<double>(i + 1) * arm_.dt);
+  boxes_ready_ = true;
+  return boxes_[k];
+}
+
 // NOLINTNEXTLINE(readability-function-size): one pass over the objects, each threat in turn
 RmpcController::Threat RmpcController::assess(const Measurement& m) {
   Threat t;
@@ -191,6 +207,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   const double out_now = p4_now.norm();
   const double low_now = std::min(now.p3.z(), now.p4.z());
   const double theta_now = m.x[3];
+  boxes_ready_ = false;
   d_min_ = std::numeric_limits<double>::infinity();
   predictions_.clear();
   holder_ = ClockHolder{};
@@ -239,8 +256,11 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const std::size_t k = static_cast<std::size_t>(i - 1);
       const double edge = std::max(inner, retract_radius_);
       const double moved = settings_.retract_speed * i * dt;  // what it can do by this stage
-      const bool ready = fly ? in_now - moved <= edge && low_now + moved >= z_over
-                             : std::max(in_now, out_now) - moved <= edge;
+      const RadialBox& box = reachable(m.x, k);
+      const bool ready = fly ? in_now - moved <= edge && low_now + moved >= z_over &&
+                                   box.least_inner() + kReachRoom <= edge
+                             : std::max(in_now, out_now) - moved <= edge &&
+                                   box.holds(edge - kReachRoom, edge - kReachRoom);
       // Until it can be ready, the arm must not turn into the object's sector (where the arm's
       // plane passes within `grow` of its axis): from outside it theta stays on its side, and
       // where the sector grows over the arm's bearing at a later stage theta turns no deeper.
@@ -290,6 +310,16 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double moved = settings_.retract_speed * static_cast<double>(k + 1) * dt;
       r_in_[k] = std::min(r_in_[k], std::max(wait_in_, in_now - moved));
       r_out_[k] = std::min(r_out_[k], std::max(wait_out_, out_now - moved));
+    }
+  // No disk asks for less than the arm can reach by its stage (with room for the interior point
+  // method to move in); where that is more than an object's edge, the arm is not ready for it
+  // above, and its bearing keeps out of the object's sector (docs/decisions.md, "No stage asks
+  // for more than the arm can reach").
+  if (boxes_ready_ || watch_.blocked())
+    for (std::size_t k = 0; k < static_cast<std::size_t>(horizon_); ++k) {
+      const RadialBox& box = reachable(m.x, k);
+      r_in_[k] = std::max(r_in_[k], box.least_inner() + kReachRoom);
+      r_out_[k] = std::max(r_out_[k], box.least_outer(r_in_[k] - 0.5 * kReachRoom) + kReachRoom);
     }
   return t;
 }

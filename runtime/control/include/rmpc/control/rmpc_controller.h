@@ -59,6 +59,7 @@
 #include "rmpc/control/nominal_trajectory.h"
 #include "rmpc/control/object_tracker.h"
 #include "rmpc/control/predicted_disc.h"
+#include "rmpc/control/radial_box.h"
 #include "rmpc/control/solve_budget.h"
 #include "rmpc/control/station_watch.h"
 #include "rmpc/solver/nlp_solver.h"
@@ -135,6 +136,9 @@ class RmpcController final : public Controller {
   // predictions; the arm's vertical plane at stage i is taken from the last RMPC plan while there
   // is one, else from the nominal trajectory.
   Threat assess(const Measurement& m);
+  // The radii the arm can reach from x by the end of stage k (0-based), computed for all the
+  // stages at the first ask of an assess().
+  const RadialBox& reachable(const model::Joints<double>& x, std::size_t k);
   // The input that follows the nominal trajectory at phase time s, its clock running at
   // `factor`, converging from x with the tracking gain.
   model::Joints<double> nominal_input(const model::Joints<double>& x, double s,
@@ -185,6 +189,8 @@ class RmpcController final : public Controller {
   double wait_in_ = 0.0, wait_out_ = 0.0;  // the waiting pose's R_in and R_out (m)
   std::vector<double> z_req_, r_in_, r_out_, theta_lo_, theta_hi_, params_;
   std::vector<PredictedDisc> predictions_;     // assess()'s, stages 1..N of every object
+  std::vector<RadialBox> boxes_;               // reachable()'s, per stage
+  bool boxes_ready_ = false;                   // set by this sample's assess()
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   std::vector<model::Vec3<double>> plan_ee_;   // and the end effector along x_1 .. x_N
