@@ -6,6 +6,7 @@
 add_library(rmpc_control
   src/arm_envelope.cpp
   src/arm_footprint.cpp
+  src/bearing_bounds.cpp
   src/arm_inverse_kinematics.cpp
   src/command.cpp
   src/measurement_guard.cpp

@@ -9,6 +9,7 @@
 
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/arm_footprint.h"
+#include "rmpc/control/bearing_bounds.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/radial_box.h"
 #include "rmpc/model/arm_kinematics.h"
@@ -321,6 +322,9 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       r_in_[k] = std::max(r_in_[k], box.least_inner() + kReachRoom);
       r_out_[k] = std::max(r_out_[k], box.least_outer(r_in_[k] - 0.5 * kReachRoom) + kReachRoom);
     }
+  // Nor do the objects' bearing bounds together leave a stage no bearing the base can reach.
+  BearingBounds{arm_.rate_bounds.theta, arm_.joint_bounds.theta, dt}.make_reachable(
+      theta_lo_, theta_hi_, theta_now);
   return t;
 }
 
