@@ -303,6 +303,21 @@ TEST_CASE("an object walking into the base stops the arm") {
   CHECK(stopped);
 }
 
+TEST_CASE("an object coming in faster than the arm can retract: no infeasible problem posed") {
+  // Its inner edge asks, stage by stage, for less than the arm can reach by then; the disks ask
+  // no less than it can, and the stop and the sector rule cover the rest.
+  const auto sc =
+      rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/tests/data/base-walker-past-the-tucked-arm.toml");
+  const auto r = run_rmpc(sc);
+  CHECK(r.summary.task_done);
+  CHECK(r.summary.stops_at_base >= 1);  // the situation: its disc reached the base region
+  CHECK(r.summary.solves > 0);
+  CHECK(r.summary.fallbacks_failed == 0);
+  CHECK(r.summary.fallbacks == 0);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.prediction_misses == 0);
+}
+
 TEST_CASE("a solve over its budget falls back to the previous plan, then to a stop") {
   auto sc = paper();
   rmpc::control::RmpcSettings settings;
