@@ -25,6 +25,10 @@
 // (the rejoin's law rolled out over the horizon) keeps clear of every prediction, the arm rejoins
 // it at its nearest point ahead, converging to it rather than jumping.
 //
+// No stage's disks ask for less than the arm can reach by then from where it is (RadialBox: an
+// object's edge inside that finds the arm not ready), nor its bearing bounds for a bearing the
+// base cannot reach (BearingBounds), so no problem is posed infeasible on their account.
+//
 // A solve that fails or runs over its budget falls back to the previous plan's next input, else
 // to a stop, and is counted with its cause. The budget is in Ipopt iterations by default, so a
 // simulated run depends only on its inputs (the same on any machine, under any load); real-time
