@@ -119,7 +119,9 @@ times = [5.0]
       CHECK(s.mode == Mode::kStopped);
       CHECK(s.u.isZero());
       CHECK(s.t > 5.95);  // the last valid at 4.9 s, predicted 1.1 s by 6.0 s
-      CHECK(s.t < 6.6);   // until the sensor is back
+      // Until the sensor is back (6.5 s) and the way back to the plan is clear: the RMPC turned
+      // the arm out of an object's sector before the stop, and rejoins from there.
+      CHECK(s.t < 7.6);
     }
     CHECK(lost >= 4);
     CHECK(r.summary.task_done);
