@@ -6,12 +6,14 @@
 add_library(rmpc_control
   src/arm_envelope.cpp
   src/arm_footprint.cpp
+  src/bearing_bounds.cpp
   src/arm_inverse_kinematics.cpp
   src/command.cpp
   src/measurement_guard.cpp
   src/nominal_trajectory.cpp
   src/object_tracker.cpp
   src/phase.cpp
+  src/radial_box.cpp
   src/rmpc_controller.cpp
   src/rmpc_settings.cpp
   src/robust_invariant_set.cpp
