@@ -458,9 +458,9 @@ TEST_CASE("a controller made for another problem is refused") {
   refused([](S& s) { s.tracking_gain = 0.0; }, "tracking_gain");
   refused([](S& s) { s.rejoin_window = 0.0; }, "rejoin_window");
   refused([](S& s) { s.rejoin_speed = std::numeric_limits<double>::infinity(); }, "rejoin_speed");
+  refused([](S& s) { s.stop_horizon = -1.0; }, "stop_horizon");
   refused([](S& s) { s.warm_start_age = -1; }, "warm_start_age");
   refused([](S& s) { s.rejoin_tolerance = 0.0; }, "rejoin_tolerance");
-  refused([](S& s) { s.stop_horizon = -1.0; }, "stop_horizon");
   refused([](S& s) { s.done_tolerance = 0.0; }, "done_tolerance");
   refused([](S& s) { s.inject_failure_every = -1; }, "inject_failure_every");
   refused([](S& s) { s.inject_slow_every = -1; }, "inject_slow_every");

@@ -58,6 +58,9 @@ bool transit(Phase p) {
 // about the base (m).
 constexpr double kTuckedIn = 0.05;
 
+// Poses at which a sample's motion is checked against the objects at the base.
+constexpr int kSweepSteps = 10;
+
 // An object's axis `ahead` seconds after its measurement.
 Eigen::Vector2d predicted(const ObjectMeasurement& o, double ahead) {
   return o.position + o.velocity * ahead;
@@ -84,6 +87,7 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
     throw std::invalid_argument("RmpcController: " + problem);
   if (settings_.guard) guard_.emplace(*settings_.guard, kGuardCapacity);
   predictions_.reserve(kGuardCapacity * static_cast<std::size_t>(horizon_));
+  at_base_.reserve(kGuardCapacity);
   // The budget also bounds Ipopt itself, so an overrun ends at it.
   if (settings_.budget == SolveBudget::kWallClock)
     solver_.set_time_limit(settings_.solve_budget_ms);
@@ -193,6 +197,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
   const double theta_now = m.x[3];
   d_min_ = std::numeric_limits<double>::infinity();
   predictions_.clear();
+  at_base_.clear();
   holder_ = ClockHolder{};
   double deepest = 0.0;  // the holder's d_arm - grow
   for (const ObjectMeasurement& o : m.objects) {
@@ -211,6 +216,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
     // The way theta turns out of the object's sector (-1 down, +1 up), when the arm is inside it
     // at the first stage and not ready for it; 0 otherwise.
     int escape = 0;
+    bool at_base = false;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
       const Eigen::Vector2d p = predicted(o, ahead);
@@ -220,6 +226,10 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       const double grow = grown(o, ahead);
       const double inner = p.norm() - grow;
       if (inner < retract_radius_ && i * dt <= settings_.stop_horizon) t.stop = true;
+      if (inner < retract_radius_ && !at_base) {
+        at_base = true;
+        at_base_.push_back(&o);
+      }
 
       // Algorithm 1's test: does it touch the nominal plan's links, or the arm where it is now
       // (off the plan after the RMPC: over an object, a rejoin must not come down onto it)?
@@ -478,10 +488,54 @@ Command RmpcController::stop(StopCause cause) {
   return cmd;
 }
 
+bool RmpcController::sweep_clear(const Joints& x, const Joints& u) const {
+  // Over [t, t + dt] the ideal arm moves x + tau u, and stands still from t + dt once the next
+  // sample stops it. Checked at kSweepSteps poses, each against the object's reach at the end of
+  // its slice: between two poses a point of the footprint moves at most v_arm h (its radius
+  // times |u_theta| plus the links' lengths times their rates bound its speed, horizontally and
+  // vertically), and the prediction's axis |v| h.
+  const model::LinkLengths& l = arm_.links;
+  const double v_arm = (l.l1 + l.l2 + l.l3) * std::abs(u[3]) + l.l1 * std::abs(u[0]) +
+                       l.l2 * std::abs(u[1]) + l.l3 * std::abs(u[2]);
+  const double h = arm_.dt / kSweepSteps;
+  for (int j = 0; j < kSweepSteps; ++j) {
+    const model::ArmPoints<double> pts =
+        model::arm_points<double>(arm_.links, Joints(x + j * h * u));
+    for (const ObjectMeasurement* o : at_base_) {
+      const double ahead = o->age + j * h;
+      const double pad = (v_arm + o->velocity.norm()) * h;
+      const double top = o->height + arm_.delta_z + settings_.link_radius + settings_.margin + pad;
+      if (!links_clear(pts, predicted(*o, ahead), grown(*o, ahead + h) + pad, top)) return false;
+    }
+  }
+  return true;
+}
+
 Command RmpcController::decide(const Measurement& m) {
   if (since_solve_ >= 0) ++since_solve_;
   const Threat threat = assess(m);
   if (threat.stop) return stop(StopCause::kObjectAtBase);
+  const State state = state_;
+  const double s = s_;
+  Command cmd = command(m, threat);
+  if (cmd.u.isZero() || sweep_clear(m.x, cmd.u)) return cmd;
+  // The protective stop: this command could bring the arm into reach of an object it cannot
+  // retract from before the next sample could stop it. The arm stands; the phase clock and the
+  // state stay where they were (a solve that ran, or failed, is reported; its plan is not used).
+  state_ = state;
+  s_ = s;
+  Command halt = stop(StopCause::kObjectAtBase);
+  halt.fallback = cmd.fallback;
+  halt.cause = cmd.cause;
+  halt.solved = cmd.solved;
+  halt.solve_ms = cmd.solve_ms;
+  halt.solve_cpu_ms = cmd.solve_cpu_ms;
+  halt.iterations = cmd.iterations;
+  halt.plan = cmd.plan;
+  return halt;
+}
+
+Command RmpcController::command(const Measurement& m, const Threat& threat) {
   if (threat.any) {
     if (state_ != State::kRmpc) {
       if (state_ != State::kRejoin) s_switch_ = s_;

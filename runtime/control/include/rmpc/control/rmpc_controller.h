@@ -85,8 +85,11 @@ struct RmpcSettings {
   double rejoin_speed = 1.0;       // the phase clock's speed while converging to the plan
   int warm_start_age = 3;          // samples a solution stays a warm start
   double rejoin_tolerance = 0.03;  // back on the trajectory (rad, max over the joints)
-  double stop_horizon = 1.0;       // an object this close in time to L1 stops the arm (s)
-  double done_tolerance = 0.01;    // at the final state (rad)
+  // The protective stop's anticipation (s): an object whose reach comes within the radius the arm
+  // retracts into this soon stops the arm at once. 0: the stop begins only when the sample's
+  // command could bring the arm into such an object's reach, which is what keeps it safe.
+  double stop_horizon = 0.0;
+  double done_tolerance = 0.01;                         // at the final state (rad)
   LinearSolver linear_solver = LinearSolver::kRmpcLdl;  // Ipopt's
   // Every measurement checked, and unmeasured objects predicted (MeasurementGuard); none: the
   // measurements are taken as they come.
@@ -129,12 +132,17 @@ class RmpcController final : public Controller {
  private:
   struct Threat {
     bool any = false;   // an object touches the nominal plan's footprint within the horizon
-    bool stop = false;  // no motion of the arm can avoid one soon
+    bool stop = false;  // an object at the base within stop_horizon: stop at once
   };
   // Fills the stage constraints z_req_, r_in_, r_out_, theta_lo_, theta_hi_ from the
-  // predictions; the arm's vertical plane at stage i is taken from the last RMPC plan while there
-  // is one, else from the nominal trajectory.
+  // predictions, and at_base_; the arm's vertical plane at stage i is taken from the last RMPC
+  // plan while there is one, else from the nominal trajectory.
   Threat assess(const Measurement& m);
+  // Does the arm's motion from x at rates u over the next sample keep clear of the reach of every
+  // object at the base (at_base_)?
+  bool sweep_clear(const model::Joints<double>& x, const model::Joints<double>& u) const;
+  // The sample's command by the threat, before the protective stop's check.
+  Command command(const Measurement& m, const Threat& threat);
   // The input that follows the nominal trajectory at phase time s, its clock running at
   // `factor`, converging from x with the tracking gain.
   model::Joints<double> nominal_input(const model::Joints<double>& x, double s,
@@ -184,7 +192,10 @@ class RmpcController final : public Controller {
   double lift_limit_ = 0.0, retract_radius_ = 0.0;
   double wait_in_ = 0.0, wait_out_ = 0.0;  // the waiting pose's R_in and R_out (m)
   std::vector<double> z_req_, r_in_, r_out_, theta_lo_, theta_hi_, params_;
-  std::vector<PredictedDisc> predictions_;     // assess()'s, stages 1..N of every object
+  std::vector<PredictedDisc> predictions_;  // assess()'s, stages 1..N of every object
+  // assess()'s: the objects whose inner edge comes within retract_radius_ inside the horizon,
+  // which no retraction keeps clear of (pointing into the sample's measurement).
+  std::vector<const ObjectMeasurement*> at_base_;
   std::vector<model::Joints<double>> plan_x_;  // the last plan's states x_1 .. x_N
   std::vector<model::Joints<double>> plan_u_;  // and inputs u_0 .. u_{N-1}
   std::vector<model::Vec3<double>> plan_ee_;   // and the end effector along x_1 .. x_N
