@@ -2,7 +2,8 @@
 // the task finishes with both controllers; over seeded batches of every motion model
 // (examples/scenarios/motion-*.toml) the tracked predictions hold the truth: zero prediction
 // misses; and a person walking out from the base along the extended arm, its track narrow, does
-// not touch the moving arm.
+// not touch the moving arm; nor do people walking through the base region, whatever the protective
+// stop anticipates.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -76,4 +77,30 @@ TEST_CASE("a person walking out from the base along the extended arm: no contact
   CHECK(r.summary.collisions == 0);
   CHECK(r.summary.min_clearance > 0.0);
   CHECK(r.summary.prediction_misses == 0);
+}
+
+TEST_CASE(
+    "people walking through the base region: every moving sample clear, whatever the stop's "
+    "anticipation") {
+  // The protective stop begins when the sample's command could bring the arm into the reach of
+  // an object at the base; stop_horizon only adds an earlier stop. Safety rests on the first.
+  const Scenario sc = rmpc::sim::load_scenario(kTestData / "walkers-through-the-base.toml");
+  REQUIRE(rmpc::control::RmpcSettings{}.stop_horizon == 0.0);
+  double stopped_at[2] = {0.0, 0.0};
+  for (const double horizon : {0.0, 0.5, 1.0}) {
+    INFO("stop_horizon " << horizon);
+    rmpc::control::RmpcSettings settings = rmpc::sim::rmpc_settings(sc);
+    settings.stop_horizon = horizon;
+    rmpc::control::RmpcController rmpc(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                       RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+    const RunResult r = rmpc::sim::Simulator(sc).run(rmpc);
+    CHECK(r.summary.task_done);
+    CHECK(r.summary.stops_at_base >= 1);  // the situation: nothing but a stop keeps clear
+    CHECK(r.summary.collisions == 0);
+    CHECK(r.summary.prediction_misses == 0);
+    if (horizon == 0.0) stopped_at[0] = r.summary.time_stopped;
+    if (horizon == 1.0) stopped_at[1] = r.summary.time_stopped;
+  }
+  // Anticipating only what the sample's motion needs, the arm stands for less time.
+  CHECK(stopped_at[0] < stopped_at[1]);
 }
