@@ -29,10 +29,14 @@
 // to a stop, and is counted with its cause. The budget is in Ipopt iterations by default, so a
 // simulated run depends only on its inputs (the same on any machine, under any load); real-time
 // use sets the wall-clock budget instead (SolveBudget::kWallClock). An object whose inner edge
-// comes soon within the smallest radius the arm can retract into (one walking into the base) makes
-// a protective stop. With a guard (RmpcSettings::guard) every measurement passes a
-// MeasurementGuard first: the controller plans on what it accepts and predicts, and stops
-// (with the guard's cause) when the guard finds the prediction unsound.
+// comes within the smallest radius the arm can retract into within the horizon (one walking into
+// the base) is beyond what the constraints can keep clear of: every sample's command is checked
+// against its reach over the sample (the arm's sweep under the command, the measurement's age,
+// the track's bound), and one that could touch it is replaced by a protective stop, which lasts
+// until a command passes (docs/decisions.md, "The protective stop"). With a guard
+// (RmpcSettings::guard) every measurement passes a MeasurementGuard first: the controller plans on
+// what it accepts and predicts, and stops (with the guard's cause) when the guard finds the
+// prediction unsound.
 //
 // A pick or a place an object keeps the arm from (StationWatch: the phase clock held there, the
 // object the one whose prediction comes deepest into the nominal plan's footprint) is reported in
