@@ -293,14 +293,30 @@ TEST_CASE("no collision of a moving arm on seeded random traffic, for both contr
   }
 }
 
-TEST_CASE("an object walking into the base stops the arm") {
+TEST_CASE("an object walking into the base region: no contact, stopping only if a command must") {
+  // It stands 1.0 m from the base, inside the reach of the radius the arm retracts into. The
+  // protective stop checks each command against its reach: the arm keeps clear without one. An
+  // anticipation of 1 s stops the arm as it comes, as the rule of a fixed horizon did.
   const auto sc =
       rmpc::sim::load_scenario(RMPC_SOURCE_DIR "/examples/scenarios/base-intrusion.toml");
   const auto r = run_rmpc(sc);
-  CHECK(r.summary.time_stopped > 0.0);
+  CHECK(r.summary.task_done);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.struck_while_stopped == 0);
+  CHECK(r.summary.min_clearance > 0.0);
+
+  rmpc::control::RmpcSettings settings;
+  settings.link_radius = sc.link_radius;
+  settings.stop_horizon = 1.0;
+  rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                  RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+  const auto early = rmpc::sim::Simulator(sc).run(c);
+  CHECK(early.summary.time_stopped > 0.0);
   bool stopped = false;
-  for (const auto& s : r.samples) stopped = stopped || s.mode == Mode::kStopped;
+  for (const auto& s : early.samples) stopped = stopped || s.mode == Mode::kStopped;
   CHECK(stopped);
+  CHECK(early.summary.collisions == 0);
+  CHECK(r.summary.completion_time <= early.summary.completion_time);
 }
 
 TEST_CASE("a solve over its budget falls back to the previous plan, then to a stop") {
