@@ -146,7 +146,7 @@ TEST_CASE("a package compiled at run time solves exactly as the linked one") {
   CHECK(whole.hash != hash);
   CHECK(whole.library.package().name() == "default_arm_whole_n20_");
   CHECK(whole.library.package().n_p() == 5 * 20 + 5);
-  CHECK(whole.library.package().stage_g() == 20);  // whole_arm_rmpc.h: 20 per stage
+  CHECK(whole.library.package().stage_g() == 21);  // whole_arm_rmpc.h: 21 per stage
 }
 
 TEST_CASE("a damaged or foreign cache entry is rebuilt and never loaded") {

@@ -43,13 +43,13 @@ const char* default_arm_whole_n20_grad_f_name_out(int i);
 const int* default_arm_whole_n20_grad_f_sparsity_in(int i);
 const int* default_arm_whole_n20_grad_f_sparsity_out(int i);
 
-/* default_arm_whole_n20_g: w[240], p[105] -> g[400x1, nnz 400] */
+/* default_arm_whole_n20_g: w[240], p[105] -> g[420x1, nnz 420] */
 #define DEFAULT_ARM_WHOLE_N20_G_SZ_W 1
 #define DEFAULT_ARM_WHOLE_N20_G_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_G_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_G_NNZ_IN_0 240
 #define DEFAULT_ARM_WHOLE_N20_G_NNZ_IN_1 105
-#define DEFAULT_ARM_WHOLE_N20_G_NNZ_OUT_0 400
+#define DEFAULT_ARM_WHOLE_N20_G_NNZ_OUT_0 420
 int default_arm_whole_n20_g(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_g_work_size(void);
 int default_arm_whole_n20_g_n_in(void);
@@ -59,13 +59,13 @@ const char* default_arm_whole_n20_g_name_out(int i);
 const int* default_arm_whole_n20_g_sparsity_in(int i);
 const int* default_arm_whole_n20_g_sparsity_out(int i);
 
-/* default_arm_whole_n20_jac_g: w[240], p[105] -> jac_g[400x240, nnz 996] */
+/* default_arm_whole_n20_jac_g: w[240], p[105] -> jac_g[420x240, nnz 1136] */
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_SZ_W 1
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_N_IN 2
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_IN_0 240
 #define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_IN_1 105
-#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_OUT_0 996
+#define DEFAULT_ARM_WHOLE_N20_JAC_G_NNZ_OUT_0 1136
 int default_arm_whole_n20_jac_g(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_jac_g_work_size(void);
 int default_arm_whole_n20_jac_g_n_in(void);
@@ -75,15 +75,15 @@ const char* default_arm_whole_n20_jac_g_name_out(int i);
 const int* default_arm_whole_n20_jac_g_sparsity_in(int i);
 const int* default_arm_whole_n20_jac_g_sparsity_out(int i);
 
-/* default_arm_whole_n20_hess_l: w[240], p[105], sigma[1], lambda[400] -> hess_l[240x240, nnz 200] */
+/* default_arm_whole_n20_hess_l: w[240], p[105], sigma[1], lambda[420] -> hess_l[240x240, nnz 220] */
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_SZ_W 1
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_N_IN 4
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_N_OUT 1
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_0 240
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_1 105
 #define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_2 1
-#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_3 400
-#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_OUT_0 200
+#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_IN_3 420
+#define DEFAULT_ARM_WHOLE_N20_HESS_L_NNZ_OUT_0 220
 int default_arm_whole_n20_hess_l(const default_arm_whole_n20_real_t** arg, default_arm_whole_n20_real_t** res, default_arm_whole_n20_real_t* w);
 int default_arm_whole_n20_hess_l_work_size(void);
 int default_arm_whole_n20_hess_l_n_in(void);
@@ -111,7 +111,7 @@ const int* default_arm_whole_n20_w0_sparsity_out(int i);
 /* decision variables */
 #define DEFAULT_ARM_WHOLE_N20_N_W 240
 /* constraints */
-#define DEFAULT_ARM_WHOLE_N20_N_G 400
+#define DEFAULT_ARM_WHOLE_N20_N_G 420
 /* parameters */
 #define DEFAULT_ARM_WHOLE_N20_N_P 105
 /* stages; w and g are stored stage by stage */
@@ -119,7 +119,7 @@ const int* default_arm_whole_n20_w0_sparsity_out(int i);
 /* variables per stage */
 #define DEFAULT_ARM_WHOLE_N20_STAGE_W 12
 /* constraints per stage */
-#define DEFAULT_ARM_WHOLE_N20_STAGE_G 20
+#define DEFAULT_ARM_WHOLE_N20_STAGE_G 21
 /* n_w, n_g, n_p, horizon, stage_w, stage_g, blocks of w, of g and of p */
 #define DEFAULT_ARM_WHOLE_N20_DIMS_SIZE 9
 extern const int default_arm_whole_n20_dims[9];
@@ -129,10 +129,10 @@ extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbw[240];
 #define DEFAULT_ARM_WHOLE_N20_UBW_SIZE 240
 extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubw[240];
 /* constraint bounds */
-#define DEFAULT_ARM_WHOLE_N20_LBG_SIZE 400
-extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbg[400];
-#define DEFAULT_ARM_WHOLE_N20_UBG_SIZE 400
-extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubg[400];
+#define DEFAULT_ARM_WHOLE_N20_LBG_SIZE 420
+extern const default_arm_whole_n20_real_t default_arm_whole_n20_lbg[420];
+#define DEFAULT_ARM_WHOLE_N20_UBG_SIZE 420
+extern const default_arm_whole_n20_real_t default_arm_whole_n20_ubg[420];
 /* w block u, per stage k = 0 .. 19: u_k, the joint rates held over stage k (alpha', beta', gamma', theta'); u_0 is the command (rad/s); 4 values */
 #define DEFAULT_ARM_WHOLE_N20_W_U(k) (0 + 12 * (k))
 #define DEFAULT_ARM_WHOLE_N20_W_U_SIZE 4
@@ -151,34 +151,37 @@ extern const char* const default_arm_whole_n20_w_block_names[4];
 #define DEFAULT_ARM_WHOLE_N20_W_BLOCKS_SIZE 12
 extern const int default_arm_whole_n20_w_blocks[12];
 /* g block dynamics, per stage k = 0 .. 19: x_{k+1} - F(x_k, u_k) = 0, per joint (rad); 4 values */
-#define DEFAULT_ARM_WHOLE_N20_G_DYNAMICS(k) (0 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_DYNAMICS(k) (0 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_DYNAMICS_SIZE 4
 /* g block abs_u, per stage k = 0 .. 19: u_k,i - s_k,i <= 0 and -u_k,i - s_k,i <= 0 for alpha, beta, gamma, in pairs (rad/s); 6 values */
-#define DEFAULT_ARM_WHOLE_N20_G_ABS_U(k) (4 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_ABS_U(k) (4 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_ABS_U_SIZE 6
-/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - R_out_k^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
-#define DEFAULT_ARM_WHOLE_N20_G_REACH(k) (10 + 20 * (k))
+/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - (R_out_k + eps_k)^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_G_REACH(k) (10 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_REACH_SIZE 1
-/* g block disk, per stage k = 0 .. 19: x^2 + y^2 - R_in_k^2 <= 0 at P3, then at P2 (m^2); 2 values */
-#define DEFAULT_ARM_WHOLE_N20_G_DISK(k) (11 + 20 * (k))
+/* g block disk, per stage k = 0 .. 19: x^2 + y^2 - (R_in_k + eps_k)^2 <= 0 at P3, then at P2 (m^2); 2 values */
+#define DEFAULT_ARM_WHOLE_N20_G_DISK(k) (11 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_DISK_SIZE 2
 /* g block floor, per stage k = 0 .. 19: z + eps_k - z_req_k >= 0 at P4, then at P3 (m); 2 values */
-#define DEFAULT_ARM_WHOLE_N20_G_FLOOR(k) (13 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_FLOOR(k) (13 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_FLOOR_SIZE 2
 /* g block ceiling, per stage k = 0 .. 19: z - z_max <= 0 at P4 (m); 1 value */
-#define DEFAULT_ARM_WHOLE_N20_G_CEILING(k) (15 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_CEILING(k) (15 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_CEILING_SIZE 1
 /* g block workspace_floor, per stage k = 0 .. 19: z_min - z <= 0 at P4, then at P3 (no slack) (m); 2 values */
-#define DEFAULT_ARM_WHOLE_N20_G_WORKSPACE_FLOOR(k) (16 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_WORKSPACE_FLOOR(k) (16 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_WORKSPACE_FLOOR_SIZE 2
+/* g block workspace_reach, per stage k = 0 .. 19: x^2 + y^2 - R_arm^2 <= 0 at P4 (no slack) (m^2); 1 value */
+#define DEFAULT_ARM_WHOLE_N20_G_WORKSPACE_REACH(k) (18 + 21 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_WORKSPACE_REACH_SIZE 1
 /* g block theta, per stage k = 0 .. 19: theta_{k+1} - theta_hi_k <= 0, then theta_lo_k - theta_{k+1} <= 0 (rad); 2 values */
-#define DEFAULT_ARM_WHOLE_N20_G_THETA(k) (18 + 20 * (k))
+#define DEFAULT_ARM_WHOLE_N20_G_THETA(k) (19 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_THETA_SIZE 2
 /* g's blocks by name, and their offset, stride and size in g_blocks (stride 0: held once; else stage k's at offset + stride k) */
-#define DEFAULT_ARM_WHOLE_N20_G_BLOCK_NAMES_SIZE 8
-extern const char* const default_arm_whole_n20_g_block_names[8];
-#define DEFAULT_ARM_WHOLE_N20_G_BLOCKS_SIZE 24
-extern const int default_arm_whole_n20_g_blocks[24];
+#define DEFAULT_ARM_WHOLE_N20_G_BLOCK_NAMES_SIZE 9
+extern const char* const default_arm_whole_n20_g_block_names[9];
+#define DEFAULT_ARM_WHOLE_N20_G_BLOCKS_SIZE 27
+extern const int default_arm_whole_n20_g_blocks[27];
 /* p block x0, once: x_0, the joint angles (alpha, beta, gamma, theta) the arm is at now (rad); 4 values */
 #define DEFAULT_ARM_WHOLE_N20_P_X0 0
 #define DEFAULT_ARM_WHOLE_N20_P_X0_SIZE 4
