@@ -156,10 +156,10 @@ extern const int default_arm_whole_n20_w_blocks[12];
 /* g block abs_u, per stage k = 0 .. 19: u_k,i - s_k,i <= 0 and -u_k,i - s_k,i <= 0 for alpha, beta, gamma, in pairs (rad/s); 6 values */
 #define DEFAULT_ARM_WHOLE_N20_G_ABS_U(k) (4 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_ABS_U_SIZE 6
-/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - (R_out_k + eps_k)^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
+/* g block reach, per stage k = 0 .. 19: x^2 + y^2 - (R_out_k + 0.3 eps_k)^2 <= 0 at P4 (end of stage k) (m^2); 1 value */
 #define DEFAULT_ARM_WHOLE_N20_G_REACH(k) (10 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_REACH_SIZE 1
-/* g block disk, per stage k = 0 .. 19: x^2 + y^2 - (R_in_k + eps_k)^2 <= 0 at P3, then at P2 (m^2); 2 values */
+/* g block disk, per stage k = 0 .. 19: x^2 + y^2 - (R_in_k + 0.3 eps_k)^2 <= 0 at P3, then at P2 (m^2); 2 values */
 #define DEFAULT_ARM_WHOLE_N20_G_DISK(k) (11 + 21 * (k))
 #define DEFAULT_ARM_WHOLE_N20_G_DISK_SIZE 2
 /* g block floor, per stage k = 0 .. 19: z + eps_k - z_req_k >= 0 at P4, then at P3 (m); 2 values */

@@ -40,9 +40,10 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
                                     const char* unit) {
     nlp.g_layout.push_back({name, offset, kWholeArmStageG, size, meaning, unit});
   };
-  stage_constraint("reach", 10, 1, "x^2 + y^2 - (R_out_k + eps_k)^2 <= 0 at P4 (end of stage k)",
+  stage_constraint("reach", 10, 1,
+                   "x^2 + y^2 - (R_out_k + 0.3 eps_k)^2 <= 0 at P4 (end of stage k)", "m^2");
+  stage_constraint("disk", 11, 2, "x^2 + y^2 - (R_in_k + 0.3 eps_k)^2 <= 0 at P3, then at P2",
                    "m^2");
-  stage_constraint("disk", 11, 2, "x^2 + y^2 - (R_in_k + eps_k)^2 <= 0 at P3, then at P2", "m^2");
   stage_constraint("floor", 13, 2, "z + eps_k - z_req_k >= 0 at P4, then at P3", "m");
   stage_constraint("ceiling", 15, 1, "z - z_max <= 0 at P4", "m");
   stage_constraint("workspace_floor", 16, 2, "z_min - z <= 0 at P4, then at P3 (no slack)", "m");
@@ -57,13 +58,13 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
   RmpcStage stage(o, q_theta_ref, kRateWeightGrowth);
   const model::ArmPoints<Expr> pts = model::arm_points<Expr>(o.links, stage.x_next());
   // The objects' disks are the paper's state constraints X_r(k), softened by its slack eps_k as the
-  // raised floor is: a plan that cannot keep inside them in time keeps as close as it can rather
-  // than leaving Ipopt a locally infeasible problem. The workspace X (reach, floor, ceiling) has
-  // no slack.
-  const Expr& eps = stage.eps();
-  stage.constrain(model::reach_residual<Expr>(pts.p4, r_out + eps), -kInf, 0.0);
-  stage.constrain(horizontal_sq(pts.p3) - (r_in + eps) * (r_in + eps), -kInf, 0.0);
-  stage.constrain(horizontal_sq(pts.p2) - (r_in + eps) * (r_in + eps), -kInf, 0.0);
+  // raised floor is (at a higher price a metre): a plan that cannot keep inside them in time keeps
+  // as close as it can rather than leaving Ipopt a locally infeasible problem. The workspace X
+  // (reach, floor, ceiling) has no slack (docs/decisions.md, "The workspace without slack").
+  const Expr give = kDiskSlackScale * stage.eps();
+  stage.constrain(model::reach_residual<Expr>(pts.p4, r_out + give), -kInf, 0.0);
+  stage.constrain(horizontal_sq(pts.p3) - (r_in + give) * (r_in + give), -kInf, 0.0);
+  stage.constrain(horizontal_sq(pts.p2) - (r_in + give) * (r_in + give), -kInf, 0.0);
   stage.constrain(pts.p4[2] + stage.eps() - z_req, 0.0, kInf);
   stage.constrain(pts.p3[2] + stage.eps() - z_req, 0.0, kInf);
   stage.constrain(model::ceiling_residual<Expr>(pts.p4, o.feasible.ceiling), -kInf, 0.0);

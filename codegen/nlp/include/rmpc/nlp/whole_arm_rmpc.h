@@ -15,11 +15,11 @@
 // edge). With no object, R_in = R_out = R_eff and z_req = z_min: the reference problem's set.
 //
 // Variables as paper-rmpc: stage k holds u_k (4), s_k (3), eps_k (1), x_{k+1} (4). Its 21
-// constraints: dynamics (4), |u| epigraphs (6), reach of P4 <= R_out_k + eps_k (1), of P3 and P2
-// <= R_in_k + eps_k (2), floor of P4 and P3 (2), ceiling of P4 (1), workspace floor of P4 and P3
-// (2), workspace reach of P4 <= R_arm (1), theta <= theta_hi_k and >= theta_lo_k (2). The slack
-// softens what the objects ask (X_r(k): the disks and the raised floor), never the workspace X.
-// Parameters: x0 (4), theta_ref (1), z_req (N), R_in (N), R_out (N), theta_lo (N), theta_hi (N).
+// constraints: dynamics (4), |u| epigraphs (6), reach of P4 <= R_out_k + 0.3 eps_k (1), of P3 and
+// P2 <= R_in_k + 0.3 eps_k (2), floor of P4 and P3 (2), ceiling of P4 (1), workspace floor of P4
+// and P3 (2), workspace reach of P4 <= R_arm (1), theta <= theta_hi_k and >= theta_lo_k (2). The
+// slack softens what the objects ask (X_r(k): the disks and the raised floor), never the workspace
+// X. Parameters: x0 (4), theta_ref (1), z_req (N), R_in (N), R_out (N), theta_lo (N), theta_hi (N).
 // Bounds and initial guess as paper-rmpc; so is the objective, but for the |u| weights of stage
 // k, c_i (1 + kRateWeightGrowth k): eq. (27)'s |u| terms cost a motion the same whenever it is
 // made, so a plan may put off lifting or pulling in to its last stages, and each new plan puts it
@@ -35,6 +35,8 @@ namespace rmpc::nlp {
 inline constexpr int kWholeArmStageW = 12;
 inline constexpr int kWholeArmStageG = 21;
 inline constexpr double kRateWeightGrowth = 0.02;  // per stage, on c1..c3
+// A disk gives kDiskSlackScale eps_k (m): a metre outside a disk costs c4 / kDiskSlackScale.
+inline constexpr double kDiskSlackScale = 0.3;
 
 // Throws std::invalid_argument for a horizon below 1 or a non-positive sample time.
 Nlp whole_arm_rmpc(const model::RmpcOptions& options);
