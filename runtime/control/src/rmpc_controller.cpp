@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <utility>
 
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/arm_footprint.h"
@@ -586,7 +585,7 @@ Command RmpcController::decide(const Measurement& m) {
   halt.solve_ms = cmd.solve_ms;
   halt.solve_cpu_ms = cmd.solve_cpu_ms;
   halt.iterations = cmd.iterations;
-  halt.plan = std::move(cmd.plan);  // no copy: step() allocates nothing outside Ipopt
+  halt.plan = cmd.plan;
   return halt;
 }
 
