@@ -36,6 +36,8 @@ Nlp whole_arm_rmpc(const model::RmpcOptions& o) {
                   "rad");
   stage_parameter("theta_hi", 4, "theta_hi_k, the greatest base rotation at the end of stage k",
                   "rad");
+  // The g layout's meanings below spell the disks' share of the slack out.
+  static_assert(kDiskSlackScale == 0.3, "the disk and reach rows' meanings say 0.3 eps_k");
   const auto stage_constraint = [&](const char* name, int offset, int size, const char* meaning,
                                     const char* unit) {
     nlp.g_layout.push_back({name, offset, kWholeArmStageG, size, meaning, unit});
