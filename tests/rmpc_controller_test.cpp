@@ -381,6 +381,73 @@ TEST_CASE("a solve over its iteration budget falls back as one over its time bud
   CHECK(r.summary.fallbacks_over_time == 0);
 }
 
+TEST_CASE("background solves never change the command, and start the takeover warm") {
+  auto sc = paper();
+  const double t_mid = crossing_at_transfer(sc, 2.8, 0.6);
+  const rmpc::sim::Cylinder& object = sc.objects.front();
+  const auto controller = [&](bool background) {
+    rmpc::control::RmpcSettings settings;
+    settings.link_radius = sc.link_radius;
+    settings.background_solves = background;
+    return rmpc::control::RmpcController(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
+                                         RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
+  };
+  rmpc::control::RmpcController with = controller(true), without = controller(false);
+  // Both fed the same measurements, up to the takeover: the commands are the same to the bit,
+  // and only one of them solved in the background.
+  rmpc::control::Measurement m;
+  m.x = with.trajectory().x(0.0);
+  m.objects.resize(1);
+  rmpc::control::ObjectMeasurement& o = m.objects.front();
+  o.velocity = object.v;
+  o.height = object.height;
+  o.radius = object.radius;
+  int background = 0, k = 0;
+  rmpc::control::Command a, b;
+  for (; k * sc.arm.dt < t_mid; ++k) {
+    m.t = k * sc.arm.dt;
+    o.position = object.p0 + object.v * m.t;
+    a = with.step(m);
+    b = without.step(m);
+    CHECK_FALSE(b.background.solved);
+    if (a.mode == Mode::kRmpc || b.mode == Mode::kRmpc) break;
+    CHECK(a.mode == b.mode);
+    CHECK(a.u == b.u);
+    CHECK_FALSE(a.solved);
+    if (a.background.solved) {
+      ++background;
+      CHECK(a.background.iterations > 0);
+    }
+    m.x += sc.arm.dt * a.u;
+  }
+  // Both take over at the same sample, one from the background's plan, the other cold.
+  REQUIRE(a.mode == Mode::kRmpc);
+  REQUIRE(b.mode == Mode::kRmpc);
+  CHECK(background >= 3);
+  CHECK_FALSE(a.background.solved);
+  REQUIRE(a.solved);
+  REQUIRE(b.solved);
+  CHECK(a.iterations < b.iterations);
+  CAPTURE(a.iterations, b.iterations);
+  // And in the closed loop: the same collision-free run with them as without.
+  const auto run = [&](bool background_solves) {
+    rmpc::control::RmpcController c = controller(background_solves);
+    return rmpc::sim::Simulator(sc).run(c);
+  };
+  const auto on = run(true), off = run(false);
+  int solved_in_background = 0;
+  for (const auto& s : on.samples) {
+    solved_in_background += s.background.solved;
+    if (s.background.solved) CHECK(s.mode != Mode::kRmpc);
+  }
+  for (const auto& s : off.samples) CHECK_FALSE(s.background.solved);
+  CHECK(solved_in_background > 0);
+  CHECK(on.summary.collisions == 0);
+  CHECK(off.summary.collisions == 0);
+  CHECK(on.summary.fallbacks == 0);
+  CHECK(on.summary.task_done);
+}
+
 TEST_CASE("the default iteration budget keeps the paper's case free of fallbacks") {
   const auto sc = paper();
   const auto r = run_rmpc(sc);
@@ -491,6 +558,7 @@ TEST_CASE("a controller made for another problem is refused") {
   refused([](S& s) { s.rejoin_speed = std::numeric_limits<double>::infinity(); }, "rejoin_speed");
   refused([](S& s) { s.stop_horizon = -1.0; }, "stop_horizon");
   refused([](S& s) { s.warm_start_age = -1; }, "warm_start_age");
+  refused([&](S& s) { s.watch_distance = nan; }, "watch_distance");
   refused([](S& s) { s.rejoin_tolerance = 0.0; }, "rejoin_tolerance");
   refused([](S& s) { s.done_tolerance = 0.0; }, "done_tolerance");
   refused([](S& s) { s.inject_failure_every = -1; }, "inject_failure_every");

@@ -276,6 +276,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
               .distance,
           footprint_distance(now, p).distance);
       if (d_arm < grow) t.any = true;
+      if (d_arm < grow + settings_.watch_distance) t.watch = true;
       if (d_arm - grow < deepest) {
         deepest = d_arm - grow;
         holder_ = ClockHolder{o.id, predicted(o, o.age), grown(o, o.age)};
@@ -369,10 +370,7 @@ Command RmpcController::nominal_command(const Joints& x, double factor) {
   return cmd;
 }
 
-Command RmpcController::rmpc_command(const Measurement& m) {
-  Command cmd;
-  cmd.mode = Mode::kRmpc;
-  const int n = horizon_;
+void RmpcController::set_parameters(const Measurement& m) {
   const Layout& l = layout_;
   auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
     return params_[static_cast<std::size_t>(b.at(k, i))];
@@ -381,8 +379,8 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   // Progress, the base rotation ahead; blocked by an object on the station, home's bearing.
   const std::optional<Blockage>& blocked = watch_.blocked();
   p(l.theta_ref, 0) = blocked && blocked->on_station ? trajectory_.waypoints().home[3]
-                                                     : trajectory_.x(s_ + n * arm_.dt)[3];
-  for (int k = 0; k < n; ++k) {
+                                                     : trajectory_.x(s_ + horizon_ * arm_.dt)[3];
+  for (int k = 0; k < horizon_; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     p(l.z_req, k) = z_req_[uk];
     p(l.r_in, k) = r_in_[uk];
@@ -390,22 +388,57 @@ Command RmpcController::rmpc_command(const Measurement& m) {
     p(l.theta_lo, k) = theta_lo_[uk];
     p(l.theta_hi, k) = theta_hi_[uk];
   }
+}
+
+bool RmpcController::over_budget(const solver::SolveSummary& s) const {
+  return settings_.budget == SolveBudget::kWallClock
+             ? s.out_of_time || s.wall_ms > settings_.solve_budget_ms
+             : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations;
+}
+
+void RmpcController::solve_in_background(const Measurement& m, Command& cmd) {
+  // The problem the next sample's takeover would pose, as far as this sample knows it: from where
+  // this sample's command takes the arm, each stage's constraints those assess() found for one
+  // sample later (the last repeated). A takeover then starts from its solution unshifted. A good
+  // solution becomes the next solve's warm start, and nothing else: not the plan a fallback or
+  // assess() reads (have_plan_, plan_x_), not the command, not the injected faults' count.
+  set_parameters(m);
+  const Layout& l = layout_;
+  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
+    return params_[static_cast<std::size_t>(b.at(k, i))];
+  };
+  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i] + arm_.dt * cmd.u[i];
+  for (const solver::LayoutBlock* b : {&l.z_req, &l.r_in, &l.r_out, &l.theta_lo, &l.theta_hi})
+    for (int k = 0; k + 1 < horizon_; ++k) p(*b, k) = p(*b, k + 1);
+  const solver::SolveSummary s = solve(false, 1);
+  cmd.background = {true, s.wall_ms, s.cpu_ms, s.iterations};
+  if (!s.success || over_budget(s)) return;
+  previous_ = solver_.solution();
+  previous_params_ = params_;
+  since_solve_ = 0;
+  ahead_ = 1;
+}
+
+Command RmpcController::rmpc_command(const Measurement& m) {
+  Command cmd;
+  cmd.mode = Mode::kRmpc;
+  const int n = horizon_;
+  const Layout& l = layout_;
+  set_parameters(m);
   ++solves_;
   const auto every = [&](int k) { return k > 0 && solves_ % k == 0; };
   const bool injected_failure = every(settings_.inject_failure_every);
   const bool injected_slow = !injected_failure && every(settings_.inject_slow_every);
-  const solver::SolveSummary s = solve(injected_failure);
+  const solver::SolveSummary s = solve(injected_failure, 0);
   cmd.solved = !injected_failure;
   cmd.solve_ms = s.wall_ms;
   cmd.solve_cpu_ms = s.cpu_ms;
   cmd.iterations = s.iterations;
-  const bool over = injected_slow ||
-                    (settings_.budget == SolveBudget::kWallClock
-                         ? s.out_of_time || s.wall_ms > settings_.solve_budget_ms
-                         : s.out_of_iterations || s.iterations > settings_.solve_budget_iterations);
+  const bool over = injected_slow || over_budget(s);
   if (s.success && !over) {
     previous_ = solver_.solution();
     previous_params_ = params_;
+    ahead_ = 0;
     const auto& w = previous_.w;
     auto joints = [&](const solver::LayoutBlock& b, int k) {
       return Joints(
@@ -450,38 +483,46 @@ Command RmpcController::rmpc_command(const Measurement& m) {
   return cmd;
 }
 
-RmpcController::Start RmpcController::start_for() const {
+RmpcController::Start RmpcController::start_for(int shift) const {
   // Warm-started from the last solution while it is recent: also across a short rejoin, so that
   // coming back into the RMPC does not cost a cold solve.
-  if (since_solve_ < 1 || since_solve_ > settings_.warm_start_age || since_solve_ >= horizon_)
+  if (since_solve_ < 1 || shift < 0 || shift > settings_.warm_start_age || shift >= horizon_)
     return Start::kCold;
   const Layout& l = layout_;
   const auto& was = previous_params_;
   auto at = [](const std::vector<double>& v, int i) { return v[static_cast<std::size_t>(i)]; };
   if (std::abs(at(params_, l.theta_ref.at(0)) - at(was, l.theta_ref.at(0))) > kFarTurn)
     return Start::kTurned;
-  // The shifted plan starts at x_since; stage k's constraints were stage k + since's, and the
-  // stages past the old horizon repeat its last.
-  const int since = since_solve_;
+  // The shifted plan starts at x_shift (x0 itself unshifted); stage k's constraints were stage
+  // k + shift's, and the stages past the old horizon repeat its last.
   for (int i = 0; i < 4; ++i)
-    if (std::abs(at(params_, l.x0.at(0, i)) - at(previous_.w, l.x.at(since - 1, i))) > kSame)
+    if (std::abs(at(params_, l.x0.at(0, i)) -
+                 (shift == 0 ? at(was, l.x0.at(0, i)) : at(previous_.w, l.x.at(shift - 1, i)))) >
+        kSame)
       return Start::kMoved;
   for (const solver::LayoutBlock* b : {&l.z_req, &l.r_in, &l.r_out, &l.theta_lo, &l.theta_hi})
     for (int k = 0; k < horizon_; ++k)
-      if (std::abs(at(params_, b->at(k)) - at(was, b->at(std::min(k + since, horizon_ - 1)))) >
+      if (std::abs(at(params_, b->at(k)) - at(was, b->at(std::min(k + shift, horizon_ - 1)))) >
           kSame)
         return Start::kMoved;
   return Start::kNear;
 }
 
-solver::SolveSummary RmpcController::solve(bool injected_failure) {
+solver::SolveSummary RmpcController::solve(bool injected_failure, int lead) {
   if (injected_failure) return {};
-  const Start start = start_for();
+  // The stages between the last solution's problem and this one: the samples since, less the
+  // one that problem was posed ahead of its own sample, plus the one this is posed ahead.
+  const int shift = since_solve_ - ahead_ + lead;
+  const Start start = start_for(shift);
   if (start == Start::kCold) return solver_.solve(params_);
-  // The stages past the old horizon hold still (u = 0), so their dynamics hold too.
-  solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, since_solve_);
-  for (int k = horizon_ - since_solve_; k < horizon_; ++k)
-    for (int i = 0; i < 4; ++i) warm_start_.w[static_cast<std::size_t>(layout_.u.at(k, i))] = 0.0;
+  if (shift == 0) {
+    warm_start_ = previous_;
+  } else {
+    // The stages past the old horizon hold still (u = 0), so their dynamics hold too.
+    solver::NlpSolver::shift(previous_, solver_.package(), warm_start_, shift);
+    for (int k = horizon_ - shift; k < horizon_; ++k)
+      for (int i = 0; i < 4; ++i) warm_start_.w[static_cast<std::size_t>(layout_.u.at(k, i))] = 0.0;
+  }
   const int set = start == Start::kNear    ? near_set_
                   : start == Start::kMoved ? moved_set_
                                            : turned_set_;
@@ -572,7 +613,12 @@ Command RmpcController::decide(const Measurement& m) {
   const State state = state_;
   const double s = s_;
   Command cmd = command(m, threat);
-  if (cmd.u.isZero() || sweep_clear(m.x, cmd.u)) return cmd;
+  if (cmd.u.isZero() || sweep_clear(m.x, cmd.u)) {
+    if (settings_.background_solves && threat.watch &&
+        (cmd.mode == Mode::kNominal || cmd.mode == Mode::kRejoin))
+      solve_in_background(m, cmd);
+    return cmd;
+  }
   // The protective stop: this command could bring the arm into reach of an object it cannot
   // retract from before the next sample could stop it. The arm stands; the phase clock and the
   // state stay where they were (a solve that ran, or failed, is reported; its plan is not used).

@@ -37,6 +37,7 @@ std::string RmpcSettings::problem() const {
       check_number("rejoin_window", rejoin_window, false),
       check_number("rejoin_speed", rejoin_speed, false),
       check_count("warm_start_age", warm_start_age, 0),
+      check_number("watch_distance", watch_distance, true),
       check_number("rejoin_tolerance", rejoin_tolerance, false),
       check_number("stop_horizon", stop_horizon, true),
       check_number("done_tolerance", done_tolerance, false),

@@ -270,6 +270,7 @@ class RunLoop {
     sample.solve_ms = cmd.solve_ms;
     sample.solve_cpu_ms = cmd.solve_cpu_ms;
     sample.iterations = cmd.iterations;
+    sample.background = cmd.background;
     sample.p4 = model::end_effector(s_.arm.links, x_);
     if (!cmd.plan.empty()) r_.plans.push_back(PlanRecord{k, {cmd.plan.begin(), cmd.plan.end()}});
     for (std::size_t i = 0; i < n_; ++i) {

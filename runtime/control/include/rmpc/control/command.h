@@ -56,6 +56,14 @@ struct Command {
   double solve_ms = 0.0;
   double solve_cpu_ms = 0.0;  // the solve's thread CPU time: its cost without the machine's load
   int iterations = 0;
+  // A background solve this sample (RmpcController: the RMPC's problem solved while the nominal
+  // plan is followed, to warm-start a takeover); it never decides u, and solved, solve_ms and
+  // iterations above are not its.
+  struct BackgroundSolve {
+    bool solved = false;
+    double ms = 0.0, cpu_ms = 0.0;
+    int iterations = 0;
+  } background;
   // The planned end-effector path over the horizon when the RMPC solved this sample (for the
   // report); valid until the controller's next step.
   std::span<const model::Vec3<double>> plan;

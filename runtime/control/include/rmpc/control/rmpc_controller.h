@@ -103,6 +103,12 @@ struct RmpcSettings {
   // Every measurement checked, and unmeasured objects predicted (MeasurementGuard); none: the
   // measurements are taken as they come.
   std::optional<GuardSettings> guard;
+  // While the nominal plan or a rejoin is followed and some object's prediction comes within
+  // watch_distance (m) of its footprint within the horizon, the RMPC's problem is solved in the
+  // background each sample, its result never the command, so that a takeover starts warm from a
+  // recent plan rather than cold (docs/decisions.md, "Background solves").
+  bool background_solves = true;
+  double watch_distance = 0.5;
   // Injected solver faults (0: none): every k-th solve fails without running, or is taken as
   // over its budget after running (FallbackCause::kInjected, kInjectedSlow).
   int inject_failure_every = 0;
@@ -142,6 +148,8 @@ class RmpcController final : public Controller {
   struct Threat {
     bool any = false;   // an object touches the nominal plan's footprint within the horizon
     bool stop = false;  // an object at the base within stop_horizon: stop at once
+    // An object comes within watch_distance of the footprint within the horizon.
+    bool watch = false;
   };
   // Fills the stage constraints z_req_, r_in_, r_out_, theta_lo_, theta_hi_ from the
   // predictions, and at_base_; the arm's vertical plane at stage i is taken from the last RMPC
@@ -161,6 +169,13 @@ class RmpcController final : public Controller {
                                       double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
   Command rmpc_command(const Measurement& m);
+  // The RMPC's parameters for this sample (params_): x0, theta_ref and the stage constraints.
+  void set_parameters(const Measurement& m);
+  // Did a solve that succeeded run over the budget?
+  bool over_budget(const solver::SolveSummary& s) const;
+  // A background solve of this sample's problem (Command::background): it keeps the warm start
+  // recent, and changes nothing else the controller decides with.
+  void solve_in_background(const Measurement& m, Command& cmd);
   // One sample, before the station watch.
   Command sample(const Measurement& m);
   // One sample on the measurement the guard (if any) let through.
@@ -169,14 +184,16 @@ class RmpcController final : public Controller {
   Command stop(StopCause cause);
   // The solver's first-time setup, at construction rather than in the first takeover's solve.
   void prepare_solver();
-  // The solve of this sample, or none (an injected failure: a default, failed summary).
-  solver::SolveSummary solve(bool inject_failure);
+  // The solve of this sample's problem (posed `lead` samples ahead: 1 for a background solve),
+  // or none (an injected failure: a default, failed summary).
+  solver::SolveSummary solve(bool inject_failure, int lead);
   // How this sample's problem is started: cold; from the last solution's primal shifted, after
   // a far turn of the progress reference; or warm from the last solution shifted, primal and
   // dual, with the options for a problem that moved since (its constraints, where the arm is)
   // or for one that did not.
   enum class Start { kCold, kTurned, kMoved, kNear };
-  Start start_for() const;
+  // `shift`: the stages from the last solution's problem to this one.
+  Start start_for(int shift) const;
   double rejoin_point(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
@@ -217,7 +234,9 @@ class RmpcController final : public Controller {
   std::vector<model::Vec3<double>> plan_ee_;   // and the end effector along x_1 .. x_N
   int plan_age_ = 0;                           // samples since the plan was made
   int since_solve_ = -1;                       // samples since the last good solve (-1: none)
-  long solves_ = 0;                            // solves asked for, for the injected faults
+  // previous_ was posed one sample ahead of the sample that solved it (a background solve).
+  int ahead_ = 0;
+  long solves_ = 0;  // solves asked for, for the injected faults
   solver::Solution previous_;
   std::vector<double> previous_params_;                // the parameters previous_ solved
   solver::Solution warm_start_;                        // previous_ shifted, for the next warm solve

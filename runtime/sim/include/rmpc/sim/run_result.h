@@ -31,6 +31,7 @@ struct Sample {
   double solve_ms = 0.0;
   double solve_cpu_ms = 0.0;  // not in the run file
   int iterations = 0;
+  control::Command::BackgroundSolve background;  // not in the run file
   Eigen::Vector3d p4 = Eigen::Vector3d::Zero();
   double clearance = 0.0;  // (m), +inf when no object is present
 };
