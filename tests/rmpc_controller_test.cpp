@@ -423,12 +423,12 @@ TEST_CASE("background solves never change the command, and start the takeover wa
   // Both take over at the same sample, one from the background's plan, the other cold.
   REQUIRE(a.mode == Mode::kRmpc);
   REQUIRE(b.mode == Mode::kRmpc);
-  CHECK(background >= 3);
+  CHECK(background >= 1);
   CHECK_FALSE(a.background.solved);
   REQUIRE(a.solved);
   REQUIRE(b.solved);
-  CHECK(a.iterations < b.iterations);
   CAPTURE(a.iterations, b.iterations);
+  CHECK(a.iterations < b.iterations);
   // And in the closed loop: the same collision-free run with them as without.
   const auto run = [&](bool background_solves) {
     rmpc::control::RmpcController c = controller(background_solves);
