@@ -333,6 +333,15 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       else
         r_out_[k] = std::min(r_out_[k], std::max(edge, out_now - moved));
     }
+    // The next sample's test reaches one stage further: there, a takeover is on its way.
+    if (settings_.background_solves && !t.watch) {
+      const double ahead = o.age + (horizon_ + 1) * dt;
+      const Eigen::Vector2d p = predicted(o, ahead);
+      const model::ArmPoints<double> plan =
+          model::arm_points<double>(arm_.links, trajectory_.x(s_ + (horizon_ + 1) * dt));
+      if (footprint_distance(plan, p).distance < grown(o, ahead) + settings_.watch_distance)
+        t.watch = true;
+    }
   }
   // A station blocked (at the last sample): the disks shrink towards home's radii as fast as the
   // arm retracts (and rmpc_command turns it to home's bearing if the object is on the station);

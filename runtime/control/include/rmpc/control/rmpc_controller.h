@@ -103,12 +103,13 @@ struct RmpcSettings {
   // Every measurement checked, and unmeasured objects predicted (MeasurementGuard); none: the
   // measurements are taken as they come.
   std::optional<GuardSettings> guard;
-  // While the nominal plan or a rejoin is followed and some object's prediction comes within
-  // watch_distance (m) of its footprint within the horizon, the RMPC's problem is solved in the
-  // background each sample, its result never the command, so that a takeover starts warm from a
-  // recent plan rather than cold (docs/decisions.md, "Background solves").
+  // While the nominal plan or a rejoin is followed and an object's prediction comes within
+  // watch_distance (m) of the plan's footprint over the horizon and one stage beyond it (where the
+  // next sample's test reaches), the RMPC solves the next sample's problem in the background, its
+  // result never the command, so that a takeover starts warm from it rather than cold
+  // (docs/decisions.md, "Background solves before a takeover").
   bool background_solves = true;
-  double watch_distance = 0.5;
+  double watch_distance = 0.0;
   // Injected solver faults (0: none): every k-th solve fails without running, or is taken as
   // over its budget after running (FallbackCause::kInjected, kInjectedSlow).
   int inject_failure_every = 0;
@@ -148,7 +149,7 @@ class RmpcController final : public Controller {
   struct Threat {
     bool any = false;   // an object touches the nominal plan's footprint within the horizon
     bool stop = false;  // an object at the base within stop_horizon: stop at once
-    // An object comes within watch_distance of the footprint within the horizon.
+    // An object comes within watch_distance of the footprint within the horizon or one stage on.
     bool watch = false;
   };
   // Fills the stage constraints z_req_, r_in_, r_out_, theta_lo_, theta_hi_ from the
