@@ -11,6 +11,7 @@ add_library(rmpc_control
   src/command.cpp
   src/measurement_guard.cpp
   src/nominal_trajectory.cpp
+  src/object_sector.cpp
   src/object_tracker.cpp
   src/phase.cpp
   src/radial_box.cpp

@@ -80,4 +80,9 @@ double RadialBox::least_outer(double r_in) const {
   return distance_from_zero({p3.lower + d4.lower, p3.upper + d4.upper});
 }
 
+double RadialBox::farthest_behind() const {
+  const double p3 = r2.lower + d3.lower;
+  return -std::min({0.0, r2.lower, p3, p3 + d4.lower});
+}
+
 }  // namespace rmpc::control

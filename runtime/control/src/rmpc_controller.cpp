@@ -10,6 +10,7 @@
 #include "rmpc/control/arm_envelope.h"
 #include "rmpc/control/arm_footprint.h"
 #include "rmpc/control/bearing_bounds.h"
+#include "rmpc/control/object_sector.h"
 #include "rmpc/control/phase.h"
 #include "rmpc/control/radial_box.h"
 #include "rmpc/model/arm_kinematics.h"
@@ -18,7 +19,6 @@ namespace rmpc::control {
 namespace {
 
 using Joints = model::Joints<double>;
-constexpr double kPi = 3.141592653589793;
 
 // The closed loop's solver options: the tuned linear solver, and a tolerance that does not chase
 // the last digits of the |u| terms. The constraints still hold to Ipopt's constr_viol_tol
@@ -253,7 +253,7 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
                      fly_need <= retract_need;
     // The way theta turns out of the object's sector (-1 down, +1 up), when the arm is inside it
     // at the first stage and not ready for it; 0 otherwise.
-    int escape = 0;
+    int escape = 0, escape_behind = 0;  // the same behind the base
     bool at_base = false;
     for (int i = 1; i <= horizon_; ++i) {
       const double ahead = o.age + i * dt;
@@ -298,26 +298,39 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
       // With the arm inside the sector at the first stage already (the object in its plane, as
       // when it walks out from the base along the arm), no stage's retraction or lift can be
       // relied on: theta turns away from the side the object is on at that stage, to the
-      // sector's edge as far as the base's rate allows, at every stage inside the sector.
-      const double phi = std::atan2(p.y(), p.x());
-      const double half = grow < p.norm() ? std::asin(grow / p.norm()) : kPi;
-      const double ahead_angle = std::remainder(phi - theta_now, 2.0 * kPi);
-      const bool inside = std::abs(ahead_angle) < half;
-      if (i == 1 && !ready && inside) escape = ahead_angle >= 0.0 ? -1 : 1;
-      const model::Interval& rate = arm_.rate_bounds.theta;
-      const model::Interval& bearing = arm_.joint_bounds.theta;
-      if (!ready && inside && escape < 0)
-        theta_hi_[k] = std::min(
-            theta_hi_[k],
-            std::max(bearing.lower, theta_now + std::max(ahead_angle - half, rate.lower * i * dt)));
-      else if (!ready && inside && escape > 0)
-        theta_lo_[k] = std::max(
-            theta_lo_[k],
-            std::min(bearing.upper, theta_now + std::min(ahead_angle + half, rate.upper * i * dt)));
-      else if (!ready && ahead_angle >= 0.0)
-        theta_hi_[k] = std::min(theta_hi_[k], theta_now + std::max(0.0, ahead_angle - half));
-      else if (!ready)
-        theta_lo_[k] = std::max(theta_lo_[k], theta_now + std::min(0.0, ahead_angle + half));
+      // sector's edge as far as the base's rate allows, at every stage inside the sector. The
+      // same holds behind the base, for the stretch of the plane the links can reach there by
+      // this stage at full rates (the disks bound the links' radius on both sides alike, so
+      // leaning L1 back towards an object is kept clear only by the bearing); an object whose
+      // reach covers the base axis has every bearing in its sector already.
+      if (!ready) {
+        const model::Interval& rate = arm_.rate_bounds.theta;
+        const model::Interval& bearing = arm_.joint_bounds.theta;
+        const auto keep_out = [&](const ObjectSector& sector, int& side) {
+          if (sector.empty()) return;
+          const double ahead_angle = sector.ahead(theta_now);
+          const double half = sector.half;
+          const bool inside = std::abs(ahead_angle) < half;
+          if (i == 1 && inside) side = ahead_angle >= 0.0 ? -1 : 1;
+          if (inside && side < 0)
+            theta_hi_[k] = std::min(
+                theta_hi_[k], std::max(bearing.lower, theta_now + std::max(ahead_angle - half,
+                                                                           rate.lower * i * dt)));
+          else if (inside && side > 0)
+            theta_lo_[k] = std::max(
+                theta_lo_[k], std::min(bearing.upper, theta_now + std::min(ahead_angle + half,
+                                                                           rate.upper * i * dt)));
+          else if (ahead_angle >= 0.0)
+            theta_hi_[k] = std::min(theta_hi_[k], theta_now + std::max(0.0, ahead_angle - half));
+          else
+            theta_lo_[k] = std::max(theta_lo_[k], theta_now + std::min(0.0, ahead_angle + half));
+        };
+        keep_out(ObjectSector::of(p, grow), escape);
+        if (grow < p.norm())
+          keep_out(
+              ObjectSector::of(-p, grow, RadialBox::reachable(arm_, m.x, i * dt).farthest_behind()),
+              escape_behind);
+      }
 
       // Where the plan puts the arm's plane over it (either side of the base, within reach),
       // the disks and floors hold; no more retraction is asked for than the arm can make.

@@ -30,6 +30,10 @@ struct RadialBox {
   // The least r_out that some pose in the box holding P2 and P3 within r_in holds P4 within
   // (m); infinity when no pose holds P2 and P3 within r_in.
   double least_outer(double r_in) const;
+  // How far behind the base axis (at a negative signed radius, on the far side of theta) some
+  // point of the links is for some pose in the box (m, >= 0): the footprint runs base-P2-P3-P4,
+  // so the least of 0 and the three radii.
+  double farthest_behind() const;
 };
 
 }  // namespace rmpc::control
