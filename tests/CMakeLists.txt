@@ -88,7 +88,7 @@ add_test(NAME codegen_independent_test
 # The control library: inverse kinematics, the nominal trajectory, Z and the SSM baseline.
 foreach(t arm_inverse_kinematics_test nominal_trajectory_test robust_invariant_set_test
           ssm_controller_test measurement_guard_test object_tracker_test
-          station_watch_test radial_box_test bearing_bounds_test)
+          station_watch_test radial_box_test bearing_bounds_test object_sector_test)
   rmpc_add_test(${t} LIBS rmpc::control rmpc::config)
   target_include_directories(${t} PRIVATE support)  # control_fixtures.h
   target_compile_definitions(${t} PRIVATE RMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

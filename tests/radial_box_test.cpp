@@ -1,5 +1,6 @@
-// RadialBox: the least radii the arm can pull its links into within a time, and whether a pair of
-// disks holds some reachable pose, against a fine grid over the same joint box.
+// RadialBox: the least radii the arm can pull its links into within a time, whether a pair of
+// disks holds some reachable pose, and how far behind the base the links can be, against a fine
+// grid over the same joint box.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -22,9 +23,10 @@ struct Grid {
   Joints x;
   double t = 0.0;
   int n = 121;
+  const rmpc::config::ArmConfig* arm_config = &rmpc::testing::default_arm();
 
   double at(int joint, int j) const {
-    const auto& arm = rmpc::testing::default_arm();
+    const auto& arm = *arm_config;
     const auto q = arm.joint_bounds.as_array()[static_cast<std::size_t>(joint)];
     const auto u = arm.rate_bounds.as_array()[static_cast<std::size_t>(joint)];
     const double lo = q.clamp(x[joint] + u.lower * t), hi = q.clamp(x[joint] + u.upper * t);
@@ -32,7 +34,7 @@ struct Grid {
   }
   // The signed radii of P2, P3, P4 at grid point (a, b, g).
   std::array<double, 3> radii(int a, int b, int g) const {
-    const auto& l = rmpc::testing::default_arm().links;
+    const auto& l = arm_config->links;
     const double r2 = -l.l1 * std::sin(at(0, a));
     const double r3 = r2 + l.l2 * std::cos(at(1, b));
     return {r2, r3, r3 + l.l3 * std::sin(at(2, g))};
@@ -42,7 +44,7 @@ struct Grid {
 // The largest change of a signed radius between neighbouring grid points (m): a bound on how far
 // the grid's least values can lie above the box's.
 double grid_step(const Grid& g) {
-  const auto& l = rmpc::testing::default_arm().links;
+  const auto& l = g.arm_config->links;
   const double step = [&] {
     double s = 0.0;
     for (int j = 0; j < 3; ++j) s = std::max(s, std::abs(g.at(j, 1) - g.at(j, 0)));
@@ -51,8 +53,9 @@ double grid_step(const Grid& g) {
   return (l.l1 + l.l2 + l.l3) * step;
 }
 
-Joints random_pose(std::mt19937& rng) {
-  const auto& b = rmpc::testing::default_arm().joint_bounds;
+Joints random_pose(std::mt19937& rng,
+                   const rmpc::config::ArmConfig& arm = rmpc::testing::default_arm()) {
+  const auto& b = arm.joint_bounds;
   auto in = [&](const rmpc::model::Interval& i) {
     return std::uniform_real_distribution<double>(i.lower, i.upper)(rng);
   };
@@ -141,4 +144,41 @@ TEST_CASE("the retraction the rate bounds allow is slower near full retraction t
   const Joints tucked(0.33, -0.62, 0.0, 0.0);
   const double tucked_now = RadialBox::reachable(arm, tucked, 0.0).least_inner();
   CHECK(tucked_now - RadialBox::reachable(arm, tucked, 2.0).least_inner() < 0.5 * 0.8 * 2.0);
+}
+
+TEST_CASE("how far behind the base the links can be agrees with a fine grid over the box") {
+  // The default arm leans back only by L1 (cos(beta) > 0 and sin(gamma) >= 0 within its
+  // bounds); with beta past pi/2 and gamma below 0, P3 and P4 can lie behind P2 as well.
+  rmpc::config::ArmConfig bent = rmpc::testing::default_arm();
+  bent.joint_bounds.beta = {-1.2, 2.6};
+  bent.joint_bounds.gamma = {-0.6, 3.1};
+  std::mt19937 rng(5);
+  const rmpc::config::ArmConfig* const arms[] = {&rmpc::testing::default_arm(), &bent};
+  for (const rmpc::config::ArmConfig* arm : arms)
+    for (int trial = 0; trial < 30; ++trial) {
+      Grid g;
+      g.arm_config = arm;
+      g.x = random_pose(rng, *arm);
+      g.t = std::uniform_real_distribution<double>(0.0, 2.5)(rng);
+      g.n = 41;
+      INFO((arm == &bent ? "bent" : "default")
+           << " arm, trial " << trial << ", x = " << g.x.transpose() << ", t = " << g.t);
+      const double behind = RadialBox::reachable(*arm, g.x, g.t).farthest_behind();
+      double grid_behind = 0.0;
+      for (int a = 0; a < g.n; ++a)
+        for (int b = 0; b < g.n; ++b)
+          for (int c = 0; c < g.n; ++c) {
+            const auto r = g.radii(a, b, c);
+            grid_behind = std::max({grid_behind, -r[0], -r[1], -r[2]});
+          }
+      CHECK(behind >= grid_behind - 1e-12);
+      CHECK(behind <= grid_behind + grid_step(g));
+    }
+  // Leaning L1 back from upright: L1 sin(alpha) behind the base, none leaning forward.
+  const auto& arm = rmpc::testing::default_arm();
+  CHECK(RadialBox::reachable(arm, Joints(0.2, 0.66, 0.0, 0.0), 0.0).farthest_behind() ==
+        Approx(arm.links.l1 * std::sin(0.2)));
+  CHECK(RadialBox::reachable(arm, Joints(-0.68, 0.3, 0.0, 0.0), 0.5).farthest_behind() == 0.0);
+  CHECK(RadialBox::reachable(arm, Joints(-0.68, 0.3, 0.0, 0.0), 1.2).farthest_behind() ==
+        Approx(arm.links.l1 * std::sin(-0.68 + 0.8 * 1.2)));
 }

@@ -79,6 +79,23 @@ TEST_CASE("a person walking out from the base along the extended arm: no contact
   CHECK(r.summary.prediction_misses == 0);
 }
 
+TEST_CASE("a person walking past the back of the base while L1 can lean back: no contact") {
+  // Retracting for the tall one, the plan leans L1 back (P2 behind the base) while the base
+  // turns; the bearing keeps the stretch of the plane behind the base out of the walker's sector.
+  const Scenario sc = rmpc::sim::load_scenario(kTestData / "late-object-behind-the-base.toml");
+  REQUIRE(sc.track_objects);
+  const RunResult r = run("rmpc", sc);
+  CHECK(r.summary.task_done);
+  CHECK(r.summary.time_rmpc > 0.0);  // the situation: the RMPC steers past both
+  bool leaned_back = false;          // and L1 leans back (alpha > 0: P2 behind the base)
+  for (const rmpc::sim::Sample& s : r.samples)
+    leaned_back = leaned_back || (s.mode == rmpc::control::Mode::kRmpc && s.x[0] > 0.1);
+  CHECK(leaned_back);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.min_clearance > 0.0);
+  CHECK(r.summary.prediction_misses == 0);
+}
+
 TEST_CASE(
     "people walking through the base region: every moving sample clear, whatever the stop's "
     "anticipation") {
