@@ -25,6 +25,10 @@
 // (the rejoin's law rolled out over the horizon) keeps clear of every prediction, the arm rejoins
 // it at its nearest point ahead, converging to it rather than jumping.
 //
+// The sector rule holds behind the base too: until the arm is ready for an object, the stretch of
+// its plane behind the base that the links can lean back into by a stage keeps out of the
+// object's sector as well (ObjectSector).
+//
 // No stage's disks ask for less than the arm can reach by then from where it is (RadialBox: an
 // object's edge inside that finds the arm not ready), nor its bearing bounds for a bearing the
 // base cannot reach (BearingBounds), so no problem is posed infeasible on their account.
