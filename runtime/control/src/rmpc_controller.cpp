@@ -191,11 +191,11 @@ double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
 }
 
 bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
-  // The rejoin's own law (nominal_command) rolled out over the horizon from where the arm is:
+  // The rejoin's own law (rejoin_input) rolled out over the horizon from where the arm is:
   // the path converging to the plan, not only the plan, must keep clear of every prediction.
   Joints x = m.x;
   for (int i = 1; i <= horizon_; ++i) {
-    x += arm_.dt * nominal_input(x, s, settings_.rejoin_speed);
+    x += arm_.dt * rejoin_input(x, s);
     s = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
     const model::ArmPoints<double> pts = model::arm_points<double>(arm_.links, x);
     for (const ObjectMeasurement& o : m.objects) {
@@ -360,6 +360,15 @@ RmpcController::Threat RmpcController::assess(const Measurement& m) {
 
 Joints RmpcController::nominal_input(const Joints& x, double s, double factor) const {
   return clamp(factor * trajectory_.u(s) + settings_.tracking_gain * (trajectory_.x(s) - x), x);
+}
+
+Joints RmpcController::rejoin_input(const Joints& x, double s) const {
+  // Where the plan is at the next sample, as far as the rate bounds reach towards it: each joint
+  // closes its gap in the least time its rate bound allows, then follows the plan (a gain would
+  // leave a tail that shrinks by a constant factor per sample, which the end of the task waits
+  // out at the final state).
+  const double next = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
+  return clamp((trajectory_.x(next) - x) / arm_.dt, x);
 }
 
 Command RmpcController::nominal_command(const Joints& x, double factor) {
@@ -631,8 +640,10 @@ Command RmpcController::command(const Measurement& m, const Threat& threat) {
         state_ = State::kNominal;
         return nominal_command(m.x, 1.0);
       }
-      Command cmd = nominal_command(m.x, settings_.rejoin_speed);
+      Command cmd;
       cmd.mode = Mode::kRejoin;
+      cmd.u = rejoin_input(m.x, s_);
+      s_ = std::min(s_ + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
       return cmd;
     }
     case State::kNominal:

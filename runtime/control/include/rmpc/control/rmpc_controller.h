@@ -89,7 +89,7 @@ struct RmpcSettings {
   // not used.
   int solve_budget_iterations = kDefaultSolveBudgetIterations;
   int clear_samples = 3;           // samples without threat before rejoining
-  double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
+  double tracking_gain = 2.0;      // K on the nominal (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
   double rejoin_speed = 1.0;       // the phase clock's speed while converging to the plan
   int warm_start_age = 3;          // samples a solution stays a warm start
@@ -160,6 +160,8 @@ class RmpcController final : public Controller {
   model::Joints<double> nominal_input(const model::Joints<double>& x, double s,
                                       double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
+  // The rejoin's input from x to the plan, its phase clock at s running at rejoin_speed.
+  model::Joints<double> rejoin_input(const model::Joints<double>& x, double s) const;
   Command rmpc_command(const Measurement& m);
   // One sample, before the station watch.
   Command sample(const Measurement& m);
