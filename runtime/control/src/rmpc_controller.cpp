@@ -497,16 +497,43 @@ solver::SolveSummary RmpcController::solve(bool injected_failure) {
   return solver_.solve(params_, warm_start_, set);
 }
 
-double RmpcController::rejoin_point(const Joints& x) const {
-  // The nearest point from where the RMPC took over to a window ahead of the phase clock, but
-  // never past a pick or a place: a rejoin must not skip the task's work.
+double RmpcController::window_end() const {
+  // A window ahead of the phase clock, but never past a pick or a place: a rejoin must not skip
+  // the task's work.
   double end = std::min(s_ + settings_.rejoin_window, trajectory_.duration());
   for (double t = s_; t < end; t += arm_.dt)
     if (const Phase p = trajectory_.phase(t); p == Phase::kPick || p == Phase::kPlace) {
       end = t;
       break;
     }
-  return trajectory_.nearest_ahead(x, s_switch_, end - s_switch_);
+  return end;
+}
+
+double RmpcController::rejoin_point(const Joints& x) const {
+  // The nearest point from where the RMPC took over to the window's end.
+  return trajectory_.nearest_ahead(x, s_switch_, window_end() - s_switch_);
+}
+
+double RmpcController::rejoin_target(const Joints& x) const {
+  // The latest phase time of the rejoin window (never past a pick or a place) from which the
+  // rejoin law, rolled out from x, is back on the plan within the horizon, and before the window
+  // ends: the task then ends soonest, its clock running on through the rejoin. None such: the
+  // nearest point (rejoin_point).
+  const double f = settings_.rejoin_speed;
+  const double end = window_end();
+  const int first = static_cast<int>(std::ceil((s_switch_ - kSame) / arm_.dt));
+  for (int k = static_cast<int>(std::floor((end + kSame) / arm_.dt)); k >= first; --k) {
+    const double target = std::max(k * arm_.dt, s_switch_);
+    double s = target;
+    Joints at = x;
+    for (int i = 0; i <= horizon_ && s <= end + kSame; ++i) {
+      if ((trajectory_.x(s) - at).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance)
+        return target;
+      at += arm_.dt * rejoin_input(at, s);
+      s = std::min(s + f * arm_.dt, trajectory_.duration());
+    }
+  }
+  return rejoin_point(x);
 }
 
 Command RmpcController::step(const Measurement& m) {
@@ -616,8 +643,10 @@ Command RmpcController::command(const Measurement& m, const Threat& threat) {
         return rmpc_command(m);
       // Rejoin once the way back to the plan is clear too; until then stay on the RMPC's plan,
       // or stopped.
-      if (const double s = rejoin_point(m.x); rejoin_clear(m, s)) {
+      if (const double s = rejoin_target(m.x); rejoin_clear(m, s)) {
         s_ = s;
+      } else if (const double nearest = rejoin_point(m.x); rejoin_clear(m, nearest)) {
+        s_ = nearest;
       } else if (state_ == State::kRmpc) {
         return rmpc_command(m);
       } else {

@@ -179,7 +179,14 @@ class RmpcController final : public Controller {
   // or for one that did not.
   enum class Start { kCold, kTurned, kMoved, kNear };
   Start start_for() const;
+  // The end of the phase times a rejoin may aim at: a window ahead of the phase clock, ending
+  // before a pick or a place.
+  double window_end() const;
+  // The point of the plan nearest x, from the takeover to the window's end.
   double rejoin_point(const model::Joints<double>& x) const;
+  // Where a rejoin from x aims: the latest point it is back on the plan from within the horizon
+  // and the window, else rejoin_point(x).
+  double rejoin_target(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
