@@ -319,6 +319,51 @@ TEST_CASE("an object walking into the base region: no contact, stopping only if 
   CHECK(r.summary.completion_time <= early.summary.completion_time);
 }
 
+TEST_CASE("a rejoin at the end of the task goes straight to the final state at the rate bounds") {
+  // Someone walks through the base region as the arm returns home from the last place: the arm
+  // pulls in and stops while they pass, then rejoins. Its phase clock is at the task's end, so
+  // the rejoin's target is the final state itself (not the lift's end, nearer in the joints),
+  // and each joint closes its gap at its rate bound: done within that time and a few samples,
+  // not after a tail the tracking gain shrinks by a factor per sample.
+  auto sc = paper();
+  rmpc::sim::Cylinder walker;
+  walker.v = Eigen::Vector2d(0.6, 0.0);
+  walker.p0 = Eigen::Vector2d(-4.0, -0.3);
+  walker.t_start = 38.0 - 4.0 / 0.6;  // at the base at 38 s, the nominal task ending at 37.5 s
+  walker.radius = 0.3;
+  walker.height = 1.8;
+  sc.objects = {walker};
+  const auto r = run_rmpc(sc);
+  REQUIRE(r.summary.task_done);
+  CHECK(r.summary.collisions == 0);
+  CHECK(r.summary.prediction_misses == 0);
+  CHECK(r.summary.stops_at_base >= 1);  // the situation: the arm stood while they passed
+  // The last rejoin, and where it began.
+  std::size_t first = r.samples.size();
+  for (std::size_t i = r.samples.size(); i-- > 0;) {
+    if (r.samples[i].mode == Mode::kRejoin) first = i;
+    if (first < r.samples.size() && r.samples[i].mode != Mode::kRejoin &&
+        r.samples[i].mode != Mode::kNominal)
+      break;
+  }
+  REQUIRE(first < r.samples.size());
+  const auto& from = r.samples[first];
+  const rmpc::control::NominalTrajectory nominal(sc.arm, sc.task);
+  const rmpc::model::Joints<double> gap = nominal.final_state() - from.x;
+  const rmpc::model::Joints<double> lo = sc.arm.rate_bounds.lower(),
+                                    hi = sc.arm.rate_bounds.upper();
+  double least = 0.0;  // the least time the rate bounds allow (s)
+  for (int i = 0; i < 4; ++i) least = std::max(least, gap[i] / (gap[i] > 0.0 ? hi[i] : lo[i]));
+  REQUIRE(least > 0.3);  // a real gap: the arm pulled in from home's pose
+  CHECK(r.summary.completion_time - from.t <= least + 5 * sc.arm.dt);
+  // On the way the arm keeps to its rate bounds and never goes back out towards the place.
+  for (std::size_t i = first; i < r.samples.size(); ++i) {
+    CHECK((r.samples[i].u - hi).maxCoeff() <= 1e-9);
+    CHECK((lo - r.samples[i].u).maxCoeff() <= 1e-9);
+    CHECK(r.samples[i].p4.head<2>().norm() <= 1.5 + 0.05);
+  }
+}
+
 TEST_CASE("an object coming in faster than the arm can retract: no infeasible problem posed") {
   // Its inner edge asks, stage by stage, for less than the arm can reach by then; the disks ask
   // no less than it can, and the stop and the sector rule cover the rest.

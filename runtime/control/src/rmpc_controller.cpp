@@ -515,15 +515,21 @@ double RmpcController::rejoin_point(const Joints& x) const {
 }
 
 double RmpcController::rejoin_target(const Joints& x) const {
-  // The latest phase time of the rejoin window (never past a pick or a place) from which the
-  // rejoin law, rolled out from x, is back on the plan within the horizon, and before the window
-  // ends: the task then ends soonest, its clock running on through the rejoin. None such: the
-  // nearest point (rejoin_point).
+  // The latest phase time of the window, up to where its transit ends (the task's vertical
+  // moves at the stations are not cut short), from which the rejoin law, rolled out from x, is
+  // back on the plan within the horizon and by that end: the task then ends soonest, its clock
+  // running on through the rejoin. The nearest point (rejoin_point) where it is later.
+  double end = window_end();
+  for (double t = s_; t < end; t += arm_.dt)
+    if (!transit(trajectory_.phase(t))) {
+      end = t;
+      break;
+    }
+  const double nearest = rejoin_point(x);
   const double f = settings_.rejoin_speed;
-  const double end = window_end();
-  const int first = static_cast<int>(std::ceil((s_switch_ - kSame) / arm_.dt));
+  const int first = static_cast<int>(std::ceil((std::max(s_switch_, nearest) - kSame) / arm_.dt));
   for (int k = static_cast<int>(std::floor((end + kSame) / arm_.dt)); k >= first; --k) {
-    const double target = std::max(k * arm_.dt, s_switch_);
+    const double target = std::max(k * arm_.dt, nearest);
     double s = target;
     Joints at = x;
     for (int i = 0; i <= horizon_ && s <= end + kSame; ++i) {
@@ -533,7 +539,7 @@ double RmpcController::rejoin_target(const Joints& x) const {
       s = std::min(s + f * arm_.dt, trajectory_.duration());
     }
   }
-  return rejoin_point(x);
+  return nearest;
 }
 
 Command RmpcController::step(const Measurement& m) {

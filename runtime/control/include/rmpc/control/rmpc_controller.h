@@ -184,8 +184,8 @@ class RmpcController final : public Controller {
   double window_end() const;
   // The point of the plan nearest x, from the takeover to the window's end.
   double rejoin_point(const model::Joints<double>& x) const;
-  // Where a rejoin from x aims: the latest point it is back on the plan from within the horizon
-  // and the window, else rejoin_point(x).
+  // Where a rejoin from x aims: the latest point before the window's transit ends that it is
+  // back on the plan from within the horizon and by that end, if later than rejoin_point(x).
   double rejoin_target(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
