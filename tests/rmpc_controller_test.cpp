@@ -323,8 +323,8 @@ TEST_CASE("a rejoin at the end of the task goes straight to the final state at t
   // Someone walks through the base region as the arm returns home from the last place: the arm
   // pulls in and stops while they pass, then rejoins. Its phase clock is at the task's end, so
   // the rejoin's target is the final state itself (not the lift's end, nearer in the joints),
-  // and each joint closes its gap at its rate bound: done within that time and a few samples,
-  // not after a tail the tracking gain shrinks by a factor per sample.
+  // and each joint closes its gap at its rate bound, then halves what is left per sample: done
+  // within that time and a few samples, not after a tail a tracking gain of 2 /s leaves.
   auto sc = paper();
   rmpc::sim::Cylinder walker;
   walker.v = Eigen::Vector2d(0.6, 0.0);

@@ -66,6 +66,11 @@ constexpr double kTuckedIn = 0.05;
 constexpr double kReachRate = 0.8;
 constexpr double kReachRoom = 0.02;
 
+// The share of its gap to the plan a rejoin closes per sample where the rate bounds allow: at 1
+// the gap would close in one sample, which a plant lagging its command overshoots into a limit
+// cycle about the plan.
+constexpr double kRejoinShare = 0.5;
+
 // Poses at which a sample's motion is checked against the objects at the base.
 constexpr int kSweepSteps = 10;
 
@@ -363,12 +368,13 @@ Joints RmpcController::nominal_input(const Joints& x, double s, double factor) c
 }
 
 Joints RmpcController::rejoin_input(const Joints& x, double s) const {
-  // Where the plan is at the next sample, as far as the rate bounds reach towards it: each joint
-  // closes its gap in the least time its rate bound allows, then follows the plan (a gain would
-  // leave a tail that shrinks by a constant factor per sample, which the end of the task waits
-  // out at the final state).
+  // Along the plan to where it is at the next sample, and half the gap to it closed per sample,
+  // as far as the rate bounds reach: far off, each joint closes its gap at its rate bound; near
+  // the plan the gap halves per sample (a tracking gain's tail shrinks by a smaller factor, which
+  // the end of the task waits out at the final state).
   const double next = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
-  return clamp((trajectory_.x(next) - x) / arm_.dt, x);
+  const Joints along = (trajectory_.x(next) - trajectory_.x(s)) / arm_.dt;
+  return clamp(along + kRejoinShare / arm_.dt * (trajectory_.x(s) - x), x);
 }
 
 Command RmpcController::nominal_command(const Joints& x, double factor) {
@@ -671,7 +677,10 @@ Command RmpcController::command(const Measurement& m, const Threat& threat) {
         clear_count_ = 0;
         return rmpc_command(m);
       }
-      if ((trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
+      // Back on the plan: the nominal mode from here, but at the task's end the rejoin closes
+      // its gap to the final state itself (done_tolerance, finer than rejoin_tolerance).
+      if (s_ < trajectory_.duration() &&
+          (trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
         state_ = State::kNominal;
         return nominal_command(m.x, 1.0);
       }
