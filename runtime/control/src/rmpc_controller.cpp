@@ -66,6 +66,11 @@ constexpr double kTuckedIn = 0.05;
 constexpr double kReachRate = 0.8;
 constexpr double kReachRoom = 0.02;
 
+// The share of its gap to the plan a rejoin closes per sample where the rate bounds allow: at 1
+// the gap would close in one sample, which a plant lagging its command overshoots into a limit
+// cycle about the plan.
+constexpr double kRejoinShare = 0.5;
+
 // Poses at which a sample's motion is checked against the objects at the base.
 constexpr int kSweepSteps = 10;
 
@@ -191,11 +196,11 @@ double RmpcController::grown(const ObjectMeasurement& o, double ahead) const {
 }
 
 bool RmpcController::rejoin_clear(const Measurement& m, double s) const {
-  // The rejoin's own law (nominal_command) rolled out over the horizon from where the arm is:
+  // The rejoin's own law (rejoin_input) rolled out over the horizon from where the arm is:
   // the path converging to the plan, not only the plan, must keep clear of every prediction.
   Joints x = m.x;
   for (int i = 1; i <= horizon_; ++i) {
-    x += arm_.dt * nominal_input(x, s, settings_.rejoin_speed);
+    x += arm_.dt * rejoin_input(x, s);
     s = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
     const model::ArmPoints<double> pts = model::arm_points<double>(arm_.links, x);
     for (const ObjectMeasurement& o : m.objects) {
@@ -385,6 +390,16 @@ Joints RmpcController::nominal_input(const Joints& x, double s, double factor) c
   return clamp(factor * trajectory_.u(s) + settings_.tracking_gain * (trajectory_.x(s) - x), x);
 }
 
+Joints RmpcController::rejoin_input(const Joints& x, double s) const {
+  // Along the plan to where it is at the next sample, and half the gap to it closed per sample,
+  // as far as the rate bounds reach: far off, each joint closes its gap at its rate bound; near
+  // the plan the gap halves per sample (a tracking gain's tail shrinks by a smaller factor, which
+  // the end of the task waits out at the final state).
+  const double next = std::min(s + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
+  const Joints along = (trajectory_.x(next) - trajectory_.x(s)) / arm_.dt;
+  return clamp(along + kRejoinShare / arm_.dt * (trajectory_.x(s) - x), x);
+}
+
 Command RmpcController::nominal_command(const Joints& x, double factor) {
   Command cmd;
   cmd.u = nominal_input(x, s_, factor);
@@ -551,16 +566,49 @@ solver::SolveSummary RmpcController::solve(bool injected_failure, int lead) {
   return solver_.solve(params_, warm_start_, set);
 }
 
-double RmpcController::rejoin_point(const Joints& x) const {
-  // The nearest point from where the RMPC took over to a window ahead of the phase clock, but
-  // never past a pick or a place: a rejoin must not skip the task's work.
+double RmpcController::window_end() const {
+  // A window ahead of the phase clock, but never past a pick or a place: a rejoin must not skip
+  // the task's work.
   double end = std::min(s_ + settings_.rejoin_window, trajectory_.duration());
   for (double t = s_; t < end; t += arm_.dt)
     if (const Phase p = trajectory_.phase(t); p == Phase::kPick || p == Phase::kPlace) {
       end = t;
       break;
     }
-  return trajectory_.nearest_ahead(x, s_switch_, end - s_switch_);
+  return end;
+}
+
+double RmpcController::rejoin_point(const Joints& x) const {
+  // The nearest point from where the RMPC took over to the window's end.
+  return trajectory_.nearest_ahead(x, s_switch_, window_end() - s_switch_);
+}
+
+double RmpcController::rejoin_target(const Joints& x) const {
+  // The latest phase time of the window, up to where its transit ends (the task's vertical
+  // moves at the stations are not cut short), from which the rejoin law, rolled out from x, is
+  // back on the plan within the horizon and by that end: the task then ends soonest, its clock
+  // running on through the rejoin. The nearest point (rejoin_point) where it is later.
+  double end = window_end();
+  for (double t = s_; t < end; t += arm_.dt)
+    if (!transit(trajectory_.phase(t))) {
+      end = t;
+      break;
+    }
+  const double nearest = rejoin_point(x);
+  const double f = settings_.rejoin_speed;
+  const int first = static_cast<int>(std::ceil((std::max(s_switch_, nearest) - kSame) / arm_.dt));
+  for (int k = static_cast<int>(std::floor((end + kSame) / arm_.dt)); k >= first; --k) {
+    const double target = std::max(k * arm_.dt, nearest);
+    double s = target;
+    Joints at = x;
+    for (int i = 0; i <= horizon_ && s <= end + kSame; ++i) {
+      if ((trajectory_.x(s) - at).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance)
+        return target;
+      at += arm_.dt * rejoin_input(at, s);
+      s = std::min(s + f * arm_.dt, trajectory_.duration());
+    }
+  }
+  return nearest;
 }
 
 Command RmpcController::step(const Measurement& m) {
@@ -675,8 +723,10 @@ Command RmpcController::command(const Measurement& m, const Threat& threat) {
         return rmpc_command(m);
       // Rejoin once the way back to the plan is clear too; until then stay on the RMPC's plan,
       // or stopped.
-      if (const double s = rejoin_point(m.x); rejoin_clear(m, s)) {
+      if (const double s = rejoin_target(m.x); rejoin_clear(m, s)) {
         s_ = s;
+      } else if (const double nearest = rejoin_point(m.x); rejoin_clear(m, nearest)) {
+        s_ = nearest;
       } else if (state_ == State::kRmpc) {
         return rmpc_command(m);
       } else {
@@ -695,12 +745,17 @@ Command RmpcController::command(const Measurement& m, const Threat& threat) {
         clear_count_ = 0;
         return rmpc_command(m);
       }
-      if ((trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
+      // Back on the plan: the nominal mode from here, but at the task's end the rejoin closes
+      // its gap to the final state itself (done_tolerance, finer than rejoin_tolerance).
+      if (s_ < trajectory_.duration() &&
+          (trajectory_.x(s_) - m.x).lpNorm<Eigen::Infinity>() <= settings_.rejoin_tolerance) {
         state_ = State::kNominal;
         return nominal_command(m.x, 1.0);
       }
-      Command cmd = nominal_command(m.x, settings_.rejoin_speed);
+      Command cmd;
       cmd.mode = Mode::kRejoin;
+      cmd.u = rejoin_input(m.x, s_);
+      s_ = std::min(s_ + settings_.rejoin_speed * arm_.dt, trajectory_.duration());
       return cmd;
     }
     case State::kNominal:

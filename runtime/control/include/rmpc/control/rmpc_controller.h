@@ -93,7 +93,7 @@ struct RmpcSettings {
   // not used.
   int solve_budget_iterations = kDefaultSolveBudgetIterations;
   int clear_samples = 3;           // samples without threat before rejoining
-  double tracking_gain = 2.0;      // K on the nominal and the rejoin (1/s)
+  double tracking_gain = 2.0;      // K on the nominal (1/s)
   double rejoin_window = 4.0;      // phase time searched ahead for the rejoin point (s)
   double rejoin_speed = 1.0;       // the phase clock's speed while converging to the plan
   int warm_start_age = 3;          // samples a solution stays a warm start
@@ -173,6 +173,8 @@ class RmpcController final : public Controller {
   model::Joints<double> nominal_input(const model::Joints<double>& x, double s,
                                       double factor) const;
   Command nominal_command(const model::Joints<double>& x, double factor);
+  // The rejoin's input from x to the plan, its phase clock at s running at rejoin_speed.
+  model::Joints<double> rejoin_input(const model::Joints<double>& x, double s) const;
   Command rmpc_command(const Measurement& m);
   // The RMPC's parameters for this sample (params_): x0, theta_ref and the stage constraints.
   void set_parameters(const Measurement& m);
@@ -199,7 +201,14 @@ class RmpcController final : public Controller {
   enum class Start { kCold, kTurned, kMoved, kNear };
   // `shift`: the stages from the last solution's problem to this one.
   Start start_for(int shift) const;
+  // The end of the phase times a rejoin may aim at: a window ahead of the phase clock, ending
+  // before a pick or a place.
+  double window_end() const;
+  // The point of the plan nearest x, from the takeover to the window's end.
   double rejoin_point(const model::Joints<double>& x) const;
+  // Where a rejoin from x aims: the latest point before the window's transit ends that it is
+  // back on the plan from within the horizon and by that end, if later than rejoin_point(x).
+  double rejoin_target(const model::Joints<double>& x) const;
   // Does the rejoin from m.x to the plan at phase time s keep clear of the predictions?
   bool rejoin_clear(const Measurement& m, double s) const;
   double grown(const ObjectMeasurement& o, double ahead) const;  // the object's reach (m)
