@@ -64,6 +64,20 @@ double crossing_at_transfer(rmpc::sim::Scenario& sc, double height, double speed
   return t_mid;
 }
 
+// The controller's measurement of one object, without its position (each sample sets it), with
+// the arm at x: the Euler loops by hand below feed it.
+rmpc::control::Measurement measuring(const rmpc::sim::Cylinder& object,
+                                     const rmpc::model::Joints<double>& x) {
+  rmpc::control::Measurement m;
+  m.x = x;
+  m.objects.resize(1);
+  rmpc::control::ObjectMeasurement& o = m.objects.front();
+  o.velocity = object.v;
+  o.height = object.height;
+  o.radius = object.radius;
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("with nothing in the way the RMPC controller follows the nominal trajectory") {
@@ -211,13 +225,8 @@ TEST_CASE("step() allocates nothing outside Ipopt once the RMPC has solved, guar
     if (guarded) settings.guard.emplace();
     rmpc::control::RmpcController c(sc.arm, rmpc::control::NominalTrajectory(sc.arm, sc.task),
                                     RMPC_SOLVER_PACKAGE(default_arm_whole_n20_), settings);
-    rmpc::control::Measurement m;
-    m.x = c.trajectory().x(0.0);
-    m.objects.resize(1);
+    rmpc::control::Measurement m = measuring(object, c.trajectory().x(0.0));
     rmpc::control::ObjectMeasurement& o = m.objects.front();
-    o.velocity = object.v;
-    o.height = object.height;
-    o.radius = object.radius;
     // The Euler loop by hand (the simulator records, so it allocates), up to the crossing: the
     // first solves (cold, then warm) size Ipopt's and the controller's buffers.
     auto sample = [&](int k) {
@@ -440,13 +449,8 @@ TEST_CASE("background solves never change the command, and start the takeover wa
   rmpc::control::RmpcController with = controller(true), without = controller(false);
   // Both fed the same measurements, up to the takeover: the commands are the same to the bit,
   // and only one of them solved in the background.
-  rmpc::control::Measurement m;
-  m.x = with.trajectory().x(0.0);
-  m.objects.resize(1);
+  rmpc::control::Measurement m = measuring(object, with.trajectory().x(0.0));
   rmpc::control::ObjectMeasurement& o = m.objects.front();
-  o.velocity = object.v;
-  o.height = object.height;
-  o.radius = object.radius;
   int background = 0, k = 0;
   rmpc::control::Command a, b;
   for (; k * sc.arm.dt < t_mid; ++k) {

@@ -126,21 +126,22 @@ RmpcController::RmpcController(const config::ArmConfig& arm, NominalTrajectory t
   prepare_solver();
 }
 
+double& RmpcController::param(const solver::LayoutBlock& b, int k, int i) {
+  return params_[static_cast<std::size_t>(b.at(k, i))];
+}
+
 void RmpcController::prepare_solver() {
   // The problem without objects, from the trajectory's start: its sparsity pattern is every
   // problem's, so the first takeover's solve needs no first-time setup.
   const Layout& l = layout_;
-  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
-    return params_[static_cast<std::size_t>(b.at(k, i))];
-  };
   const Joints x0 = trajectory_.x(0.0);
-  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = x0[i];
-  p(l.theta_ref, 0) = trajectory_.x(horizon_ * arm_.dt)[3];
+  for (int i = 0; i < 4; ++i) param(l.x0, 0, i) = x0[i];
+  param(l.theta_ref, 0) = trajectory_.x(horizon_ * arm_.dt)[3];
   for (int k = 0; k < horizon_; ++k) {
-    p(l.z_req, k) = arm_.z_min;
-    p(l.r_in, k) = p(l.r_out, k) = arm_.reach_tightened();
-    p(l.theta_lo, k) = arm_.joint_bounds.theta.lower;
-    p(l.theta_hi, k) = arm_.joint_bounds.theta.upper;
+    param(l.z_req, k) = arm_.z_min;
+    param(l.r_in, k) = param(l.r_out, k) = arm_.reach_tightened();
+    param(l.theta_lo, k) = arm_.joint_bounds.theta.lower;
+    param(l.theta_hi, k) = arm_.joint_bounds.theta.upper;
   }
   solver_.prepare(params_);
 }
@@ -409,21 +410,19 @@ Command RmpcController::nominal_command(const Joints& x, double factor) {
 
 void RmpcController::set_parameters(const Measurement& m) {
   const Layout& l = layout_;
-  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
-    return params_[static_cast<std::size_t>(b.at(k, i))];
-  };
-  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i];
+  for (int i = 0; i < 4; ++i) param(l.x0, 0, i) = m.x[i];
   // Progress, the base rotation ahead; blocked by an object on the station, home's bearing.
   const std::optional<Blockage>& blocked = watch_.blocked();
-  p(l.theta_ref, 0) = blocked && blocked->on_station ? trajectory_.waypoints().home[3]
-                                                     : trajectory_.x(s_ + horizon_ * arm_.dt)[3];
+  param(l.theta_ref, 0) = blocked && blocked->on_station
+                              ? trajectory_.waypoints().home[3]
+                              : trajectory_.x(s_ + horizon_ * arm_.dt)[3];
   for (int k = 0; k < horizon_; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    p(l.z_req, k) = z_req_[uk];
-    p(l.r_in, k) = r_in_[uk];
-    p(l.r_out, k) = r_out_[uk];
-    p(l.theta_lo, k) = theta_lo_[uk];
-    p(l.theta_hi, k) = theta_hi_[uk];
+    param(l.z_req, k) = z_req_[uk];
+    param(l.r_in, k) = r_in_[uk];
+    param(l.r_out, k) = r_out_[uk];
+    param(l.theta_lo, k) = theta_lo_[uk];
+    param(l.theta_hi, k) = theta_hi_[uk];
   }
 }
 
@@ -441,12 +440,9 @@ void RmpcController::solve_in_background(const Measurement& m, Command& cmd) {
   // assess() reads (have_plan_, plan_x_), not the command, not the injected faults' count.
   set_parameters(m);
   const Layout& l = layout_;
-  auto p = [&](const solver::LayoutBlock& b, int k, int i = 0) -> double& {
-    return params_[static_cast<std::size_t>(b.at(k, i))];
-  };
-  for (int i = 0; i < 4; ++i) p(l.x0, 0, i) = m.x[i] + arm_.dt * cmd.u[i];
+  for (int i = 0; i < 4; ++i) param(l.x0, 0, i) = m.x[i] + arm_.dt * cmd.u[i];
   for (const solver::LayoutBlock* b : {&l.z_req, &l.r_in, &l.r_out, &l.theta_lo, &l.theta_hi})
-    for (int k = 0; k + 1 < horizon_; ++k) p(*b, k) = p(*b, k + 1);
+    for (int k = 0; k + 1 < horizon_; ++k) param(*b, k) = param(*b, k + 1);
   const solver::SolveSummary s = solve(false, 1);
   cmd.background = {true, s.wall_ms, s.cpu_ms, s.iterations};
   if (!s.success || over_budget(s)) return;

@@ -176,6 +176,8 @@ class RmpcController final : public Controller {
   // The rejoin's input from x to the plan, its phase clock at s running at rejoin_speed.
   model::Joints<double> rejoin_input(const model::Joints<double>& x, double s) const;
   Command rmpc_command(const Measurement& m);
+  // Entry (k, i) of a block of the solver's parameter vector.
+  double& param(const solver::LayoutBlock& b, int k, int i = 0);
   // The RMPC's parameters for this sample (params_): x0, theta_ref and the stage constraints.
   void set_parameters(const Measurement& m);
   // Did a solve that succeeded run over the budget?
